@@ -1,0 +1,11 @@
+//! accel-profiles: maximum light-duty vehicle acceleration after Rakha, Snare & Dion (2004).
+//!
+//! - [`model`]: the physics (the Rakha–Lucic vehicle dynamics model, equilibrium speed, the
+//!   polynomial, dual-regime, linear-decay and Searle models, calibration and comparison),
+//!   knowing nothing of HTTP;
+//! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod catalogue;
+pub mod model;
