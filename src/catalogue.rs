@@ -9,19 +9,58 @@ use crate::model::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 
 /// The built-in files, `(file name, contents)`.
 const BUILTIN: [(&str, &str); 13] = [
-    ("geo-metro-1996.json", include_str!("../vehicles/geo-metro-1996.json")),
-    ("acura-integra-1995.json", include_str!("../vehicles/acura-integra-1995.json")),
-    ("saturn-sl-1995.json", include_str!("../vehicles/saturn-sl-1995.json")),
-    ("mazda-protege-2001.json", include_str!("../vehicles/mazda-protege-2001.json")),
-    ("plymouth-neon-2001.json", include_str!("../vehicles/plymouth-neon-2001.json")),
-    ("ford-taurus-1998.json", include_str!("../vehicles/ford-taurus-1998.json")),
-    ("honda-accord-1998.json", include_str!("../vehicles/honda-accord-1998.json")),
-    ("bmw-740i-1995.json", include_str!("../vehicles/bmw-740i-1995.json")),
-    ("dodge-intrepid-1995.json", include_str!("../vehicles/dodge-intrepid-1995.json")),
-    ("ford-crown-victoria-1999.json", include_str!("../vehicles/ford-crown-victoria-1999.json")),
-    ("ford-windstar-1998.json", include_str!("../vehicles/ford-windstar-1998.json")),
-    ("chevrolet-s10-1995.json", include_str!("../vehicles/chevrolet-s10-1995.json")),
-    ("chevrolet-blazer-1995.json", include_str!("../vehicles/chevrolet-blazer-1995.json")),
+    (
+        "geo-metro-1996.json",
+        include_str!("../vehicles/geo-metro-1996.json"),
+    ),
+    (
+        "acura-integra-1995.json",
+        include_str!("../vehicles/acura-integra-1995.json"),
+    ),
+    (
+        "saturn-sl-1995.json",
+        include_str!("../vehicles/saturn-sl-1995.json"),
+    ),
+    (
+        "mazda-protege-2001.json",
+        include_str!("../vehicles/mazda-protege-2001.json"),
+    ),
+    (
+        "plymouth-neon-2001.json",
+        include_str!("../vehicles/plymouth-neon-2001.json"),
+    ),
+    (
+        "ford-taurus-1998.json",
+        include_str!("../vehicles/ford-taurus-1998.json"),
+    ),
+    (
+        "honda-accord-1998.json",
+        include_str!("../vehicles/honda-accord-1998.json"),
+    ),
+    (
+        "bmw-740i-1995.json",
+        include_str!("../vehicles/bmw-740i-1995.json"),
+    ),
+    (
+        "dodge-intrepid-1995.json",
+        include_str!("../vehicles/dodge-intrepid-1995.json"),
+    ),
+    (
+        "ford-crown-victoria-1999.json",
+        include_str!("../vehicles/ford-crown-victoria-1999.json"),
+    ),
+    (
+        "ford-windstar-1998.json",
+        include_str!("../vehicles/ford-windstar-1998.json"),
+    ),
+    (
+        "chevrolet-s10-1995.json",
+        include_str!("../vehicles/chevrolet-s10-1995.json"),
+    ),
+    (
+        "chevrolet-blazer-1995.json",
+        include_str!("../vehicles/chevrolet-blazer-1995.json"),
+    ),
 ];
 
 /// Most vehicle files read from a folder.
@@ -98,8 +137,12 @@ impl Catalogue {
     /// # Panics
     /// Never for the shipped files: a test loads them.
     pub fn builtin() -> Self {
-        Self::from_files(BUILTIN.iter().map(|(n, c)| ((*n).to_owned(), (*c).to_owned())))
-            .expect("the built-in catalogue is valid (tested)")
+        Self::from_files(
+            BUILTIN
+                .iter()
+                .map(|(n, c)| ((*n).to_owned(), (*c).to_owned())),
+        )
+        .expect("the built-in catalogue is valid (tested)")
     }
 
     /// Every `*.json` file of `dir`, in name order.
@@ -139,15 +182,18 @@ impl Catalogue {
     ///
     /// # Errors
     /// The first bad file, naming it and the field; duplicate ids are an error too.
-    pub fn from_files(files: impl IntoIterator<Item = (String, String)>) -> Result<Self, CatalogueError> {
+    pub fn from_files(
+        files: impl IntoIterator<Item = (String, String)>,
+    ) -> Result<Self, CatalogueError> {
         let mut entries: Vec<Entry> = Vec::new();
         for (name, text) in files {
             let de = &mut serde_json::Deserializer::from_str(&text);
-            let file: VehicleFile = serde_path_to_error::deserialize(de).map_err(|e| CatalogueError {
-                file: name.clone(),
-                field: e.path().to_string(),
-                message: e.inner().to_string(),
-            })?;
+            let file: VehicleFile =
+                serde_path_to_error::deserialize(de).map_err(|e| CatalogueError {
+                    file: name.clone(),
+                    field: e.path().to_string(),
+                    message: e.inner().to_string(),
+                })?;
             let bad = |field: &str, message: String| CatalogueError {
                 file: name.clone(),
                 field: field.to_owned(),
@@ -155,12 +201,21 @@ impl Catalogue {
             };
             if file.id.is_empty()
                 || file.id.len() > 64
-                || !file.id.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
+                || !file
+                    .id
+                    .bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
             {
-                return Err(bad("id", "must be 1–64 characters of a–z, 0–9 and -".into()));
+                return Err(bad(
+                    "id",
+                    "must be 1–64 characters of a–z, 0–9 and -".into(),
+                ));
             }
             if entries.iter().any(|e| e.file.id == file.id) {
-                return Err(bad("id", format!("{} is already used by another file", file.id)));
+                return Err(bad(
+                    "id",
+                    format!("{} is already used by another file", file.id),
+                ));
             }
             let vehicle = Vehicle::new(VehicleSpec {
                 power_kw: file.power_kw,
@@ -200,14 +255,25 @@ mod tests {
         assert_eq!(
             ids,
             [
-                "geo-metro-1996", "acura-integra-1995", "saturn-sl-1995", "mazda-protege-2001",
-                "plymouth-neon-2001", "ford-taurus-1998", "honda-accord-1998", "bmw-740i-1995",
-                "dodge-intrepid-1995", "ford-crown-victoria-1999", "ford-windstar-1998",
-                "chevrolet-s10-1995", "chevrolet-blazer-1995",
+                "geo-metro-1996",
+                "acura-integra-1995",
+                "saturn-sl-1995",
+                "mazda-protege-2001",
+                "plymouth-neon-2001",
+                "ford-taurus-1998",
+                "honda-accord-1998",
+                "bmw-740i-1995",
+                "dodge-intrepid-1995",
+                "ford-crown-victoria-1999",
+                "ford-windstar-1998",
+                "chevrolet-s10-1995",
+                "chevrolet-blazer-1995",
             ]
         );
         // Every file in vehicles/ is built in.
-        let on_disk = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles")).unwrap().count();
+        let on_disk = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles"))
+            .unwrap()
+            .count();
         assert_eq!(on_disk, BUILTIN.len());
     }
 
@@ -215,32 +281,61 @@ mod tests {
     fn rows_are_as_printed() {
         let c = Catalogue::builtin();
         let s10 = &c.vehicle("chevrolet-s10-1995").unwrap().file;
-        assert_eq!((s10.power_hp, s10.power_kw, s10.mass_kg), (155.0, 145.47, 1930.0));
+        assert_eq!(
+            (s10.power_hp, s10.power_kw, s10.mass_kg),
+            (155.0, 145.47, 1930.0)
+        );
         assert!(s10.notes.iter().any(|n| n.contains("195 hp")));
         let i = &c.vehicle("dodge-intrepid-1995").unwrap().file;
         assert_eq!(
-            (i.power_kw, i.efficiency, i.mass_kg, i.tractive_axle_fraction, i.frontal_area_m2, i.drag_coefficient),
+            (
+                i.power_kw,
+                i.efficiency,
+                i.mass_kg,
+                i.tractive_axle_fraction,
+                i.frontal_area_m2,
+                i.drag_coefficient
+            ),
             (120.1, 0.68, 2040.0, 0.535, 2.30, 0.31)
         );
         // Power in kW is hp × 0.746 (the paper's factor) to the printed precision, but for
         // the S-10 row.
-        for e in c.entries().iter().filter(|e| e.file.id != "chevrolet-s10-1995") {
-            assert!((e.file.power_hp * 0.746 - e.file.power_kw).abs() < 0.2, "{}", e.file.id);
+        for e in c
+            .entries()
+            .iter()
+            .filter(|e| e.file.id != "chevrolet-s10-1995")
+        {
+            assert!(
+                (e.file.power_hp * 0.746 - e.file.power_kw).abs() < 0.2,
+                "{}",
+                e.file.id
+            );
         }
     }
 
     #[test]
     fn bad_files_name_the_file_and_the_field() {
         let good = BUILTIN[0].1.to_owned();
-        let e = Catalogue::from_files([("a.json".to_owned(), good.replace("\"mass_kg\": 1130", "\"mass_kg\": -5"))])
-            .unwrap_err();
+        let e = Catalogue::from_files([(
+            "a.json".to_owned(),
+            good.replace("\"mass_kg\": 1130", "\"mass_kg\": -5"),
+        )])
+        .unwrap_err();
         assert_eq!((e.file.as_str(), e.field.as_str()), ("a.json", "mass_kg"));
-        let e = Catalogue::from_files([("b.json".to_owned(), good.replace("\"mass_kg\"", "\"mass_kgs\""))]).unwrap_err();
+        let e = Catalogue::from_files([(
+            "b.json".to_owned(),
+            good.replace("\"mass_kg\"", "\"mass_kgs\""),
+        )])
+        .unwrap_err();
         assert_eq!(e.file, "b.json");
         assert!(e.message.contains("mass_kgs"), "{e}");
-        let e = Catalogue::from_files([("c.json".to_owned(), good.replace("0.65", "\"x\""))]).unwrap_err();
+        let e = Catalogue::from_files([("c.json".to_owned(), good.replace("0.65", "\"x\""))])
+            .unwrap_err();
         assert_eq!(e.field, "efficiency");
-        let twice = [("d.json".to_owned(), good.clone()), ("e.json".to_owned(), good)];
+        let twice = [
+            ("d.json".to_owned(), good.clone()),
+            ("e.json".to_owned(), good),
+        ];
         assert_eq!(Catalogue::from_files(twice).unwrap_err().file, "e.json");
     }
 }

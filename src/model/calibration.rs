@@ -25,7 +25,10 @@ pub fn reference_from_observations(
     distance_m: Option<&[f64]>,
 ) -> Result<Kinematics, ModelError> {
     let n = t_s.len();
-    if !(3..=MAX_OBSERVATIONS).contains(&n) || speed_mps.len() != n || distance_m.is_some_and(|d| d.len() != n) {
+    if !(3..=MAX_OBSERVATIONS).contains(&n)
+        || speed_mps.len() != n
+        || distance_m.is_some_and(|d| d.len() != n)
+    {
         return Err(ModelError::invalid(
             "observations",
             format!("needs between 3 and {MAX_OBSERVATIONS} samples (got {n})"),
@@ -147,7 +150,13 @@ pub fn domain_errors(model: &Kinematics, reference: &Kinematics) -> DomainErrors
             }
         }
     }
-    let rmse = |s: f64| if points == 0 { f64::NAN } else { (s / points as f64).sqrt() };
+    let rmse = |s: f64| {
+        if points == 0 {
+            f64::NAN
+        } else {
+            (s / points as f64).sqrt()
+        }
+    };
     DomainErrors {
         speed_distance_kmh: rmse(sums[0]),
         speed_time_kmh: rmse(sums[1]),
@@ -192,7 +201,13 @@ mod tests {
         let k = m.trajectory(0.1, 60.0);
         let e = domain_errors(&k, &k);
         assert_eq!(e.points, k.len());
-        for v in [e.speed_distance_kmh, e.speed_time_kmh, e.accel_speed_mps2, e.accel_time_mps2, e.accel_distance_mps2] {
+        for v in [
+            e.speed_distance_kmh,
+            e.speed_time_kmh,
+            e.accel_speed_mps2,
+            e.accel_time_mps2,
+            e.accel_distance_mps2,
+        ] {
             assert!(v.abs() < 1e-12, "{e:?}");
         }
     }

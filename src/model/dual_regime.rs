@@ -32,10 +32,31 @@ impl DualRegime {
         total_time_s: f64,
     ) -> Result<Self, ModelError> {
         check_range("u0_kmh", u0_mps * 3.6, 0.0, false, 500.0, false)?;
-        check_range("breakpoint_speed_kmh", breakpoint_speed_mps * 3.6, 0.0, false, 500.0, false)?;
-        check_range("final_speed_kmh", final_speed_mps * 3.6, 0.0, false, 500.0, false)?;
+        check_range(
+            "breakpoint_speed_kmh",
+            breakpoint_speed_mps * 3.6,
+            0.0,
+            false,
+            500.0,
+            false,
+        )?;
+        check_range(
+            "final_speed_kmh",
+            final_speed_mps * 3.6,
+            0.0,
+            false,
+            500.0,
+            false,
+        )?;
         check_range("total_time_s", total_time_s, 0.0, true, 1.0e5, false)?;
-        check_range("breakpoint_time_s", breakpoint_time_s, 0.0, true, total_time_s, true)?;
+        check_range(
+            "breakpoint_time_s",
+            breakpoint_time_s,
+            0.0,
+            true,
+            total_time_s,
+            true,
+        )?;
         Ok(Self {
             u0_mps,
             breakpoint_speed_mps,
@@ -52,7 +73,8 @@ impl DualRegime {
 
     /// `a2 = (u_f − u_b)/(t_total − t_b)`, m/s².
     pub fn a2_mps2(&self) -> f64 {
-        (self.final_speed_mps - self.breakpoint_speed_mps) / (self.total_time_s - self.breakpoint_time_s)
+        (self.final_speed_mps - self.breakpoint_speed_mps)
+            / (self.total_time_s - self.breakpoint_time_s)
     }
 
     /// Distance, speed and acceleration at `t_s` (piecewise constant acceleration).
@@ -76,7 +98,11 @@ impl DualRegime {
             (u0 * t_s + 0.5 * a1 * t_s * t_s, u0 + a1 * t_s, a1)
         } else if t_s <= tt {
             let s = t_s - tb;
-            (0.5 * (u0 + ub) * tb + ub * s + 0.5 * a2 * s * s, ub + a2 * s, a2)
+            (
+                0.5 * (u0 + ub) * tb + ub * s + 0.5 * a2 * s * s,
+                ub + a2 * s,
+                a2,
+            )
         } else {
             let xt = 0.5 * (u0 + ub) * tb + 0.5 * (ub + uf) * (tt - tb);
             (xt + uf * (t_s - tt), uf, 0.0)
@@ -92,7 +118,10 @@ impl DualRegime {
     /// [`ModelError::Invalid`] (field `reference`) with fewer than 4 samples.
     pub fn fit(t_s: &[f64], speed_mps: &[f64], u0_mps: f64) -> Result<Self, ModelError> {
         if t_s.len() < 4 {
-            return Err(ModelError::invalid("reference", "needs at least 4 samples to fit the dual-regime model"));
+            return Err(ModelError::invalid(
+                "reference",
+                "needs at least 4 samples to fit the dual-regime model",
+            ));
         }
         let ls = LeastSquares::new(t_s, speed_mps, u0_mps);
         let (t0, t_end) = (t_s[0].max(0.0), t_s[t_s.len() - 1]);
@@ -112,8 +141,16 @@ impl DualRegime {
         let cell = span / GRID as f64;
         let (mut tb, mut tt) = (best.1, best.2);
         for _ in 0..4 {
-            tb = golden_min(|x| ls.solve(x, tt).0, (tb - cell).max(t0 + 1e-9), (tb + cell).min(tt - 1e-9));
-            tt = golden_min(|x| ls.solve(tb, x).0, (tt - cell).max(tb + 1e-9), (tt + cell).min(t_end));
+            tb = golden_min(
+                |x| ls.solve(x, tt).0,
+                (tb - cell).max(t0 + 1e-9),
+                (tb + cell).min(tt - 1e-9),
+            );
+            tt = golden_min(
+                |x| ls.solve(tb, x).0,
+                (tt - cell).max(tb + 1e-9),
+                (tt + cell).min(t_end),
+            );
         }
         let (_, a1, a2) = ls.solve(tb, tt);
         let ub = u0_mps + a1 * tb;

@@ -108,7 +108,14 @@ impl Driver {
     /// # Errors
     /// [`ModelError::Invalid`] naming `acceleration_factor` or `smoothing_alpha`.
     pub fn new(acceleration_factor: f64, smoothing_alpha: Option<f64>) -> Result<Self, ModelError> {
-        check_range("acceleration_factor", acceleration_factor, 0.0, true, 1.0, false)?;
+        check_range(
+            "acceleration_factor",
+            acceleration_factor,
+            0.0,
+            true,
+            1.0,
+            false,
+        )?;
         if let Some(a) = smoothing_alpha {
             check_range("smoothing_alpha", a, 0.0, true, 1.0, false)?;
         }
@@ -189,7 +196,14 @@ impl Simulation {
         max_steps: usize,
     ) -> Result<Self, ModelError> {
         check_range("dt_s", dt_s, 0.001, false, 1.0, false)?;
-        check_range("initial_speed_kmh", initial_speed_kmh, 0.0, false, 400.0, false)?;
+        check_range(
+            "initial_speed_kmh",
+            initial_speed_kmh,
+            0.0,
+            false,
+            400.0,
+            false,
+        )?;
         if !(1..=10_000_000).contains(&max_steps) {
             return Err(ModelError::invalid("max_steps", "must be in [1, 10000000]"));
         }
@@ -216,7 +230,9 @@ impl Simulation {
                     ));
                 }
             }
-            StopCondition::Equilibrium(c) => c.check().map_err(|e| e.within("until/equilibrium"))?,
+            StopCondition::Equilibrium(c) => {
+                c.check().map_err(|e| e.within("until/equilibrium"))?
+            }
         }
         Ok(Self {
             dt_s,
@@ -257,7 +273,12 @@ impl Simulation {
     /// # Errors
     /// As [`Simulation::new`].
     pub fn with_until(&self, until: StopCondition) -> Result<Self, ModelError> {
-        Self::new(self.dt_s, mps_to_kmh(self.initial_speed_mps), until, self.max_steps)
+        Self::new(
+            self.dt_s,
+            mps_to_kmh(self.initial_speed_mps),
+            until,
+            self.max_steps,
+        )
     }
 }
 
@@ -265,7 +286,11 @@ impl Simulation {
 fn steps_for_time(t_s: f64, dt_s: f64) -> usize {
     let n = t_s / dt_s;
     let r = n.round();
-    let steps = if (n - r).abs() < 1e-9 * n.max(1.0) { r } else { n.ceil() };
+    let steps = if (n - r).abs() < 1e-9 * n.max(1.0) {
+        r
+    } else {
+        n.ceil()
+    };
     // Saturating: anything beyond usize is beyond every bound.
     steps as usize
 }
@@ -430,8 +455,10 @@ pub fn simulate(s: &Scenario) -> Result<Trajectory, ModelError> {
         }
         StopCondition::Equilibrium(c) => {
             if c.needs_equilibrium_speed() {
-                end_equilibrium_mps =
-                    Some(equilibrium_at(grade_profile.end_grade(), "until/equilibrium")?);
+                end_equilibrium_mps = Some(equilibrium_at(
+                    grade_profile.end_grade(),
+                    "until/equilibrium",
+                )?);
             }
         }
     }

@@ -38,7 +38,11 @@ pub struct CannotClimb {
 /// let uf = equilibrium_speed_mps(&intrepid, &Road::flat(), 0.0).unwrap() * 3.6;
 /// assert!((uf - 192.8).abs() < 0.05);
 /// ```
-pub fn equilibrium_speed_mps(vehicle: &Vehicle, road: &Road, grade: f64) -> Result<f64, CannotClimb> {
+pub fn equilibrium_speed_mps(
+    vehicle: &Vehicle,
+    road: &Road,
+    grade: f64,
+) -> Result<f64, CannotClimb> {
     let net = |v: f64| forces(vehicle, road, v, grade).net_n();
     let at_rest = forces(vehicle, road, 0.0, grade);
     if at_rest.net_n() <= 0.0 {
@@ -149,7 +153,9 @@ impl EquilibriumCriterion {
         match (*self, uf) {
             (Self::AccelBelow { accel_mps2 }, _) => a.abs() < accel_mps2,
             (Self::WithinKmh { speed_kmh }, Some(uf)) => (v - uf).abs() * 3.6 <= speed_kmh,
-            (Self::FractionOfSpeed { fraction }, Some(uf)) => (v - uf).abs() <= (1.0 - fraction) * uf,
+            (Self::FractionOfSpeed { fraction }, Some(uf)) => {
+                (v - uf).abs() <= (1.0 - fraction) * uf
+            }
             _ => false,
         }
     }
@@ -157,10 +163,17 @@ impl EquilibriumCriterion {
     /// A one-line description, e.g. `acceleration below 0.005 m/s²`.
     pub fn describe(&self) -> String {
         match *self {
-            Self::AccelBelow { accel_mps2 } => format!("first step with |acceleration| below {accel_mps2} m/s²"),
-            Self::WithinKmh { speed_kmh } => format!("first step within {speed_kmh} km/h of the equilibrium speed"),
+            Self::AccelBelow { accel_mps2 } => {
+                format!("first step with |acceleration| below {accel_mps2} m/s²")
+            }
+            Self::WithinKmh { speed_kmh } => {
+                format!("first step within {speed_kmh} km/h of the equilibrium speed")
+            }
             Self::FractionOfSpeed { fraction } => {
-                format!("first step within {} % of the equilibrium speed", (1.0 - fraction) * 100.0)
+                format!(
+                    "first step within {} % of the equilibrium speed",
+                    (1.0 - fraction) * 100.0
+                )
             }
         }
     }
@@ -191,16 +204,22 @@ pub struct Equilibrium {
 /// [`ModelError::Unreachable`] (field `road/grade`) when the vehicle cannot climb the end
 /// grade or cannot move at all; [`ModelError::StepLimit`] when the criterion is not met
 /// within the bound.
-pub fn equilibrium(scenario: &Scenario, criterion: EquilibriumCriterion) -> Result<Equilibrium, ModelError> {
+pub fn equilibrium(
+    scenario: &Scenario,
+    criterion: EquilibriumCriterion,
+) -> Result<Equilibrium, ModelError> {
     let grade = scenario.road.grade().end_grade();
-    let speed_mps = equilibrium_speed_mps(&scenario.vehicle, &scenario.road, grade).map_err(|e| {
-        ModelError::Unreachable {
-            field: "road/grade".into(),
-            reason: e.to_string(),
-        }
-    })?;
+    let speed_mps =
+        equilibrium_speed_mps(&scenario.vehicle, &scenario.road, grade).map_err(|e| {
+            ModelError::Unreachable {
+                field: "road/grade".into(),
+                reason: e.to_string(),
+            }
+        })?;
     let run = simulate(&Scenario {
-        simulation: scenario.simulation.with_until(StopCondition::Equilibrium(criterion))?,
+        simulation: scenario
+            .simulation
+            .with_until(StopCondition::Equilibrium(criterion))?,
         ..scenario.clone()
     })?;
     if run.stop == Some(StopReason::CannotMove) {

@@ -262,19 +262,27 @@ mod tests {
             "grade_percent"
         );
         assert_eq!(
-            GradeProfile::polynomial(vec![0.0, 1e-3], 1000.0).unwrap_err().field(),
+            GradeProfile::polynomial(vec![0.0, 1e-3], 1000.0)
+                .unwrap_err()
+                .field(),
             "coefficients"
         );
         assert_eq!(
-            GradeProfile::polynomial(vec![0.0, f64::NAN], 1000.0).unwrap_err().field(),
+            GradeProfile::polynomial(vec![0.0, f64::NAN], 1000.0)
+                .unwrap_err()
+                .field(),
             "coefficients/1"
         );
         assert_eq!(
-            GradeProfile::polynomial(vec![0.0], -1.0).unwrap_err().field(),
+            GradeProfile::polynomial(vec![0.0], -1.0)
+                .unwrap_err()
+                .field(),
             "max_distance_m"
         );
         assert_eq!(
-            GradeProfile::stations(vec![0.0, 10.0], vec![0.0, 8.0]).unwrap_err().field(),
+            GradeProfile::stations(vec![0.0, 10.0], vec![0.0, 8.0])
+                .unwrap_err()
+                .field(),
             "stations"
         );
     }

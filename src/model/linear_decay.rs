@@ -120,6 +120,9 @@ mod tests {
         let m = LinearDecay::fit(&speeds, &accels, 0.0).unwrap();
         assert_relative_eq!(m.am_mps2, 3.0, max_relative = 1e-12);
         assert_relative_eq!(m.ue_mps, 60.0, max_relative = 1e-12);
-        assert_eq!(LinearDecay::fit(&speeds, &speeds, 0.0).unwrap_err().field(), "reference");
+        assert_eq!(
+            LinearDecay::fit(&speeds, &speeds, 0.0).unwrap_err().field(),
+            "reference"
+        );
     }
 }

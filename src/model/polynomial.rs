@@ -200,15 +200,27 @@ mod tests {
     /// Eq 9, 10, 14, 15 as printed (with the corrections of MODEL.md), for checking the
     /// cancellation-free form against.
     fn paper_forms(p: &Polynomial, t: f64) -> (f64, f64, f64) {
-        let PolynomialInputs { uf_mps, tf_s, u0_mps, .. } = p.inputs;
+        let PolynomialInputs {
+            uf_mps,
+            tf_s,
+            u0_mps,
+            ..
+        } = p.inputs;
         let m = p.m;
         let b = p.b_mps2.unwrap();
         let th = t / tf_s;
         let a = b * th * (1.0 - th.powf(m)).powi(2);
         let u = u0_mps
-            + tf_s * b * th * th * (0.5 - 2.0 * th.powf(m) / (m + 2.0) + th.powf(2.0 * m) / (2.0 * m + 2.0));
+            + tf_s
+                * b
+                * th
+                * th
+                * (0.5 - 2.0 * th.powf(m) / (m + 2.0) + th.powf(2.0 * m) / (2.0 * m + 2.0));
         let x = u0_mps * t
-            + tf_s * tf_s * b * th.powi(3)
+            + tf_s
+                * tf_s
+                * b
+                * th.powi(3)
                 * (1.0 / 6.0 - 2.0 * th.powf(m) / ((m + 2.0) * (m + 3.0))
                     + th.powf(2.0 * m) / ((2.0 * m + 2.0) * (2.0 * m + 3.0)));
         let _ = uf_mps;
@@ -228,7 +240,11 @@ mod tests {
 
     #[test]
     fn reaches_uf_and_xf_at_tf() {
-        for (uf, xf, tf, u0) in [(100.0, 400.0, 25.0, 0.0), (120.0, 700.0, 30.0, 20.0), (90.0, 480.0, 26.0, 0.0)] {
+        for (uf, xf, tf, u0) in [
+            (100.0, 400.0, 25.0, 0.0),
+            (120.0, 700.0, 30.0, 20.0),
+            (90.0, 480.0, 26.0, 0.0),
+        ] {
             let p = model(uf, xf, tf, u0);
             assert!(p.valid, "{p:?}");
             let (x, u, a) = p.at(tf * (1.0 - 1e-12));
@@ -261,7 +277,11 @@ mod tests {
             let (_, _, peak) = p.at(tm);
             for k in 1..3000 {
                 let (_, _, a) = p.at(f64::from(k) * 0.01);
-                assert!(a <= peak * (1.0 + 1e-12), "ρ={rho}: a({}) = {a} > {peak}", f64::from(k) * 0.01);
+                assert!(
+                    a <= peak * (1.0 + 1e-12),
+                    "ρ={rho}: a({}) = {a} > {peak}",
+                    f64::from(k) * 0.01
+                );
             }
         }
     }

@@ -41,7 +41,10 @@ impl Searle {
     /// Distance, speed and acceleration at `t_s`: `u = √(u_0² + 2kt)` (Eq 16),
     /// `x = [(u_0² + 2kt)^1.5 − u_0³]/(3k)` (Eq 17–18), `a = k/u` (Eq 19; infinite at rest).
     pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
-        let Self { k_m2ps3: k, u0_mps: u0 } = *self;
+        let Self {
+            k_m2ps3: k,
+            u0_mps: u0,
+        } = *self;
         let s = u0 * u0 + 2.0 * k * t_s;
         let u = s.sqrt();
         ((s * u - u0 * u0 * u0) / (3.0 * k), u, k / u)

@@ -112,8 +112,22 @@ impl Vehicle {
             1.0,
             false,
         )?;
-        check_range("frontal_area_m2", spec.frontal_area_m2, 0.0, true, 50.0, false)?;
-        check_range("drag_coefficient", spec.drag_coefficient, 0.0, true, 3.0, false)?;
+        check_range(
+            "frontal_area_m2",
+            spec.frontal_area_m2,
+            0.0,
+            true,
+            50.0,
+            false,
+        )?;
+        check_range(
+            "drag_coefficient",
+            spec.drag_coefficient,
+            0.0,
+            true,
+            3.0,
+            false,
+        )?;
         match spec.power_factor {
             PowerFactor::Constant { beta } => {
                 check_range("power_factor/beta", beta, 0.0, true, 1.0, false)?;
@@ -220,7 +234,11 @@ mod tests {
     fn crossover_is_where_the_limits_meet() {
         // 1000·η·P / (g·M_ta·μ) = 81668 / (9.8066·0.535·2040·0.6) = 12.71740 m/s.
         let v = intrepid().crossover_speed_mps(0.6).unwrap();
-        assert_relative_eq!(v, 81668.0 / (9.8066 * 0.535 * 2040.0 * 0.6), max_relative = 1e-10);
+        assert_relative_eq!(
+            v,
+            81668.0 / (9.8066 * 0.535 * 2040.0 * 0.6),
+            max_relative = 1e-10
+        );
     }
 
     #[test]
@@ -237,16 +255,63 @@ mod tests {
     fn every_field_is_checked() {
         let ok = intrepid().spec().clone();
         let cases: Vec<(&str, VehicleSpec)> = vec![
-            ("power_kw", VehicleSpec { power_kw: 0.0, ..ok.clone() }),
-            ("efficiency", VehicleSpec { efficiency: 1.01, ..ok.clone() }),
-            ("mass_kg", VehicleSpec { mass_kg: f64::NAN, ..ok.clone() }),
-            ("tractive_axle_fraction", VehicleSpec { tractive_axle_fraction: 0.0, ..ok.clone() }),
-            ("frontal_area_m2", VehicleSpec { frontal_area_m2: f64::INFINITY, ..ok.clone() }),
-            ("drag_coefficient", VehicleSpec { drag_coefficient: -0.3, ..ok.clone() }),
-            ("power_factor/beta", VehicleSpec { power_factor: PowerFactor::Constant { beta: 1.5 }, ..ok.clone() }),
+            (
+                "power_kw",
+                VehicleSpec {
+                    power_kw: 0.0,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "efficiency",
+                VehicleSpec {
+                    efficiency: 1.01,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "mass_kg",
+                VehicleSpec {
+                    mass_kg: f64::NAN,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "tractive_axle_fraction",
+                VehicleSpec {
+                    tractive_axle_fraction: 0.0,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "frontal_area_m2",
+                VehicleSpec {
+                    frontal_area_m2: f64::INFINITY,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "drag_coefficient",
+                VehicleSpec {
+                    drag_coefficient: -0.3,
+                    ..ok.clone()
+                },
+            ),
+            (
+                "power_factor/beta",
+                VehicleSpec {
+                    power_factor: PowerFactor::Constant { beta: 1.5 },
+                    ..ok.clone()
+                },
+            ),
             (
                 "power_factor/max_power_speed_kmh",
-                VehicleSpec { power_factor: PowerFactor::Variable { max_power_speed_kmh: 0.5 }, ..ok.clone() },
+                VehicleSpec {
+                    power_factor: PowerFactor::Variable {
+                        max_power_speed_kmh: 0.5,
+                    },
+                    ..ok.clone()
+                },
             ),
         ];
         for (field, spec) in cases {
