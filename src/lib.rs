@@ -3,9 +3,12 @@
 //! - [`model`]: the physics (the Rakha–Lucic vehicle dynamics model, equilibrium speed, the
 //!   polynomial, dual-regime, linear-decay and Searle models, calibration and comparison),
 //!   knowing nothing of HTTP;
-//! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary.
+//! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary;
+//! - [`http`]: the REST API over both; [`config`]: the server's flags.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod catalogue;
+pub mod config;
+pub mod http;
 pub mod model;

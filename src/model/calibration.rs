@@ -16,8 +16,8 @@ pub const MAX_OBSERVATIONS: usize = 100_000;
 ///
 /// # Errors
 /// [`ModelError::Invalid`] naming `observations` (3 to 100 000 samples, columns of one
-/// length) or `observations/{i}/t_s` (finite, strictly increasing, ≥ 0),
-/// `observations/{i}/speed_kmh` (finite, in [0, 500]), `observations/{i}/distance_m`
+/// length) or `observations/t_s/{i}` (finite, strictly increasing, ≥ 0),
+/// `observations/speed_kmh/{i}` (finite, in [0, 500]), `observations/distance_m/{i}`
 /// (finite, non-decreasing).
 pub fn reference_from_observations(
     t_s: &[f64],
@@ -37,20 +37,20 @@ pub fn reference_from_observations(
     for i in 0..n {
         if !(t_s[i].is_finite() && t_s[i] >= 0.0) || (i > 0 && t_s[i] <= t_s[i - 1]) {
             return Err(ModelError::invalid(
-                format!("observations/{i}/t_s"),
+                format!("observations/t_s/{i}"),
                 "times must be finite, non-negative and strictly increasing",
             ));
         }
         if !(speed_mps[i].is_finite() && speed_mps[i] >= 0.0 && speed_mps[i] * 3.6 <= 500.0) {
             return Err(ModelError::invalid(
-                format!("observations/{i}/speed_kmh"),
+                format!("observations/speed_kmh/{i}"),
                 "must be a finite number in [0, 500]",
             ));
         }
         if let Some(d) = distance_m {
             if !d[i].is_finite() || (i > 0 && d[i] < d[i - 1]) {
                 return Err(ModelError::invalid(
-                    format!("observations/{i}/distance_m"),
+                    format!("observations/distance_m/{i}"),
                     "distances must be finite and non-decreasing",
                 ));
             }
@@ -233,6 +233,6 @@ mod tests {
         assert_eq!(r.accel_mps2, vec![2.0; 4]);
         assert_eq!(r.x_m, vec![0.0, 1.0, 4.0, 9.0]);
         let e = reference_from_observations(&[0.0, 1.0, 1.0], &u[..3], None).unwrap_err();
-        assert_eq!(e.field(), "observations/2/t_s");
+        assert_eq!(e.field(), "observations/t_s/2");
     }
 }

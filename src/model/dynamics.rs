@@ -522,10 +522,75 @@ pub fn simulate(s: &Scenario) -> Result<Trajectory, ModelError> {
         }
         v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
         x += v * dt; // Eq 25, with the new speed.
-        t = (k + 1) as f64 * dt;
+                     // Rounded to the nanosecond so that 3·0.1 s reads 0.3 s, not 0.30000000000000004 s.
+        t = ((k + 1) as f64 * dt * 1e9).round() / 1e9;
     }
     Err(ModelError::StepLimit {
         limit: sim.max_steps,
         detail: "the stop condition was not met".into(),
     })
+}
+
+/// What a run amounts to: top speed, time and distance to 60 and 100 km/h, peak
+/// acceleration, why it stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Why the run stopped.
+    pub stop: StopReason,
+    /// Number of rows (steps + 1).
+    pub rows: usize,
+    /// Time of the last row, s.
+    pub duration_s: f64,
+    /// Distance of the last row, m.
+    pub distance_m: f64,
+    /// Speed of the last row, m/s.
+    pub final_speed_mps: f64,
+    /// Highest speed, m/s.
+    pub top_speed_mps: f64,
+    /// Highest acceleration, m/s².
+    pub peak_accel_mps2: f64,
+    /// Time and distance at which 60 km/h is first reached (linear between steps).
+    pub to_60_kmh: Option<(f64, f64)>,
+    /// Time and distance at which 100 km/h is first reached (linear between steps).
+    pub to_100_kmh: Option<(f64, f64)>,
+}
+
+impl Trajectory {
+    /// The run's summary.
+    pub fn summary(&self) -> Summary {
+        let n = self.len();
+        let top = self.speed_mps.iter().copied().fold(0.0, f64::max);
+        let peak = self
+            .accel_mps2
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        Summary {
+            stop: self.stop.unwrap_or(StopReason::Time),
+            rows: n,
+            duration_s: self.t_s[n - 1],
+            distance_m: self.x_m[n - 1],
+            final_speed_mps: self.speed_mps[n - 1],
+            top_speed_mps: top,
+            peak_accel_mps2: peak,
+            to_60_kmh: self.first_reaching(60.0 / 3.6),
+            to_100_kmh: self.first_reaching(100.0 / 3.6),
+        }
+    }
+
+    /// `(t, x)` where the speed first reaches `v` (m/s), interpolated linearly between rows.
+    pub fn first_reaching(&self, v: f64) -> Option<(f64, f64)> {
+        if self.speed_mps.first().is_some_and(|&s| s >= v) {
+            return Some((self.t_s[0], self.x_m[0]));
+        }
+        let i = self
+            .speed_mps
+            .windows(2)
+            .position(|w| w[0] < v && w[1] >= v)?;
+        let w = (v - self.speed_mps[i]) / (self.speed_mps[i + 1] - self.speed_mps[i]);
+        Some((
+            self.t_s[i] + w * (self.t_s[i + 1] - self.t_s[i]),
+            self.x_m[i] + w * (self.x_m[i + 1] - self.x_m[i]),
+        ))
+    }
 }

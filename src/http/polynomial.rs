@@ -1,0 +1,231 @@
+//! `POST /v1/polynomial/calibration`: the Akçelik–Biggs polynomial model (Eq 9–15).
+
+use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::Response;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use super::error::{ApiError, ApiJson, BodyErrors, FieldError};
+use super::output::{cached, to_json};
+use super::scenario::{
+    DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
+};
+use super::AppState;
+use crate::model::polynomial::{Polynomial, PolynomialInputs};
+use crate::model::Kinematics;
+
+/// Either a scenario (`vehicle`, optional `road`, `driver`, `simulation`: `(u_f, x_f, t_f)`
+/// come from the dynamics model), or `(uf_kmh, xf_m, tf_s)` given directly with optional
+/// `u0_kmh` — not both.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({ "uf_kmh": 169.0, "xf_m": 5994.0, "tf_s": 152.0 }))]
+pub struct PolynomialRequest {
+    /// The scenario's vehicle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleRequest>,
+    /// The scenario's road.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub road: Option<RoadRequest>,
+    /// The scenario's driver.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub driver: Option<DriverRequest>,
+    /// The scenario's simulation (its `until`, if given, must be the equilibrium criterion).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<SimulationRequest>,
+    /// `u_f`, km/h, in (0, 500].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uf_kmh: Option<f64>,
+    /// `x_f`, m, in (0, 1e7].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub xf_m: Option<f64>,
+    /// `t_f`, s, in (0, 1e5].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tf_s: Option<f64>,
+    /// `u_0`, km/h (default 0, or the scenario's initial speed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u0_kmh: Option<f64>,
+    /// Step of the returned trajectory, s, in [0.01, 10] (default 0.1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+}
+
+/// A model trajectory on a time grid.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct KinematicsColumns {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// Distance, m.
+    pub x_m: Vec<f64>,
+    /// Speed, km/h.
+    pub speed_kmh: Vec<f64>,
+    /// Acceleration, m/s² (`null` where infinite: Searle's and an out-of-domain
+    /// polynomial's at rest).
+    pub accel_mps2: Vec<Option<f64>>,
+}
+
+impl From<&Kinematics> for KinematicsColumns {
+    fn from(k: &Kinematics) -> Self {
+        let fin = |v: f64| v.is_finite().then_some(v);
+        Self {
+            t_s: k.t_s.clone(),
+            x_m: k.x_m.clone(),
+            speed_kmh: k.speed_mps.iter().map(|v| v * 3.6).collect(),
+            accel_mps2: k.accel_mps2.iter().map(|&v| fin(v)).collect(),
+        }
+    }
+}
+
+/// The calibrated polynomial model.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct PolynomialResponse {
+    /// `dynamics_model` or `given`.
+    pub source: String,
+    /// `u_f`, km/h.
+    pub uf_kmh: f64,
+    /// `x_f`, m.
+    pub xf_m: f64,
+    /// `t_f`, s.
+    pub tf_s: f64,
+    /// `u_0`, km/h.
+    pub u0_kmh: f64,
+    /// `ρ = (u_avg − u_0)/(u_f − u_0)` (Eq 12).
+    pub rho: f64,
+    /// `m` (Eq 11, with its square root); `null` where infinite (ρ = 1/3).
+    pub m: Option<f64>,
+    /// `b`, m/s² (Eq 10); `null` where infinite (m = 0).
+    pub b_mps2: Option<f64>,
+    /// `θ_m`, the relative time of peak acceleration (Eq 13); `null` outside the domain.
+    pub theta_m: Option<f64>,
+    /// Whether `m > −0.5` (⇔ 1/3 < ρ < 0.8), the model's domain.
+    pub valid: bool,
+    /// Why not, when not valid.
+    pub invalid_reason: Option<String>,
+    /// The model from 0 to `t_f` (Eq 9, 14, 15); `null` where its speeds are unbounded
+    /// (m ≤ −1).
+    pub trajectory: Option<KinematicsColumns>,
+}
+
+/// The polynomial of a calibration and its response.
+pub fn respond(p: &Polynomial, source: &str, dt_s: f64) -> PolynomialResponse {
+    let i = p.inputs;
+    PolynomialResponse {
+        source: source.into(),
+        uf_kmh: i.uf_mps * 3.6,
+        xf_m: i.xf_m,
+        tf_s: i.tf_s,
+        u0_kmh: i.u0_mps * 3.6,
+        rho: p.rho,
+        m: p.m.is_finite().then_some(p.m),
+        b_mps2: p.b_mps2,
+        theta_m: p.theta_m,
+        valid: p.valid,
+        invalid_reason: p.invalid_reason.clone(),
+        trajectory: p
+            .trajectory(dt_s, i.tf_s)
+            .as_ref()
+            .map(KinematicsColumns::from),
+    }
+}
+
+fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResponse, ApiError> {
+    let dt = req.dt_s.unwrap_or(0.1);
+    if !(dt.is_finite() && (0.01..=10.0).contains(&dt)) {
+        return Err(ApiError::Invalid(vec![FieldError::new(
+            "/dt_s",
+            "must be a finite number in [0.01, 10]",
+        )]));
+    }
+    let direct = [
+        ("uf_kmh", req.uf_kmh),
+        ("xf_m", req.xf_m),
+        ("tf_s", req.tf_s),
+        ("u0_kmh", req.u0_kmh),
+    ];
+    if let Some(vehicle) = &req.vehicle {
+        if let Some((name, _)) = direct.iter().find(|(_, v)| v.is_some()) {
+            return Err(ApiError::Invalid(vec![FieldError::new(
+                &format!("/{name}"),
+                "give a scenario (vehicle, ...) or uf_kmh, xf_m, tf_s, not both",
+            )]));
+        }
+        let scenario = ScenarioRequest {
+            vehicle: vehicle.clone(),
+            road: req.road.clone().unwrap_or_default(),
+            driver: req.driver.clone().unwrap_or_default(),
+            simulation: req.simulation.clone().unwrap_or_default(),
+        };
+        let resolved = scenario.resolve(&state.catalogue, state.limits(), "")?;
+        let (e, _) = super::equilibrium::compute(&scenario, &resolved)?;
+        let p = Polynomial::calibrate(PolynomialInputs {
+            uf_mps: e.speed_mps,
+            xf_m: e.distance_m,
+            tf_s: e.time_s,
+            u0_mps: resolved.scenario.simulation.initial_speed_mps(),
+        })
+        .map_err(|e| ApiError::from_model_at("", e))?;
+        return Ok(respond(&p, "dynamics_model", dt));
+    }
+    if let Some(name) = ["road", "driver", "simulation"]
+        .iter()
+        .zip([
+            req.road.is_some(),
+            req.driver.is_some(),
+            req.simulation.is_some(),
+        ])
+        .find_map(|(n, given)| given.then_some(*n))
+    {
+        return Err(ApiError::Invalid(vec![FieldError::new(
+            &format!("/{name}"),
+            "a scenario needs a vehicle",
+        )]));
+    }
+    let missing: Vec<FieldError> = direct[..3]
+        .iter()
+        .filter(|(_, v)| v.is_none())
+        .map(|(n, _)| {
+            FieldError::new(
+                &format!("/{n}"),
+                "is required (or give a scenario with a vehicle)",
+            )
+        })
+        .collect();
+    if !missing.is_empty() {
+        return Err(ApiError::Invalid(missing));
+    }
+    let p = Polynomial::calibrate(PolynomialInputs {
+        uf_mps: req.uf_kmh.unwrap_or_default() / 3.6,
+        xf_m: req.xf_m.unwrap_or_default(),
+        tf_s: req.tf_s.unwrap_or_default(),
+        u0_mps: req.u0_kmh.unwrap_or(0.0) / 3.6,
+    })
+    .map_err(|e| ApiError::from_model_at("", e))?;
+    Ok(respond(&p, "given", dt))
+}
+
+/// The polynomial acceleration model of Akçelik & Biggs (Eq 9–15), calibrated by
+/// `(u_f, x_f, t_f)`: computed by the dynamics model for a scenario (as the paper does), or
+/// given directly. Outside its domain (`m ≤ −0.5`; the paper's own Intrepid inputs
+/// (169 km/h, 5994 m, 152 s) give m = −0.643) the numbers are still reported, with
+/// `valid: false` and the reason.
+#[utoipa::path(post, path = "/v1/polynomial/calibration", tag = "models",
+    request_body(content = PolynomialRequest, content_type = "application/json"),
+    responses((status = 200, description = "The calibrated model", body = PolynomialResponse,
+        headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
+async fn post_calibration(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    ApiJson(req): ApiJson<PolynomialRequest>,
+) -> Result<Response, ApiError> {
+    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
+    cached(&state, format!("polynomial|{canonical}"), &headers, || {
+        to_json(&calibrate(&state, &req)?)
+    })
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(post_calibration))
+}
