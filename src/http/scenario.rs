@@ -297,11 +297,17 @@ impl ScenarioRequest {
         )
         .map_err(|e| errors.push(FieldError::from_model(&format!("{base}/driver"), &e)))
         .ok();
-        let simulation = self
+        let simulation = match self
             .simulation
             .to_model(limits, &format!("{base}/simulation"))
-            .map_err(|e| errors.push(e))
-            .ok();
+        {
+            Ok(s) => Some(s),
+            Err(SimulationError::Steps(e)) => return Err(e),
+            Err(SimulationError::Field(e)) => {
+                errors.push(e);
+                None
+            }
+        };
         match (vehicle, road, driver, simulation) {
             (
                 Some((vehicle, vehicle_id, vehicle_name)),
@@ -487,16 +493,22 @@ impl RoadRequest {
     }
 }
 
+enum SimulationError {
+    Steps(ApiError),
+    Field(FieldError),
+}
+
 impl SimulationRequest {
-    fn to_model(&self, limits: Limits, base: &str) -> Result<Simulation, FieldError> {
+    fn to_model(&self, limits: Limits, base: &str) -> Result<Simulation, SimulationError> {
         let until = match &self.until {
             None => StopCondition::Equilibrium(EquilibriumCriterion::default()),
             Some(UntilRequest::TimeS(t)) => StopCondition::Time { t_s: *t },
             Some(UntilRequest::DistanceM(x)) => StopCondition::Distance { x_m: *x },
             Some(UntilRequest::SpeedKmh(u)) => StopCondition::Speed { speed_kmh: *u },
-            Some(UntilRequest::Equilibrium(c)) => {
-                StopCondition::Equilibrium(c.to_model(&format!("{base}/until/equilibrium"))?)
-            }
+            Some(UntilRequest::Equilibrium(c)) => StopCondition::Equilibrium(
+                c.to_model(&format!("{base}/until/equilibrium"))
+                    .map_err(SimulationError::Field)?,
+            ),
         };
         Simulation::new(
             self.dt_s.unwrap_or(0.1),
@@ -504,7 +516,10 @@ impl SimulationRequest {
             until,
             limits.max_steps,
         )
-        .map_err(|e| FieldError::from_model(base, &e))
+        .map_err(|e| match e {
+            ModelError::StepLimit { .. } => SimulationError::Steps(ApiError::from(e)),
+            other => SimulationError::Field(FieldError::from_model(base, &other)),
+        })
     }
 }
 

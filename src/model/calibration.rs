@@ -10,7 +10,9 @@ use super::Kinematics;
 /// Most observed samples accepted.
 pub const MAX_OBSERVATIONS: usize = 100_000;
 
-/// Observed samples as a reference: time and speed, optionally distance. Acceleration is
+/// Observed samples as a reference: time and speed, optionally distance. Times are taken
+/// from the first sample (which becomes t = 0, its speed the models' initial speed), and
+/// distances from the first sample's distance. Acceleration is
 /// taken by central differences (one-sided at the ends); a missing distance by the
 /// trapezoidal rule from 0.
 ///
@@ -73,9 +75,10 @@ pub fn reference_from_observations(
             (speed_mps[b] - speed_mps[a]) / (t_s[b] - t_s[a])
         })
         .collect();
+    let (t0, x0) = (t_s[0], x_m[0]);
     Ok(Kinematics {
-        t_s: t_s.to_vec(),
-        x_m,
+        t_s: t_s.iter().map(|t| t - t0).collect(),
+        x_m: x_m.iter().map(|x| x - x0).collect(),
         speed_mps: speed_mps.to_vec(),
         accel_mps2,
     })

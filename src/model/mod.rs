@@ -45,7 +45,7 @@ impl Kinematics {
             accel_mps2: Vec::with_capacity(n + 1),
         };
         for i in 0..=n {
-            let t = (i as f64 * dt_s).min(t_end_s);
+            let t = ((i as f64 * dt_s * 1e9).round() / 1e9).min(t_end_s);
             let (x, u, a) = f(t);
             k.t_s.push(t);
             k.x_m.push(x);
