@@ -339,9 +339,13 @@ async fn post_comparison(
     ApiJson(req): ApiJson<ComparisonRequest>,
 ) -> Result<Response, ApiError> {
     let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(&state, format!("comparison|{canonical}"), &headers, || {
-        to_json(&compare(&state, &req)?)
-    })
+    cached(
+        &state,
+        format!("comparison|{canonical}"),
+        &headers,
+        move |state| to_json(&compare(state, &req)?),
+    )
+    .await
 }
 
 /// The router of this resource.

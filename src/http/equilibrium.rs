@@ -98,22 +98,28 @@ async fn post_equilibrium(
     ApiJson(req): ApiJson<ScenarioRequest>,
 ) -> Result<Response, ApiError> {
     let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(&state, format!("equilibrium|{canonical}"), &headers, || {
-        let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-        let (e, c) = compute(&req, &resolved)?;
-        to_json(&EquilibriumResponse {
-            vehicle: VehicleRef {
-                id: resolved.vehicle_id,
-                name: resolved.vehicle_name,
-            },
-            equilibrium_speed_kmh: e.speed_mps * 3.6,
-            grade_percent: e.grade * 100.0,
-            time_s: e.time_s,
-            distance_m: e.distance_m,
-            reached_speed_kmh: e.reached_speed_mps * 3.6,
-            criterion: c.into(),
-        })
-    })
+    cached(
+        &state,
+        format!("equilibrium|{canonical}"),
+        &headers,
+        move |state| {
+            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+            let (e, c) = compute(&req, &resolved)?;
+            to_json(&EquilibriumResponse {
+                vehicle: VehicleRef {
+                    id: resolved.vehicle_id,
+                    name: resolved.vehicle_name,
+                },
+                equilibrium_speed_kmh: e.speed_mps * 3.6,
+                grade_percent: e.grade * 100.0,
+                time_s: e.time_s,
+                distance_m: e.distance_m,
+                reached_speed_kmh: e.reached_speed_mps * 3.6,
+                criterion: c.into(),
+            })
+        },
+    )
+    .await
 }
 
 /// The router of this resource.

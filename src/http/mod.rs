@@ -89,6 +89,8 @@ pub struct AppState {
     pub metrics: metrics_exporter_prometheus::PrometheusHandle,
     /// The OpenAPI document, serialised once.
     pub openapi_json: Bytes,
+    /// Permits for computations running at once (twice the cores).
+    pub compute: Arc<tokio::sync::Semaphore>,
 }
 
 impl AppState {
@@ -112,6 +114,9 @@ impl AppState {
             ready: Arc::new(AtomicBool::new(true)),
             metrics: ops::metrics_handle(),
             openapi_json,
+            compute: Arc::new(tokio::sync::Semaphore::new(
+                2 * std::thread::available_parallelism().map_or(2, std::num::NonZeroUsize::get),
+            )),
         }
     }
 

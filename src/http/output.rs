@@ -121,20 +121,35 @@ fn not_modified(headers: &HeaderMap, etag: &HeaderValue) -> bool {
 /// Answers from the cache under `key`, or computes the body with `make`, caches it and
 /// answers. Sets `ETag`; answers 304 when `If-None-Match` matches.
 ///
+/// The computation runs on the blocking pool, at most [`AppState::compute`]'s permits at a
+/// time (twice the cores), so that the async workers keep accepting and answering, and the
+/// memory of runs in progress stays bounded.
+///
 /// # Errors
 /// Whatever `make` fails with (errors are not cached).
-pub fn cached(
+pub async fn cached<F>(
     state: &AppState,
     key: String,
     headers: &HeaderMap,
-    make: impl FnOnce() -> Result<(Vec<u8>, &'static str), ApiError>,
-) -> Result<Response, ApiError> {
+    make: F,
+) -> Result<Response, ApiError>
+where
+    F: FnOnce(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+{
     let entry = if let Some(hit) = state.cache.get(&key) {
         metrics::counter!("cache_hits_total").increment(1);
         hit
     } else {
         metrics::counter!("cache_misses_total").increment(1);
-        let (body, content_type) = make()?;
+        let _permit = state
+            .compute
+            .acquire()
+            .await
+            .map_err(|e| ApiError::Internal(e.to_string()))?;
+        let worker = state.clone();
+        let (body, content_type) = tokio::task::spawn_blocking(move || make(&worker))
+            .await
+            .map_err(|e| ApiError::Internal(e.to_string()))??;
         let etag = etag_of(&body);
         let entry = Arc::new(Cached {
             body: Bytes::from(body),

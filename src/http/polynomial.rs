@@ -220,9 +220,13 @@ async fn post_calibration(
     ApiJson(req): ApiJson<PolynomialRequest>,
 ) -> Result<Response, ApiError> {
     let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(&state, format!("polynomial|{canonical}"), &headers, || {
-        to_json(&calibrate(&state, &req)?)
-    })
+    cached(
+        &state,
+        format!("polynomial|{canonical}"),
+        &headers,
+        move |state| to_json(&calibrate(state, &req)?),
+    )
+    .await
 }
 
 /// The router of this resource.

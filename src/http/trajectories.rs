@@ -232,21 +232,20 @@ pub fn to_csv(t: &TrajectoryResponse) -> Vec<u8> {
     out.into_bytes()
 }
 
-fn answer(
+async fn answer(
     state: &AppState,
-    req: &ScenarioRequest,
+    req: ScenarioRequest,
     decimals: Option<u8>,
     headers: &HeaderMap,
-    base: &str,
     flat: bool,
 ) -> Result<Response, ApiError> {
     let decimals = check_decimals(decimals)?;
     let format = Format::negotiate(headers);
-    let canonical = serde_json::to_string(req).map_err(|e| ApiError::Internal(e.to_string()))?;
+    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
     let key = format!("trajectory|{format:?}|{decimals:?}|{canonical}");
-    cached(state, key, headers, || {
+    cached(state, key, headers, move |state| {
         let resolved = req
-            .resolve(&state.catalogue, state.limits(), base)
+            .resolve(&state.catalogue, state.limits(), "")
             .map_err(|e| if flat { e.flatten_pointers() } else { e })?;
         let t =
             run(&resolved, decimals).map_err(|e| if flat { e.flatten_pointers() } else { e })?;
@@ -255,6 +254,7 @@ fn answer(
             Format::Csv => Ok((to_csv(&t), TEXT_CSV)),
         }
     })
+    .await
 }
 
 /// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a
@@ -282,7 +282,7 @@ async fn post_trajectory(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ScenarioRequest>,
 ) -> Result<Response, ApiError> {
-    answer(&state, &req, q.decimals, &headers, "", false)
+    answer(&state, req, q.decimals, &headers, false).await
 }
 
 /// The same run for a catalogue vehicle, the scenario flat in the query string
@@ -308,7 +308,7 @@ async fn get_trajectory(
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let req = q.to_request(&id)?;
-    answer(&state, &req, q.decimals, &headers, "", true)
+    answer(&state, req, q.decimals, &headers, true).await
 }
 
 impl ApiError {

@@ -1,0 +1,226 @@
+#!/usr/bin/env bash
+# The curl suite: exercises every endpoint and every error class of a running accel-profiles.
+#
+#   tests/curl/suite.sh BASE_URL                  # functional checks
+#   tests/curl/suite.sh BASE_URL load N P         # N requests, P in parallel, each checked
+#
+# Prints "N passed, N failed" and exits non-zero on any failure. Needs bash, curl, jq.
+set -uo pipefail
+
+BASE=${1:?usage: suite.sh BASE_URL [load N P]}
+BASE=${BASE%/}
+MODE=${2:-functional}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); printf 'FAIL %s\n' "$*" >&2; }
+
+# req NAME METHOD PATH [curl args...]: leaves status in $S, content type in $CT, body in $TMP/body
+req() {
+  local method=$2 path=$3
+  shift 3
+  local out
+  out=$(curl -sS -o "$TMP/body" -D "$TMP/headers" -w '%{http_code} %{content_type}' -X "$method" "$@" "$BASE$path") || {
+    S=000
+    CT=
+    return
+  }
+  S=${out%% *}
+  CT=${out#* }
+}
+
+post() { req "$1" POST "$2" -H 'content-type: application/json' --data-binary "$3" "${@:4}"; }
+
+expect_status() { # NAME STATUS
+  if [ "$S" = "$2" ]; then ok; else bad "$1: status $S, expected $2: $(head -c 300 "$TMP/body")"; fi
+}
+expect_type() { # NAME PREFIX
+  case "$CT" in "$2"*) ok ;; *) bad "$1: content type '$CT', expected $2" ;; esac
+}
+expect_jq() { # NAME JQ-EXPRESSION (must print true)
+  if [ "$(jq -r "$2" "$TMP/body" 2>/dev/null)" = "true" ]; then ok; else bad "$1: jq '$2' is not true on $(head -c 300 "$TMP/body")"; fi
+}
+expect_header() { # NAME HEADER-REGEX
+  if grep -qiE "$2" "$TMP/headers"; then ok; else bad "$1: no header matching $2"; fi
+}
+expect_problem() { # NAME STATUS TYPE
+  expect_status "$1" "$2"
+  expect_type "$1" application/problem+json
+  expect_jq "$1" ".status == $2 and .type == \"/problems/$3\" and (.title | type) == \"string\" and (.detail | type) == \"string\""
+}
+
+INTREPID='{"vehicle":{"id":"dodge-intrepid-1995"}}'
+
+functional() {
+  # --- operations
+  req health GET /healthz
+  expect_status healthz 200
+  expect_jq healthz '.status == "ok" and .vehicles == 13'
+  expect_header healthz '^x-request-id: .+'
+  req readyz GET /readyz
+  expect_status readyz 200
+  req request-id GET /healthz -H 'x-request-id: suite-42'
+  expect_header request-id '^x-request-id: suite-42'
+  req metrics GET /metrics
+  expect_status metrics 200
+  expect_type metrics text/plain
+  if grep -q 'http_requests_total' "$TMP/body"; then ok; else bad "metrics: no http_requests_total"; fi
+  req openapi GET /openapi.json
+  expect_status openapi 200
+  expect_jq openapi '.openapi == "3.1.0" and (.paths | has("/v1/trajectories") and has("/v1/comparisons"))'
+  req docs GET /docs/
+  expect_status docs 200
+  expect_type docs text/html
+
+  # --- vehicles
+  req vehicles GET /v1/vehicles
+  expect_status vehicles 200
+  expect_type vehicles application/json
+  expect_jq vehicles '.count == 13 and (.vehicles | map(.id) | index("dodge-intrepid-1995")) == 8'
+  # MODEL.md §9: the Intrepid's flat-road equilibrium speed is 192.8 km/h with C_h = 1.
+  expect_jq vehicles '.vehicles[8].flat_road_equilibrium_speed_kmh - 192.8 | fabs < 0.05'
+  req vehicle GET /v1/vehicles/chevrolet-s10-1995
+  expect_status vehicle 200
+  expect_jq vehicle '.power_hp == 155 and .power_kw == 145.47 and (.notes | any(test("195 hp")))'
+  req vehicle-404 GET /v1/vehicles/batmobile
+  expect_problem vehicle-404 404 unknown-vehicle
+
+  # --- trajectories
+  post trajectory /v1/trajectories "$INTREPID"
+  expect_status trajectory 200
+  expect_type trajectory application/json
+  expect_header trajectory '^etag: "'
+  expect_jq trajectory '.summary.stop_reason == "equilibrium" and (.summary.equilibrium_speed_kmh - 192.8 | fabs) < 0.05'
+  expect_jq trajectory '(.t_s | length) == (.speed_kmh | length) and (.limit[0] == "friction") and (.limit[-1] == "power")'
+  post smart-road /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"smart_road"}}}'
+  expect_status smart-road 200
+  # MODEL.md §9: u_f 169.09 km/h, about 151.3 s and 5999 m.
+  expect_jq smart-road '(.summary.equilibrium_speed_kmh - 169.09 | fabs) < 0.01 and (.summary.duration_s - 151.3 | fabs) < 0.25 and (.summary.distance_m - 5999 | fabs) < 10'
+  post stations /v1/trajectories '{"vehicle":{"id":"honda-accord-1998"},"road":{"grade":{"kind":"stations","stations":[{"distance_m":0,"elevation_m":600},{"distance_m":500,"elevation_m":615},{"distance_m":1000,"elevation_m":630},{"distance_m":1500,"elevation_m":645}]}},"simulation":{"until":{"distance_m":1000}}}'
+  expect_status stations 200
+  expect_jq stations '(.grade_percent[0] - 3 | fabs) < 1e-9 and .summary.stop_reason == "distance"'
+  post csv /v1/trajectories '{"vehicle":{"id":"geo-metro-1996"},"simulation":{"until":{"time_s":1}}}' -H 'accept: text/csv'
+  expect_status csv 200
+  expect_type csv text/csv
+  if [ "$(head -1 "$TMP/body")" = "t_s,x_m,speed_kmh,accel_mps2,grade_percent,tractive_force_n,aero_resistance_n,rolling_resistance_n,grade_resistance_n,limit" ] && [ "$(wc -l < "$TMP/body")" = 12 ]; then ok; else bad "csv: header or rows"; fi
+  req gzip GET /v1/vehicles/dodge-intrepid-1995/trajectory -H 'accept-encoding: gzip'
+  expect_header gzip '^content-encoding: gzip'
+
+  # GET with ETag and If-None-Match
+  req get-trajectory GET '/v1/vehicles/dodge-intrepid-1995/trajectory?grade_percent=3&until_time_s=10'
+  expect_status get-trajectory 200
+  expect_jq get-trajectory '(.t_s | length) == 101 and (.grade_resistance_n[0] - 600.163920 | fabs) < 1e-6'
+  local etag
+  etag=$(grep -i '^etag:' "$TMP/headers" | cut -d' ' -f2 | tr -d '\r')
+  req not-modified GET '/v1/vehicles/dodge-intrepid-1995/trajectory?grade_percent=3&until_time_s=10' -H "if-none-match: $etag"
+  expect_status not-modified 304
+  req decimals GET '/v1/vehicles/dodge-intrepid-1995/trajectory?until_time_s=1&decimals=2'
+  expect_jq decimals '.x_m[1] == 0.03'
+
+  # --- equilibrium
+  post equilibrium /v1/equilibrium '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"altitude_coefficient":0.95}}'
+  expect_status equilibrium 200
+  expect_jq equilibrium '(.equilibrium_speed_kmh - 195.7 | fabs) < 0.05 and .criterion.kind == "accel_below_mps2" and .criterion.value == 0.005'
+  post cannot-climb /v1/equilibrium '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"constant","grade_percent":40}}}'
+  expect_problem cannot-climb 422 unreachable
+  expect_jq cannot-climb '.errors[0].pointer == "/road/grade"'
+
+  # --- polynomial
+  post polynomial /v1/polynomial/calibration '{"uf_kmh":169,"xf_m":5994,"tf_s":152}'
+  expect_status polynomial 200
+  expect_jq polynomial '(.rho - 0.840 | fabs) < 5e-4 and (.m + 0.643 | fabs) < 5e-4 and .valid == false and (.invalid_reason | test("−0.5"))'
+  post polynomial-scenario /v1/polynomial/calibration '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"smart_road"}}}'
+  expect_jq polynomial-scenario '.source == "dynamics_model" and (.uf_kmh - 169.09 | fabs) < 0.01'
+
+  # --- comparisons
+  post comparison /v1/comparisons '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"smart_road"},"altitude_coefficient":0.95},"simulation":{"until":{"distance_m":1500}}}'
+  expect_status comparison 200
+  expect_jq comparison '(.models | map(.model)) == ["dynamics","polynomial","dual_regime","linear_decay","searle"] and .models[0].fit.speed_time_kmh == 0'
+  expect_jq comparison '[.models[2:][] | .fit.speed_time_kmh > 0 and .fit.speed_time_kmh < 15] | all'
+  post observed /v1/comparisons '{"vehicle":{"id":"dodge-intrepid-1995"},"observations":{"t_s":[0,1,2,3,4,5,6,7,8],"speed_kmh":[0,9,18,26,33,40,46,52,57]}}'
+  expect_status observed 200
+  expect_jq observed '.reference == "observations" and .reference_points == 9'
+
+  # --- every error class
+  post malformed /v1/trajectories '{"vehicle":'
+  expect_problem malformed 400 malformed-json
+  post wrong-type /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":"heavy"}}'
+  expect_problem wrong-type 422 invalid-input
+  expect_jq wrong-type '.errors[0].pointer == "/vehicle/mass_kg"'
+  post missing /v1/trajectories '{"road":{}}'
+  expect_problem missing 422 invalid-input
+  post typo /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995","mass_kgs":2000}}'
+  expect_problem typo 422 invalid-input
+  expect_jq typo '.errors[0].pointer == "/vehicle/mass_kgs"'
+  post range /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995","efficiency":1.5},"simulation":{"dt_s":5}}'
+  expect_problem range 422 invalid-input
+  expect_jq range '(.errors | map(.pointer)) == ["/vehicle/efficiency","/simulation/dt_s"]'
+  post unknown-vehicle /v1/trajectories '{"vehicle":{"id":"batmobile"}}'
+  expect_problem unknown-vehicle 404 unknown-vehicle
+  req unknown-route GET /v2/nothing
+  expect_problem unknown-route 404 not-found
+  req wrong-method DELETE /v1/vehicles
+  expect_problem wrong-method 405 method-not-allowed
+  head -c 3000000 /dev/zero | tr '\0' ' ' > "$TMP/big"
+  req too-large POST /v1/trajectories -H 'content-type: application/json' --data-binary "@$TMP/big"
+  expect_problem too-large 413 payload-too-large
+  req media-type POST /v1/trajectories -H 'content-type: text/plain' --data-binary "$INTREPID"
+  expect_problem media-type 415 unsupported-media-type
+  post too-many-steps /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995"},"simulation":{"dt_s":0.001,"until":{"time_s":1000}}}'
+  expect_problem too-many-steps 422 too-many-steps
+  post unreachable /v1/trajectories '{"vehicle":{"id":"geo-metro-1996"},"simulation":{"until":{"speed_kmh":200}}}'
+  expect_problem unreachable 422 unreachable
+  expect_jq unreachable '.errors[0].pointer == "/simulation/until/speed_kmh"'
+  req query-typo GET '/v1/vehicles/dodge-intrepid-1995/trajectory?grade_percen=3'
+  expect_problem query-typo 422 invalid-input
+  expect_jq query-typo '.errors[0].pointer == "/grade_percen"'
+  post cannot-move /v1/trajectories '{"vehicle":{"id":"geo-metro-1996"},"road":{"grade":{"kind":"constant","grade_percent":30}}}'
+  expect_status cannot-move 200
+  expect_jq cannot-move '.summary.stop_reason == "cannot_move"'
+}
+
+# load N P: N requests, P at a time, each checked for status 200 and a well-formed answer.
+load() {
+  local n=${1:?N} p=${2:?P}
+  : > "$TMP/results"
+  export BASE TMP
+  seq 1 "$n" | xargs -P "$p" -I{} bash -c '
+    i={}
+    mass=$((1500 + i % 1000))
+    out=$(curl -sS -o "$TMP/b$i" -w "%{http_code} %{time_total}" -H "content-type: application/json" \
+      --data-binary "{\"vehicle\":{\"id\":\"dodge-intrepid-1995\",\"mass_kg\":$mass},\"simulation\":{\"until\":{\"time_s\":30}}}" \
+      "$BASE/v1/trajectories") || out="000 0"
+    status=${out%% *}
+    ok=0
+    if [ "$status" = 200 ] && jq -e "(.t_s | length) == 301 and .summary.stop_reason == \"time\"" "$TMP/b$i" > /dev/null 2>&1; then ok=1; fi
+    rm -f "$TMP/b$i"
+    echo "$ok ${out#* }" >> "$TMP/results"
+  '
+  local start_end
+  pass=$(awk '$1 == 1' "$TMP/results" | wc -l)
+  fail=$(awk '$1 != 1' "$TMP/results" | wc -l)
+  sort -n -k2 "$TMP/results" | awk -v n="$n" '
+    { t[NR] = $2; sum += $2 }
+    END {
+      p50 = t[int(NR * 0.50) > 0 ? int(NR * 0.50) : 1]; p90 = t[int(NR * 0.90) > 0 ? int(NR * 0.90) : 1];
+      p99 = t[int(NR * 0.99) > 0 ? int(NR * 0.99) : 1];
+      printf "latency p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms\n", p50 * 1000, p90 * 1000, p99 * 1000, t[NR] * 1000
+    }'
+}
+
+case "$MODE" in
+  functional) functional ;;
+  load)
+    started=$(date +%s.%N)
+    load "${3:-200}" "${4:-8}"
+    ended=$(date +%s.%N)
+    awk -v n="${3:-200}" -v a="$started" -v b="$ended" 'BEGIN { printf "throughput %.1f requests/s over %.2f s\n", n / (b - a), b - a }'
+    ;;
+  *) echo "unknown mode $MODE" >&2; exit 2 ;;
+esac
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,70 @@
+//! The real binary on a real socket: SIGTERM while requests are in flight loses none of them,
+//! and the process exits 0.
+
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_lets_requests_in_flight_finish() {
+    let port = free_port();
+    let base = format!("http://127.0.0.1:{port}");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_accel-profiles"))
+        .args(["--bind", &format!("127.0.0.1:{port}")])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let client = reqwest::Client::new();
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while client.get(format!("{base}/readyz")).send().await.is_err() {
+        assert!(Instant::now() < deadline, "the server did not start");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    // Slow requests: 60 000 steps each, with distinct masses so that none is a cache hit.
+    let mut in_flight = Vec::new();
+    for i in 0..6 {
+        let client = client.clone();
+        let url = format!("{base}/v1/trajectories");
+        in_flight.push(tokio::spawn(async move {
+            let body = serde_json::json!({"vehicle": {"id": "dodge-intrepid-1995", "mass_kg": 2000 + i},
+                "simulation": {"dt_s": 0.001, "until": {"time_s": 60}}});
+            let res = client.post(url).json(&body).send().await?;
+            let status = res.status();
+            let json: serde_json::Value = res.json().await?;
+            Ok::<_, reqwest::Error>((status, json["t_s"].as_array().map_or(0, Vec::len)))
+        }));
+    }
+    tokio::time::sleep(Duration::from_millis(150)).await;
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    for h in in_flight {
+        let (status, rows) = h.await.unwrap().expect("a request in flight was lost");
+        assert_eq!(status, 200);
+        assert_eq!(rows, 60_001);
+    }
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let code = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the server did not exit after SIGTERM"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(code.success(), "exit status {code:?}");
+    // Gone: new connections are refused.
+    assert!(client.get(format!("{base}/healthz")).send().await.is_err());
+}
