@@ -51,6 +51,34 @@ pub struct Config {
     /// Print the OpenAPI document and exit.
     #[arg(long)]
     pub print_openapi: bool,
+    /// Probe a running server at `--bind` (GET /healthz) and exit 0 if it answers 200: the
+    /// container's health check, with no curl in the image.
+    #[arg(long)]
+    pub probe: bool,
+}
+
+/// GET /healthz on the server at `bind` (an unspecified address means loopback); true on 200.
+pub fn probe(bind: SocketAddr) -> bool {
+    use std::io::{Read, Write};
+    let mut addr = bind;
+    if addr.ip().is_unspecified() {
+        addr.set_ip(if addr.is_ipv4() {
+            std::net::Ipv4Addr::LOCALHOST.into()
+        } else {
+            std::net::Ipv6Addr::LOCALHOST.into()
+        });
+    }
+    let Ok(mut s) = std::net::TcpStream::connect_timeout(&addr, Duration::from_secs(2)) else {
+        return false;
+    };
+    let _ = s.set_read_timeout(Some(Duration::from_secs(2)));
+    if s.write_all(b"GET /healthz HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n")
+        .is_err()
+    {
+        return false;
+    }
+    let mut head = [0u8; 12];
+    s.read_exact(&mut head).is_ok() && &head[9..12] == b"200"
 }
 
 impl Config {

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use accel_profiles::catalogue::Catalogue;
-use accel_profiles::config::{Config, LogFormat};
+use accel_profiles::config::{probe, Config, LogFormat};
 use accel_profiles::http::{app, openapi, AppState};
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
@@ -17,6 +17,13 @@ async fn main() -> ExitCode {
             openapi().to_pretty_json().expect("the document serialises")
         );
         return ExitCode::SUCCESS;
+    }
+    if config.probe {
+        return if probe(config.bind) {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        };
     }
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
     match config.log_format {

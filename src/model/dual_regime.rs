@@ -220,7 +220,7 @@ impl<'a> LeastSquares<'a> {
 }
 
 fn golden_min(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    if !(b > a) {
+    if b.is_nan() || a.is_nan() || b <= a {
         return a;
     }
     let r = 0.5 * (5f64.sqrt() - 1.0);

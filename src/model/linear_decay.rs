@@ -115,7 +115,7 @@ mod tests {
 
     #[test]
     fn fit_recovers_an_exact_line() {
-        let speeds: Vec<f64> = (0..50).map(|i| f64::from(i)).collect();
+        let speeds: Vec<f64> = (0..50).map(f64::from).collect();
         let accels: Vec<f64> = speeds.iter().map(|u| 3.0 * (1.0 - u / 60.0)).collect();
         let m = LinearDecay::fit(&speeds, &accels, 0.0).unwrap();
         assert_relative_eq!(m.am_mps2, 3.0, max_relative = 1e-12);

@@ -65,7 +65,7 @@ pub fn rho_from_m(m: f64) -> f64 {
 /// assert!((t - (-2.0f64).exp()).abs() < 1e-15);
 /// ```
 pub fn theta_m(m: f64) -> Option<f64> {
-    if !(m > -0.5) {
+    if m.is_nan() || m <= -0.5 {
         return None;
     }
     if m == 0.0 {

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The test command: every test of the project.
+#   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
+#      and the graceful-shutdown test against the real binary;
+#   2. the release binary started by the README's run command, and against it the curl
+#      suite and every curl example of README.md.
+# Needs curl and jq (.ci/run installs them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+cargo test --locked
+
+export ACCEL_BIND=${ACCEL_BIND:-127.0.0.1:8080}
+BASE="http://$ACCEL_BIND"
+cargo build --release --locked
+cargo run --release --locked > target/server.log 2>&1 &
+server=$!
+cleanup() { kill -TERM "$server" 2> /dev/null || true; }
+trap cleanup EXIT
+for _ in $(seq 1 100); do
+  curl -fs "$BASE/readyz" > /dev/null 2>&1 && break
+  sleep 0.2
+done
+curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat target/server.log; exit 1; }
+
+bash tests/curl/suite.sh "$BASE"
+bash tests/readme.sh "$BASE"
+
+# Graceful stop: SIGTERM, exit 0.
+kill -TERM "$server"
+wait "$server"
+trap - EXIT
+echo "server stopped cleanly"
