@@ -62,6 +62,7 @@ http {
 }
 NGINX
 mkdir -p "$WORK/tmp"
+chmod -R a+rX "$WORK" # nginx's workers run as another user
 "$NGINX" -c "$WORK/nginx.conf" -e "$WORK/nginx-error.log"
 for _ in $(seq 1 50); do curl -fs "http://127.0.0.1:$NGINX_PORT/equilibrium.json" > /dev/null 2>&1 && break; sleep 0.1; done
 

@@ -30,5 +30,39 @@ fn model(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, model);
+fn served(c: &mut Criterion) {
+    use accel_profiles::http::scenario::{Limits, ScenarioRequest, VehicleRequest};
+    use accel_profiles::http::trajectories::{json_body, respond, run};
+    let catalogue = Catalogue::builtin();
+    let req = ScenarioRequest {
+        vehicle: VehicleRequest {
+            id: Some("dodge-intrepid-1995".into()),
+            ..VehicleRequest::default()
+        },
+        ..ScenarioRequest::default()
+    };
+    let resolved = req
+        .resolve(&catalogue, Limits { max_steps: 100_000 }, "")
+        .unwrap();
+    let mut g = c.benchmark_group("trajectory/computed_and_serialised");
+    g.bench_function("one_buffer", |b| {
+        b.iter(|| json_body(&resolved, &run(black_box(&resolved)).unwrap(), None).unwrap())
+    });
+    g.bench_function("serde_struct", |b| {
+        b.iter(|| {
+            serde_json::to_vec(&respond(
+                &resolved,
+                &run(black_box(&resolved)).unwrap(),
+                None,
+            ))
+            .unwrap()
+        })
+    });
+    g.bench_function("one_buffer_decimals_3", |b| {
+        b.iter(|| json_body(&resolved, &run(black_box(&resolved)).unwrap(), Some(3)).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, model, served);
 criterion_main!(benches);

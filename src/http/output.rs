@@ -147,9 +147,11 @@ where
             .await
             .map_err(|e| ApiError::Internal(e.to_string()))?;
         let worker = state.clone();
-        let (body, content_type) = tokio::task::spawn_blocking(move || make(&worker))
+        let (mut body, content_type) = tokio::task::spawn_blocking(move || make(&worker))
             .await
             .map_err(|e| ApiError::Internal(e.to_string()))??;
+        // A grown Vec may hold up to twice its length: the cache must weigh what it holds.
+        body.shrink_to_fit();
         let etag = etag_of(&body);
         let entry = Arc::new(Cached {
             body: Bytes::from(body),

@@ -11,7 +11,9 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, ApiQuery, BodyErrors, FieldError, QueryErrors};
-use super::output::{cached, check_decimals, round, to_json, Format, OutputQuery, TEXT_CSV};
+use super::output::{
+    cached, check_decimals, round, Format, OutputQuery, APPLICATION_JSON, TEXT_CSV,
+};
 use super::scenario::{Resolved, ScenarioQuery, ScenarioRequest};
 use super::AppState;
 use crate::model::dynamics::{simulate, Limit, StopReason, Trajectory};
@@ -153,18 +155,17 @@ fn stop_detail(reason: StopReason) -> &'static str {
     }
 }
 
-/// Runs the scenario and builds the response.
-pub fn run(resolved: &Resolved, decimals: Option<u8>) -> Result<TrajectoryResponse, ApiError> {
-    let s = &resolved.scenario;
-    let run = simulate(s).map_err(|e| ApiError::from_model_at("/simulation", e).relocate())?;
-    Ok(respond(resolved, &run, decimals))
+/// Runs the scenario's dynamics model.
+///
+/// # Errors
+/// 422 for an unreachable target or too many steps.
+pub fn run(resolved: &Resolved) -> Result<Trajectory, ApiError> {
+    simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("/simulation", e).relocate())
 }
 
-fn respond(resolved: &Resolved, run: &Trajectory, d: Option<u8>) -> TrajectoryResponse {
-    let s = &resolved.scenario;
-    let sum = run.summary();
+/// The response for a run, as a value (for CSV and for checking [`json_body`]).
+pub fn respond(resolved: &Resolved, run: &Trajectory, d: Option<u8>) -> TrajectoryResponse {
     let col = |c: &[f64], k: f64| c.iter().map(|v| round(v * k, d)).collect::<Vec<f64>>();
-    let mu = s.road.spec().friction_coefficient;
     TrajectoryResponse {
         vehicle: VehicleRef {
             id: resolved.vehicle_id.clone(),
@@ -180,29 +181,101 @@ fn respond(resolved: &Resolved, run: &Trajectory, d: Option<u8>) -> TrajectoryRe
         rolling_resistance_n: col(&run.rolling_resistance_n, 1.0),
         grade_resistance_n: col(&run.grade_resistance_n, 1.0),
         limit: run.limit.iter().map(|&l| l.into()).collect(),
-        summary: TrajectorySummary {
-            stop_reason: sum.stop.into(),
-            stop_detail: stop_detail(sum.stop).to_owned(),
-            rows: sum.rows,
-            duration_s: round(sum.duration_s, d),
-            distance_m: round(sum.distance_m, d),
-            final_speed_kmh: round(sum.final_speed_mps * 3.6, d),
-            top_speed_kmh: round(sum.top_speed_mps * 3.6, d),
-            peak_accel_mps2: round(sum.peak_accel_mps2, d),
-            time_to_60_kmh_s: sum.to_60_kmh.map(|p| round(p.0, d)),
-            distance_to_60_kmh_m: sum.to_60_kmh.map(|p| round(p.1, d)),
-            time_to_100_kmh_s: sum.to_100_kmh.map(|p| round(p.0, d)),
-            distance_to_100_kmh_m: sum.to_100_kmh.map(|p| round(p.1, d)),
-            crossover_speed_kmh: s.vehicle.crossover_speed_mps(mu).map(|v| round(v * 3.6, d)),
-            equilibrium_speed_kmh: equilibrium_speed_mps(
-                &s.vehicle,
-                &s.road,
-                s.road.grade().end_grade(),
-            )
-            .ok()
-            .map(|v| round(v * 3.6, d)),
-        },
+        summary: summary(resolved, run, d),
     }
+}
+
+fn summary(resolved: &Resolved, run: &Trajectory, d: Option<u8>) -> TrajectorySummary {
+    let s = &resolved.scenario;
+    let sum = run.summary();
+    let mu = s.road.spec().friction_coefficient;
+    TrajectorySummary {
+        stop_reason: sum.stop.into(),
+        stop_detail: stop_detail(sum.stop).to_owned(),
+        rows: sum.rows,
+        duration_s: round(sum.duration_s, d),
+        distance_m: round(sum.distance_m, d),
+        final_speed_kmh: round(sum.final_speed_mps * 3.6, d),
+        top_speed_kmh: round(sum.top_speed_mps * 3.6, d),
+        peak_accel_mps2: round(sum.peak_accel_mps2, d),
+        time_to_60_kmh_s: sum.to_60_kmh.map(|p| round(p.0, d)),
+        distance_to_60_kmh_m: sum.to_60_kmh.map(|p| round(p.1, d)),
+        time_to_100_kmh_s: sum.to_100_kmh.map(|p| round(p.0, d)),
+        distance_to_100_kmh_m: sum.to_100_kmh.map(|p| round(p.1, d)),
+        crossover_speed_kmh: s.vehicle.crossover_speed_mps(mu).map(|v| round(v * 3.6, d)),
+        equilibrium_speed_kmh: equilibrium_speed_mps(
+            &s.vehicle,
+            &s.road,
+            s.road.grade().end_grade(),
+        )
+        .ok()
+        .map(|v| round(v * 3.6, d)),
+    }
+}
+
+/// The JSON body of a run, written straight into one pre-sized buffer: the same document as
+/// `serde_json::to_vec(&respond(..))` (a test holds them equal), without building the
+/// intermediate columns. This is the service's hot path.
+pub fn json_body(
+    resolved: &Resolved,
+    run: &Trajectory,
+    d: Option<u8>,
+) -> Result<Vec<u8>, ApiError> {
+    let mut out = Vec::with_capacity(256 + run.len() * 10 * 19);
+    let mut num = zmij::Buffer::new();
+    let mut column = |out: &mut Vec<u8>, name: &str, values: &[f64], k: f64| {
+        out.extend_from_slice(b"\"");
+        out.extend_from_slice(name.as_bytes());
+        out.extend_from_slice(b"\":[");
+        for (i, &v) in values.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            let v = round(v * k, d);
+            if v.is_finite() {
+                out.extend_from_slice(num.format_finite(v).as_bytes());
+            } else {
+                out.extend_from_slice(b"null");
+            }
+        }
+        out.extend_from_slice(b"],");
+    };
+    out.extend_from_slice(b"{\"vehicle\":");
+    let vehicle = VehicleRef {
+        id: resolved.vehicle_id.clone(),
+        name: resolved.vehicle_name.clone(),
+    };
+    serde_json::to_writer(&mut out, &vehicle).map_err(|e| ApiError::Internal(e.to_string()))?;
+    out.push(b',');
+    column(&mut out, "t_s", &run.t_s, 1.0);
+    column(&mut out, "x_m", &run.x_m, 1.0);
+    column(&mut out, "speed_kmh", &run.speed_mps, 3.6);
+    column(&mut out, "accel_mps2", &run.accel_mps2, 1.0);
+    column(&mut out, "grade_percent", &run.grade, 100.0);
+    column(&mut out, "tractive_force_n", &run.tractive_force_n, 1.0);
+    column(&mut out, "aero_resistance_n", &run.aero_resistance_n, 1.0);
+    column(
+        &mut out,
+        "rolling_resistance_n",
+        &run.rolling_resistance_n,
+        1.0,
+    );
+    column(&mut out, "grade_resistance_n", &run.grade_resistance_n, 1.0);
+    out.extend_from_slice(b"\"limit\":[");
+    for (i, l) in run.limit.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        out.extend_from_slice(match l {
+            Limit::Power => b"\"power\"".as_slice(),
+            Limit::Friction => b"\"friction\"".as_slice(),
+        });
+    }
+    out.extend_from_slice(b"],\"summary\":");
+    serde_json::to_writer(&mut out, &summary(resolved, run, d))
+        .map_err(|e| ApiError::Internal(e.to_string()))?;
+    out.push(b'}');
+    Ok(out)
 }
 
 /// The response as CSV, a header row and one row per step.
@@ -247,11 +320,10 @@ async fn answer(
         let resolved = req
             .resolve(&state.catalogue, state.limits(), "")
             .map_err(|e| if flat { e.flatten_pointers() } else { e })?;
-        let t =
-            run(&resolved, decimals).map_err(|e| if flat { e.flatten_pointers() } else { e })?;
+        let t = run(&resolved).map_err(|e| if flat { e.flatten_pointers() } else { e })?;
         match format {
-            Format::Json => to_json(&t),
-            Format::Csv => Ok((to_csv(&t), TEXT_CSV)),
+            Format::Json => Ok((json_body(&resolved, &t, decimals)?, APPLICATION_JSON)),
+            Format::Csv => Ok((to_csv(&respond(&resolved, &t, decimals)), TEXT_CSV)),
         }
     })
     .await
@@ -358,6 +430,52 @@ impl ApiError {
             Self::Unreachable(e) => Self::Unreachable(fix(e)),
             Self::TooManySteps(d) => Self::TooManySteps(d),
             other => other,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::Catalogue;
+    use crate::http::scenario::{
+        GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest,
+    };
+
+    #[test]
+    fn the_hand_written_body_is_the_documented_document() {
+        for (grade, decimals) in [
+            (GradeRequest::SmartRoad {}, None),
+            (
+                GradeRequest::Constant {
+                    grade_percent: -2.0,
+                },
+                Some(3),
+            ),
+        ] {
+            let req = ScenarioRequest {
+                vehicle: VehicleRequest {
+                    id: Some("geo-metro-1996".into()),
+                    ..VehicleRequest::default()
+                },
+                road: RoadRequest {
+                    grade,
+                    ..RoadRequest::default()
+                },
+                ..ScenarioRequest::default()
+            };
+            let resolved = req
+                .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+                .unwrap();
+            let t = run(&resolved).unwrap();
+            let fast = json_body(&resolved, &t, decimals).unwrap();
+            let typed = serde_json::to_vec(&respond(&resolved, &t, decimals)).unwrap();
+            assert!(
+                fast == typed,
+                "the hand-written body differs from the serde one"
+            );
+            // And it parses as the schema's type.
+            let _: TrajectoryResponse = serde_json::from_slice(&fast).unwrap();
         }
     }
 }
