@@ -8,6 +8,12 @@ use accel_profiles::http::{app, openapi, AppState};
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
 
+/// mimalloc returns freed pages where glibc's per-thread arenas keep them: with the blocking
+/// pool's threads building 200 kB bodies, glibc's peak resident memory was 1.5× mimalloc's
+/// (benches/load.sh).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[tokio::main]
 async fn main() -> ExitCode {
     let config = Config::parse();

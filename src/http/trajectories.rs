@@ -223,19 +223,40 @@ pub fn json_body(
 ) -> Result<Vec<u8>, ApiError> {
     let mut out = Vec::with_capacity(256 + run.len() * 10 * 19);
     let mut num = zmij::Buffer::new();
-    let mut column = |out: &mut Vec<u8>, name: &str, values: &[f64], k: f64| {
+    let mut column = |out: &mut Vec<u8>, name: &str, values: &[f64], k: f64, digits: Option<u8>| {
         out.extend_from_slice(b"\"");
         out.extend_from_slice(name.as_bytes());
         out.extend_from_slice(b"\":[");
+        let scale = digits.map(|d| 10f64.powi(i32::from(d)));
+        // Formatting a float is the cost here: a value equal to the one before it (a
+        // constant grade, the friction limit) reuses the bytes already written.
+        let mut previous: Option<(u64, usize, usize)> = None;
         for (i, &v) in values.iter().enumerate() {
             if i > 0 {
                 out.push(b',');
             }
-            let v = round(v * k, d);
-            if v.is_finite() {
-                out.extend_from_slice(num.format_finite(v).as_bytes());
-            } else {
-                out.extend_from_slice(b"null");
+            let v = v * k;
+            let start = out.len();
+            match (digits, scale) {
+                (Some(d), Some(scale)) if (v * scale).abs() < 1e15 => {
+                    let scaled = (v * scale).round();
+                    match previous {
+                        Some((p, a, b)) if p == scaled.to_bits() => out.extend_from_within(a..b),
+                        _ => write_fixed(out, scaled, d),
+                    }
+                    previous = Some((scaled.to_bits(), start, out.len()));
+                }
+                _ => {
+                    let v = round(v, digits);
+                    match previous {
+                        Some((p, a, b)) if p == v.to_bits() => out.extend_from_within(a..b),
+                        _ if v.is_finite() => {
+                            out.extend_from_slice(num.format_finite(v).as_bytes())
+                        }
+                        _ => out.extend_from_slice(b"null"),
+                    }
+                    previous = Some((v.to_bits(), start, out.len()));
+                }
             }
         }
         out.extend_from_slice(b"],");
@@ -247,20 +268,33 @@ pub fn json_body(
     };
     serde_json::to_writer(&mut out, &vehicle).map_err(|e| ApiError::Internal(e.to_string()))?;
     out.push(b',');
-    column(&mut out, "t_s", &run.t_s, 1.0);
-    column(&mut out, "x_m", &run.x_m, 1.0);
-    column(&mut out, "speed_kmh", &run.speed_mps, 3.6);
-    column(&mut out, "accel_mps2", &run.accel_mps2, 1.0);
-    column(&mut out, "grade_percent", &run.grade, 100.0);
-    column(&mut out, "tractive_force_n", &run.tractive_force_n, 1.0);
-    column(&mut out, "aero_resistance_n", &run.aero_resistance_n, 1.0);
+    column(&mut out, "t_s", &run.t_s, 1.0, Some(d.unwrap_or(9).min(9)));
+    column(&mut out, "x_m", &run.x_m, 1.0, d);
+    column(&mut out, "speed_kmh", &run.speed_mps, 3.6, d);
+    column(&mut out, "accel_mps2", &run.accel_mps2, 1.0, d);
+    column(&mut out, "grade_percent", &run.grade, 100.0, d);
+    column(&mut out, "tractive_force_n", &run.tractive_force_n, 1.0, d);
+    column(
+        &mut out,
+        "aero_resistance_n",
+        &run.aero_resistance_n,
+        1.0,
+        d,
+    );
     column(
         &mut out,
         "rolling_resistance_n",
         &run.rolling_resistance_n,
         1.0,
+        d,
     );
-    column(&mut out, "grade_resistance_n", &run.grade_resistance_n, 1.0);
+    column(
+        &mut out,
+        "grade_resistance_n",
+        &run.grade_resistance_n,
+        1.0,
+        d,
+    );
     out.extend_from_slice(b"\"limit\":[");
     for (i, l) in run.limit.iter().enumerate() {
         if i > 0 {
@@ -276,6 +310,37 @@ pub fn json_body(
         .map_err(|e| ApiError::Internal(e.to_string()))?;
     out.push(b'}');
     Ok(out)
+}
+
+/// Writes the number `scaled·10^−d` (`scaled` an integer below 1e15 in magnitude) from its
+/// digits: exact, and it reads back as the f64 nearest to that decimal, which is what
+/// `round(v, d)` is. Much cheaper than a shortest-form search.
+fn write_fixed(out: &mut Vec<u8>, scaled: f64, d: u8) {
+    if scaled < 0.0 || (scaled == 0.0 && scaled.is_sign_negative()) {
+        out.push(b'-');
+    }
+    // Exact: |scaled| < 1e15 < 2^53.
+    let n = scaled.abs() as u64;
+    let mut ibuf = itoa::Buffer::new();
+    let digits = ibuf.format(n).as_bytes();
+    let d = usize::from(d);
+    let (int, frac): (&[u8], &[u8]) = if digits.len() > d {
+        digits.split_at(digits.len() - d)
+    } else {
+        (b"0", digits)
+    };
+    out.extend_from_slice(int);
+    out.push(b'.');
+    let lead = d.saturating_sub(frac.len());
+    let frac_trimmed = match frac.iter().rposition(|&c| c != b'0') {
+        Some(last) => &frac[..=last],
+        None => {
+            out.push(b'0');
+            return;
+        }
+    };
+    out.extend(std::iter::repeat_n(b'0', lead));
+    out.extend_from_slice(frac_trimmed);
 }
 
 /// The response as CSV, a header row and one row per step.
@@ -441,6 +506,37 @@ mod tests {
     use crate::http::scenario::{
         GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest,
     };
+
+    proptest::proptest! {
+        /// For any finite value and any `decimals`, the integer-digit writer gives a number
+        /// that reads back as exactly the rounded value.
+        #[test]
+        fn fixed_decimals_read_back_exactly(v in -1.0e7..1.0e7f64, d in 0u8..=12) {
+            let r = round(v, Some(d));
+            let mut out = Vec::new();
+            write_fixed(&mut out, (v * 10f64.powi(i32::from(d))).round(), d);
+            let text = std::str::from_utf8(&out).unwrap();
+            proptest::prop_assert_eq!(text.parse::<f64>().unwrap(), r, "{}", text);
+        }
+    }
+
+    #[test]
+    fn fixed_decimals_edge_cases() {
+        for (v, d, want) in [
+            (0.0, 3, "0.0"),
+            (-0.0, 2, "-0.0"),
+            (1.0, 3, "1.0"),
+            (0.03, 2, "0.03"),
+            (-2.5, 1, "-2.5"),
+            (6421.753944, 3, "6421.754"),
+            (1e-7, 12, "0.0000001"),
+            (0.30000000000000004, 9, "0.3"),
+        ] {
+            let mut out = Vec::new();
+            write_fixed(&mut out, (v * 10f64.powi(i32::from(d))).round(), d);
+            assert_eq!(std::str::from_utf8(&out).unwrap(), want);
+        }
+    }
 
     #[test]
     fn the_hand_written_body_is_the_documented_document() {
