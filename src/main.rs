@@ -8,14 +8,9 @@ use accel_profiles::http::{app, openapi, AppState};
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
 
-/// mimalloc returns freed pages where glibc's per-thread arenas keep them: with the blocking
-/// pool's threads building 200 kB bodies, glibc's peak resident memory was 1.5× mimalloc's
-/// (benches/load.sh).
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 #[tokio::main]
 async fn main() -> ExitCode {
+    limit_allocator_retention();
     let config = Config::parse();
     if config.print_openapi {
         println!(
@@ -92,3 +87,24 @@ async fn shutdown_signal() {
     let term = std::future::pending::<()>();
     tokio::select! { () = ctrl_c => {}, () = term => {} }
 }
+
+/// glibc raises its mmap threshold each time a large block is freed, after which the
+/// blocking pool's 100–300 kB bodies come from per-thread arenas that keep the memory: the
+/// peak resident memory of benches/load.sh was 152 MB with the defaults, 138 MB with two
+/// arenas, 96 MB with two arenas and large blocks always mapped and unmapped (the cost:
+/// page faults on each new body, a few per cent of uncached throughput).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[expect(
+    unsafe_code,
+    reason = "mallopt is the only way to set glibc's allocator policy"
+)]
+fn limit_allocator_retention() {
+    // SAFETY: mallopt only changes allocator parameters; called before any other thread.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 128 * 1024);
+        libc::mallopt(libc::M_ARENA_MAX, 2);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn limit_allocator_retention() {}

@@ -98,11 +98,14 @@ impl Format {
     }
 }
 
-/// Entity tag of a body: a hash of its bytes.
-pub fn etag_of(body: &[u8]) -> HeaderValue {
+/// Entity tag of the answer to a canonical request: a body is a pure function of the
+/// request and the service's version, so hashing those (a few hundred bytes) tags it as
+/// well as hashing the body would (hundreds of kB, measured at ~100 µs with SipHash).
+pub fn etag_of(key: &str, body_len: usize) -> HeaderValue {
     let mut h = std::collections::hash_map::DefaultHasher::new();
-    body.hash(&mut h);
-    HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), body.len()))
+    env!("CARGO_PKG_VERSION").hash(&mut h);
+    key.hash(&mut h);
+    HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), body_len))
         .expect("hex is a valid header value")
 }
 
@@ -152,7 +155,7 @@ where
             .map_err(|e| ApiError::Internal(e.to_string()))??;
         // A grown Vec may hold up to twice its length: the cache must weigh what it holds.
         body.shrink_to_fit();
-        let etag = etag_of(&body);
+        let etag = etag_of(&key, body.len());
         let entry = Arc::new(Cached {
             body: Bytes::from(body),
             content_type,

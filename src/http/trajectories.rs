@@ -499,6 +499,13 @@ impl ApiError {
     }
 }
 
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(post_trajectory))
+        .routes(routes!(get_trajectory))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -574,11 +581,4 @@ mod tests {
             let _: TrajectoryResponse = serde_json::from_slice(&fast).unwrap();
         }
     }
-}
-
-/// The router of this resource.
-pub fn router() -> OpenApiRouter<AppState> {
-    OpenApiRouter::new()
-        .routes(routes!(post_trajectory))
-        .routes(routes!(get_trajectory))
 }
