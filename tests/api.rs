@@ -480,6 +480,13 @@ async fn operations_endpoints() {
     let r = get("/docs/").await;
     assert_eq!(r.status, 200);
     assert!(String::from_utf8_lossy(&r.body).contains("swagger"));
+    let page = get("/").await;
+    assert_eq!(page.status, 200);
+    assert!(page.content_type.starts_with("text/html"));
+    assert!(String::from_utf8_lossy(&page.body).contains("/static/app.js"));
+    let js = get("/static/vendor/uplot/uPlot.iife.min.js").await;
+    assert!(js.content_type.starts_with("text/javascript") && js.body.len() > 10_000);
+    get("/static/nothing.js").await.problem(404, "not-found");
     let m = get("/metrics").await;
     assert!(m.content_type.starts_with("text/plain"));
     let id = send(

@@ -3,8 +3,8 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite and every curl example of README.md.
-# Needs curl and jq (.ci/run installs them).
+#      suite, every curl example of README.md, and the dashboard's browser test.
+# Needs curl, jq, python3-venv, chromium and chromium-driver (.ci/run installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,6 +25,14 @@ curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat t
 
 bash tests/curl/suite.sh "$BASE"
 bash tests/readme.sh "$BASE"
+
+# The dashboard in headless Chromium (Debian's chromium and chromium-driver; selenium in a
+# venv of its own). Screenshots are kept in target/browser/.
+if [ ! -x target/venv-browser/bin/python ]; then
+  python3 -m venv target/venv-browser
+  target/venv-browser/bin/pip install --quiet --disable-pip-version-check selenium
+fi
+SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE" target/browser
 
 # Graceful stop: SIGTERM, exit 0.
 kill -TERM "$server"

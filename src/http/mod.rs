@@ -2,6 +2,7 @@
 //! `app(state)` builds the exact production router, used by `main` and by the tests.
 
 pub mod comparisons;
+pub mod dashboard;
 pub mod equilibrium;
 pub mod error;
 pub mod ops;
@@ -157,6 +158,7 @@ fn routes() -> OpenApiRouter<AppState> {
         .merge(polynomial::router())
         .merge(comparisons::router())
         .merge(ops::router())
+        .merge(dashboard::router())
 }
 
 /// The OpenAPI 3.1 document of the service.
@@ -198,6 +200,7 @@ pub fn app(state: AppState) -> Router {
     let body_limit = settings.body_limit;
     router
         .merge(ops::docs_router())
+        .merge(dashboard::assets_router())
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
         .layer(axum::extract::DefaultBodyLimit::max(body_limit))
