@@ -380,6 +380,16 @@ async fn every_error_class_is_problem_json() {
     assert_eq!(pointers(&p), ["/vehicle/mass_kgs"]);
     let p = post("/v1/trajectories", &json!({"vehicle": {"id": "dodge-intrepid-1995"}, "road": {"grade": {"kind": "constant", "grade_percent": 1, "extra": 1}}})).await.problem(422, "invalid-input");
     assert!(pointers(&p)[0].starts_with("/road/grade"));
+    // A struct written as an array (serde would take it) is not the documented object.
+    let p = post(
+        "/v1/equilibrium",
+        &json!({"vehicle": {"id": "dodge-intrepid-1995"}, "driver": [null, null]}),
+    )
+    .await
+    .problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/driver"]);
+    let p = post("/v1/trajectories", &json!({"vehicle": {"id": "dodge-intrepid-1995"}, "road": {"grade": {"kind": "stations", "stations": [[0, 600], [100, 605]]}}})).await.problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/road/grade/stations/0"]);
     // Out of range, several fields at once.
     let p = post("/v1/trajectories", &json!({"vehicle": {"id": "dodge-intrepid-1995", "efficiency": 1.5}, "driver": {"acceleration_factor": 0}, "simulation": {"dt_s": 5}})).await.problem(422, "invalid-input");
     assert_eq!(

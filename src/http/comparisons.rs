@@ -30,8 +30,10 @@ use crate::model::{Kinematics, ModelError};
 #[serde(deny_unknown_fields)]
 pub struct Observations {
     /// Times, s, strictly increasing, 3 to 100 000 of them.
+    #[schema(min_items = 3, max_items = 100000)]
     pub t_s: Vec<f64>,
     /// Speeds, km/h, one per time.
+    #[schema(min_items = 3, max_items = 100000)]
     pub speed_kmh: Vec<f64>,
     /// Distances, m, one per time (default: integrated from the speeds, trapezoidal).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -293,25 +293,74 @@ fn data_error(e: &serde_path_to_error::Error<serde_json::Error>, base: &str) -> 
     }
 }
 
+/// The request fields that hold arrays: of numbers in these, of objects in `stations`.
+const NUMBER_ARRAYS: [&str; 4] = ["coefficients", "t_s", "speed_kmh", "distance_m"];
+
+/// serde lets a struct be written as a JSON array of its fields in order (`"driver": [1,
+/// null]`); the API's objects are objects. Finds the first array where the document has an
+/// object.
+fn misplaced_array(
+    v: &serde_json::Value,
+    key: Option<&str>,
+    pointer: &mut String,
+) -> Option<FieldError> {
+    use serde_json::Value;
+    match v {
+        Value::Array(items) => {
+            let objects_here = key == Some("stations");
+            if !objects_here && !key.is_some_and(|k| NUMBER_ARRAYS.contains(&k)) {
+                return Some(FieldError::new(
+                    pointer,
+                    "must be a JSON object, not an array",
+                ));
+            }
+            for (i, item) in items.iter().enumerate() {
+                let len = pointer.len();
+                pointer.push_str(&format!("/{i}"));
+                let found = match item {
+                    Value::Array(_) if objects_here => Some(FieldError::new(
+                        pointer,
+                        "must be a JSON object, not an array",
+                    )),
+                    Value::Object(_) | Value::Array(_) => misplaced_array(item, None, pointer),
+                    _ => None,
+                };
+                pointer.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        Value::Object(map) => {
+            for (k, item) in map {
+                let len = pointer.len();
+                pointer.push('/');
+                pointer.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                let found = misplaced_array(item, Some(k), pointer);
+                pointer.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        _ => None,
+    }
+}
+
 /// Parses a JSON body into `T`, every failure a problem with the field's pointer.
 ///
 /// # Errors
-/// 400 for a body that is not JSON; 422 for wrong types, missing and unknown fields.
+/// 400 for a body that is not JSON; 422 for wrong types, missing and unknown fields, and
+/// arrays where the document has objects.
 pub fn parse_json<T: DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
-    let de = &mut serde_json::Deserializer::from_slice(body);
-    let value: T = serde_path_to_error::deserialize(de).map_err(|e| {
-        if e.inner().is_syntax() || e.inner().is_eof() {
-            ApiError::MalformedJson(e.inner().to_string())
-        } else {
-            ApiError::Invalid(vec![data_error(&e, "")])
-        }
-    })?;
-    // Trailing garbage after the value is malformed too.
-    let mut de = serde_json::Deserializer::from_slice(body);
-    serde::de::IgnoredAny::deserialize(&mut de)
-        .and_then(|_| de.end())
-        .map_err(|e| ApiError::MalformedJson(e.to_string()))?;
-    Ok(value)
+    let value: serde_json::Value =
+        serde_json::from_slice(body).map_err(|e| ApiError::MalformedJson(e.to_string()))?;
+    if let Some(e) = misplaced_array(&value, None, &mut String::new()) {
+        return Err(ApiError::Invalid(vec![e]));
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
 }
 
 /// A JSON body extractor that checks the content type and answers in problem+json.

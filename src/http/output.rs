@@ -24,6 +24,7 @@ pub const APPLICATION_JSON: &str = "application/json";
 pub struct OutputQuery {
     /// Round output values to this many decimals, 0 to 12 (default: full precision). Shrinks
     /// the body for clients that need fewer digits.
+    #[param(maximum = 12)]
     pub decimals: Option<u8>,
 }
 

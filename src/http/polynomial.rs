@@ -36,18 +36,23 @@ pub struct PolynomialRequest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulation: Option<SimulationRequest>,
     /// `u_f`, km/h, in (0, 500].
+    #[schema(exclusive_minimum = 0.0, maximum = 500.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uf_kmh: Option<f64>,
     /// `x_f`, m, in (0, 1e7].
+    #[schema(exclusive_minimum = 0.0, maximum = 10000000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub xf_m: Option<f64>,
     /// `t_f`, s, in (0, 1e5].
+    #[schema(exclusive_minimum = 0.0, maximum = 100000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tf_s: Option<f64>,
     /// `u_0`, km/h (default 0, or the scenario's initial speed).
+    #[schema(minimum = 0.0, exclusive_maximum = 500.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub u0_kmh: Option<f64>,
     /// Step of the returned trajectory, s, in [0.01, 10] (default 0.1).
+    #[schema(minimum = 0.01, maximum = 10.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_s: Option<f64>,
 }

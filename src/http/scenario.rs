@@ -50,24 +50,31 @@ pub struct VehicleRequest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub id: Option<String>,
     /// A name for an inline vehicle.
+    #[schema(max_length = 200)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Engine power, kW, in (0, 5000].
+    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_kw: Option<f64>,
     /// Efficiency η, in (0, 1].
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub efficiency: Option<f64>,
     /// Mass with passengers, kg, in [10, 100000].
+    #[schema(minimum = 10.0, maximum = 100000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass_kg: Option<f64>,
     /// Fraction of the mass on the tractive axle, in (0, 1] (1 for 4WD).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tractive_axle_fraction: Option<f64>,
     /// Frontal area, m², in (0, 50].
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frontal_area_m2: Option<f64>,
     /// Drag coefficient, in (0, 3].
+    #[schema(exclusive_minimum = 0.0, maximum = 3.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drag_coefficient: Option<f64>,
     /// Power factor β (default constant 1.0).
@@ -82,6 +89,7 @@ pub enum PowerFactorRequest {
     /// A constant β in (0, 1] (default 1.0).
     Constant {
         /// β.
+        #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
         #[serde(default = "one")]
         beta: f64,
     },
@@ -89,6 +97,7 @@ pub enum PowerFactorRequest {
     /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
     Variable {
         /// `u_p`, km/h, in [1, 500].
+        #[schema(minimum = 1.0, maximum = 500.0)]
         #[serde(default, skip_serializing_if = "Option::is_none")]
         max_power_speed_kmh: Option<f64>,
     },
@@ -106,22 +115,28 @@ pub struct RoadRequest {
     #[serde(default)]
     pub grade: GradeRequest,
     /// Tyre–pavement friction μ, in (0, 1.5] (default 0.6).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.5)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<f64>,
     /// Rolling coefficient `C_r`, in [0, 20] (default 1.25).
+    #[schema(minimum = 0.0, maximum = 20.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_cr: Option<f64>,
     /// Rolling coefficient `c2`, per km/h, in [0, 1] (default 0.0328).
+    #[schema(minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_c2: Option<f64>,
     /// Rolling coefficient `c3`, in [0, 50] (default 4.575).
+    #[schema(minimum = 0.0, maximum = 50.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_c3: Option<f64>,
     /// Altitude, m, in [−1000, 5000] (default 0): `C_h = 1 − 8.5e−5·H`. Not with
     /// `altitude_coefficient`.
+    #[schema(minimum = -1000.0, maximum = 5000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_m: Option<f64>,
     /// Altitude coefficient `C_h` directly, in (0.5, 1.1] (the paper's Smart Road: 0.95).
+    #[schema(exclusive_minimum = 0.5, maximum = 1.1)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_coefficient: Option<f64>,
 }
@@ -133,6 +148,7 @@ pub enum GradeRequest {
     /// The same grade everywhere.
     Constant {
         /// Grade, percent, in [−50, 50] (positive uphill).
+        #[schema(minimum = -50.0, maximum = 50.0)]
         grade_percent: f64,
     },
     /// The paper's Smart Road test section (Eq 34 on 0–1600 m, 5.96 % to 2.608 %), held at
@@ -142,14 +158,17 @@ pub enum GradeRequest {
     /// and held at its end value beyond.
     Polynomial {
         /// `c_k` in fraction per m^k, 1 to 8 of them.
+        #[schema(min_items = 1, max_items = 8)]
         coefficients: Vec<f64>,
         /// End of the valid range, m, in (0, 1e6].
+        #[schema(exclusive_minimum = 0.0, maximum = 1000000.0)]
         max_distance_m: f64,
     },
     /// Surveyed stations through a not-a-knot cubic spline; the grade is its slope, held
     /// beyond the last station.
     Stations {
         /// 2 to 10 000 stations, distances strictly increasing.
+        #[schema(min_items = 2, max_items = 10000)]
         stations: Vec<Station>,
     },
 }
@@ -175,10 +194,12 @@ pub struct Station {
 #[serde(deny_unknown_fields)]
 pub struct DriverRequest {
     /// γ of Eq 33, in (0, 1] (default 1: maximum acceleration).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub acceleration_factor: Option<f64>,
     /// α of Eq 35 per 0.1 s step, in (0, 1] (the paper's 0.08); default off. Rescaled for
     /// other steps so that the physics does not depend on `dt_s`.
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub smoothing_alpha: Option<f64>,
 }
@@ -188,9 +209,11 @@ pub struct DriverRequest {
 #[serde(deny_unknown_fields)]
 pub struct SimulationRequest {
     /// Time step, s, in [0.001, 1] (default 0.1, the paper's).
+    #[schema(minimum = 0.001, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_s: Option<f64>,
     /// Initial speed, km/h, in [0, 400] (default 0).
+    #[schema(minimum = 0.0, maximum = 400.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_speed_kmh: Option<f64>,
     /// When to stop (default: the equilibrium criterion).
@@ -217,12 +240,15 @@ pub enum UntilRequest {
 #[serde(deny_unknown_fields)]
 pub struct CriterionRequest {
     /// The first step with |acceleration| below this, m/s², in (0, 10].
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub accel_below_mps2: Option<f64>,
     /// The first step within this many km/h of the equilibrium speed, in (0, 100].
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub within_kmh: Option<f64>,
     /// The first step within `(1 − fraction)·u_f` of `u_f`, fraction in (0, 1).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fraction: Option<f64>,
 }
@@ -529,40 +555,58 @@ impl SimulationRequest {
 #[into_params(parameter_in = Query)]
 pub struct ScenarioQuery {
     /// Constant grade, percent, in [−50, 50] (default 0).
+    #[param(minimum = -50.0, maximum = 50.0)]
     pub grade_percent: Option<f64>,
     /// Altitude, m (default 0). Not with `altitude_coefficient`.
+    #[param(minimum = -1000.0, maximum = 5000.0)]
     pub altitude_m: Option<f64>,
     /// Altitude coefficient `C_h`, in (0.5, 1.1].
+    #[param(exclusive_minimum = 0.5, maximum = 1.1)]
     pub altitude_coefficient: Option<f64>,
     /// Friction coefficient μ (default 0.6).
+    #[param(exclusive_minimum = 0.0, maximum = 1.5)]
     pub friction_coefficient: Option<f64>,
     /// Override: engine power, kW.
+    #[param(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub power_kw: Option<f64>,
     /// Override: efficiency.
+    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub efficiency: Option<f64>,
     /// Override: mass, kg.
+    #[param(minimum = 10.0, maximum = 100000.0)]
     pub mass_kg: Option<f64>,
     /// Override: fraction of mass on the tractive axle.
+    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub tractive_axle_fraction: Option<f64>,
     /// Override: frontal area, m².
+    #[param(exclusive_minimum = 0.0, maximum = 50.0)]
     pub frontal_area_m2: Option<f64>,
     /// Override: drag coefficient.
+    #[param(exclusive_minimum = 0.0, maximum = 3.0)]
     pub drag_coefficient: Option<f64>,
     /// γ, in (0, 1] (default 1).
+    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub acceleration_factor: Option<f64>,
     /// α per 0.1 s, in (0, 1] (default off).
+    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub smoothing_alpha: Option<f64>,
     /// Time step, s (default 0.1).
+    #[param(minimum = 0.001, maximum = 1.0)]
     pub dt_s: Option<f64>,
     /// Initial speed, km/h (default 0).
+    #[param(minimum = 0.0, maximum = 400.0)]
     pub initial_speed_kmh: Option<f64>,
     /// Stop after this time, s.
+    #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_time_s: Option<f64>,
     /// Stop at this distance, m.
+    #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_distance_m: Option<f64>,
     /// Stop at this speed, km/h.
+    #[param(exclusive_minimum = 0.0, maximum = 400.0)]
     pub until_speed_kmh: Option<f64>,
     /// Round output values to this many decimals, 0 to 12 (default: full precision).
+    #[param(maximum = 12)]
     pub decimals: Option<u8>,
 }
 
