@@ -35,7 +35,7 @@ pub struct PolynomialRequest {
     /// The scenario's simulation (its `until`, if given, must be the equilibrium criterion).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulation: Option<SimulationRequest>,
-    /// `u_f`, km/h, in (0, 500].
+    /// `u_f`, km/h, in (0, 500], at least 0.1 km/h above `u0_kmh`.
     #[schema(exclusive_minimum = 0.0, maximum = 500.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uf_kmh: Option<f64>,
@@ -43,8 +43,8 @@ pub struct PolynomialRequest {
     #[schema(exclusive_minimum = 0.0, maximum = 10000000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub xf_m: Option<f64>,
-    /// `t_f`, s, in (0, 1e5].
-    #[schema(exclusive_minimum = 0.0, maximum = 100000.0)]
+    /// `t_f`, s, in [0.1, 1e5].
+    #[schema(minimum = 0.1, maximum = 100000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tf_s: Option<f64>,
     /// `u_0`, km/h (default 0, or the scenario's initial speed).

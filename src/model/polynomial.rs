@@ -81,8 +81,8 @@ impl Polynomial {
     /// Calibrates the model from `(u_f, x_f, t_f, u_0)` (Eq 10–13).
     ///
     /// # Errors
-    /// [`ModelError::Invalid`] naming `uf_kmh` (in (0, 500] km/h, above `u0_kmh`), `xf_m`
-    /// (in (0, 1e7]), `tf_s` (in (0, 1e5]) or `u0_kmh` (in [0, 500)).
+    /// [`ModelError::Invalid`] naming `uf_kmh` (in (0, 500] km/h, at least 0.1 km/h above
+    /// `u0_kmh`), `xf_m` (in (0, 1e7]), `tf_s` (in [0.1, 1e5]) or `u0_kmh` (in [0, 500)).
     ///
     /// ```
     /// use accel_profiles::model::polynomial::{Polynomial, PolynomialInputs};
@@ -102,9 +102,13 @@ impl Polynomial {
         check_range("u0_kmh", u0_mps * 3.6, 0.0, false, 500.0, true)?;
         check_range("uf_kmh", uf_mps * 3.6, 0.0, true, 500.0, false)?;
         check_range("xf_m", xf_m, 0.0, true, 1.0e7, false)?;
-        check_range("tf_s", tf_s, 0.0, true, 1.0e5, false)?;
-        if uf_mps <= u0_mps {
-            return Err(ModelError::invalid("uf_kmh", "must exceed u0_kmh"));
+        check_range("tf_s", tf_s, 0.1, false, 1.0e5, false)?;
+        // A margin keeps ρ = (x_f/t_f − u_0)/(u_f − u_0) finite.
+        if uf_mps * 3.6 < u0_mps * 3.6 + 0.1 {
+            return Err(ModelError::invalid(
+                "uf_kmh",
+                "must exceed u0_kmh by at least 0.1 km/h",
+            ));
         }
         let rho = (xf_m / tf_s - u0_mps) / (uf_mps - u0_mps);
         let m = m_from_rho(rho);
@@ -300,6 +304,29 @@ mod tests {
             assert_relative_eq!(u0, u1, max_relative = 1e-5);
             assert_relative_eq!(a0, a1, max_relative = 1e-5);
         }
+    }
+
+    #[test]
+    fn degenerate_inputs_are_refused_not_infinite() {
+        let calibrate = |uf: f64, xf: f64, tf: f64, u0: f64| {
+            Polynomial::calibrate(PolynomialInputs {
+                uf_mps: uf / 3.6,
+                xf_m: xf,
+                tf_s: tf,
+                u0_mps: u0 / 3.6,
+            })
+        };
+        assert_eq!(
+            calibrate(169.0, 5994.0, 5e-324, 0.0).unwrap_err().field(),
+            "tf_s"
+        );
+        assert_eq!(
+            calibrate(50.0, 100.0, 10.0, 49.95).unwrap_err().field(),
+            "uf_kmh"
+        );
+        // At the bounds every number is finite.
+        let p = calibrate(0.1, 1.0e7, 0.1, 0.0).unwrap();
+        assert!(p.rho.is_finite() && p.m.is_finite() && !p.valid);
     }
 
     #[test]
