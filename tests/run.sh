@@ -3,7 +3,8 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite, every curl example of README.md, and the dashboard's browser test.
+#      suite, every curl example of README.md, the dashboard's browser test, and the SUMO
+#      check (the exported vType in a real SUMO run against the model's trajectory).
 # Needs curl, jq, python3-venv, chromium and chromium-driver (.ci/run installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +34,9 @@ if [ ! -x target/venv-browser/bin/python ]; then
   target/venv-browser/bin/pip install --quiet --disable-pip-version-check selenium
 fi
 SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE" target/browser
+
+# The SUMO export in a real SUMO run (eclipse-sumo from PyPI, in a venv of its own).
+bash tests/sumo/check.sh "$BASE"
 
 # Graceful stop: SIGTERM, exit 0.
 kill -TERM "$server"

@@ -294,7 +294,13 @@ fn data_error(e: &serde_path_to_error::Error<serde_json::Error>, base: &str) -> 
 }
 
 /// The request fields that hold arrays: of numbers in these, of objects in `stations`.
-const NUMBER_ARRAYS: [&str; 4] = ["coefficients", "t_s", "speed_kmh", "distance_m"];
+const NUMBER_ARRAYS: [&str; 5] = [
+    "coefficients",
+    "t_s",
+    "speed_kmh",
+    "distance_m",
+    "grades_percent",
+];
 
 /// serde lets a struct be written as a JSON array of its fields in order (`"driver": [1,
 /// null]`); the API's objects are objects. Finds the first array where the document has an

@@ -9,6 +9,7 @@ pub mod ops;
 pub mod output;
 pub mod polynomial;
 pub mod scenario;
+pub mod sumo;
 pub mod trajectories;
 pub mod vehicles;
 
@@ -157,6 +158,7 @@ fn routes() -> OpenApiRouter<AppState> {
         .merge(equilibrium::router())
         .merge(polynomial::router())
         .merge(comparisons::router())
+        .merge(sumo::router())
         .merge(ops::router())
         .merge(dashboard::router())
 }

@@ -479,7 +479,9 @@ impl ApiError {
                 .into_iter()
                 .map(|mut e| {
                     let last = e.pointer.rsplit('/').next().unwrap_or("").to_owned();
-                    e.pointer = if e.pointer.contains("/until/") {
+                    e.pointer = if e.pointer.starts_with("/grades_percent") {
+                        "/grades_percent".to_owned()
+                    } else if e.pointer.contains("/until/") {
                         format!("/until_{last}")
                     } else if last == "grade" || e.pointer.contains("/grade/") {
                         "/grade_percent".to_owned()

@@ -12,6 +12,7 @@ pub mod error;
 pub mod grade;
 pub mod linear_decay;
 pub mod polynomial;
+pub mod profile;
 pub mod road;
 pub mod searle;
 pub mod spline;

@@ -144,6 +144,24 @@ functional() {
   expect_status observed 200
   expect_jq observed '.reference == "observations" and .reference_points == 9'
 
+  # --- SUMO vType
+  req sumo-get GET '/v1/vehicles/dodge-intrepid-1995/sumo-vtype?grade_percent=3'
+  expect_status sumo-get 200
+  expect_type sumo-get application/xml
+  if grep -q '<vType id="dodge-intrepid-1995" accel="' "$TMP/body" && grep -q 'speedTable="0 0.5 1 ' "$TMP/body" && grep -q 'maxSpeed="46.005' "$TMP/body"; then ok; else bad "sumo-get: vType attributes: $(head -c 300 "$TMP/body")"; fi
+  post sumo-post /v1/sumo/vtype '{"vehicle":{"id":"geo-metro-1996"},"grades_percent":[0,3],"attributes":{"sigma":0}}'
+  expect_status sumo-post 200
+  if grep -q '<additional>' "$TMP/body" && [ "$(grep -c '<vType ' "$TMP/body")" = 2 ] && grep -q 'id="geo-metro-1996_grade3"' "$TMP/body"; then ok; else bad "sumo-post: additional file"; fi
+  post sumo-smoothing /v1/sumo/vtype '{"vehicle":{"id":"geo-metro-1996"},"driver":{"smoothing_alpha":0.08}}'
+  expect_problem sumo-smoothing 422 invalid-input
+
+  # --- dashboard
+  req dashboard GET /
+  expect_status dashboard 200
+  expect_type dashboard text/html
+  req dashboard-js GET /static/app.js
+  expect_status dashboard-js 200
+
   # --- every error class
   post malformed /v1/trajectories '{"vehicle":'
   expect_problem malformed 400 malformed-json
