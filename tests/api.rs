@@ -589,6 +589,35 @@ async fn overload_sheds_with_retry_after() {
     assert_eq!(first.await.unwrap().status(), StatusCode::OK);
 }
 
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_request_over_the_timeout_is_answered_503() {
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            request_timeout: std::time::Duration::from_millis(5),
+            ..Settings::default()
+        },
+    );
+    let slow = json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"dt_s": 0.001, "until": {"time_s": 99}}}).to_string();
+    let res = app(state)
+        .oneshot(
+            Request::post("/v1/trajectories")
+                .header(header::CONTENT_TYPE, "application/json")
+                .body(Body::from(slow))
+                .unwrap(),
+        )
+        .await
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(
+        res.headers()[header::CONTENT_TYPE],
+        "application/problem+json"
+    );
+    let body: Value =
+        serde_json::from_slice(&res.into_body().collect().await.unwrap().to_bytes()).unwrap();
+    assert_eq!(body["type"], "/problems/timeout");
+}
+
 #[tokio::test]
 async fn operations_endpoints() {
     assert_eq!(get("/healthz").await.json()["status"], "ok");

@@ -68,3 +68,35 @@ async fn sigterm_lets_requests_in_flight_finish() {
     // Gone: new connections are refused.
     assert!(client.get(format!("{base}/healthz")).send().await.is_err());
 }
+
+#[test]
+fn a_bad_vehicle_file_stops_the_start_naming_the_file_and_the_field() {
+    let dir = std::env::temp_dir().join(format!("accel-profiles-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/vehicles/geo-metro-1996.json"
+    ))
+    .unwrap();
+    std::fs::write(
+        dir.join("geo.json"),
+        good.replace("\"efficiency\": 0.65", "\"efficiency\": 1.65"),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_accel-profiles"))
+        .args([
+            "--bind",
+            &format!("127.0.0.1:{}", free_port()),
+            "--vehicles",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("geo.json") && err.contains("efficiency"),
+        "{err}"
+    );
+}
