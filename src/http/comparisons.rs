@@ -131,6 +131,25 @@ pub struct ComparisonResponse {
     pub models: Vec<ModelResult>,
 }
 
+/// A model fitted to the reference: its parameters, its trajectory and its fit.
+fn fitted(
+    model: &str,
+    calibration: &str,
+    parameters: &[(&str, f64)],
+    k: &Kinematics,
+    reference: &Kinematics,
+) -> ModelResult {
+    ModelResult {
+        model: model.into(),
+        calibration: calibration.into(),
+        parameters: params(parameters),
+        valid: true,
+        note: None,
+        fit: Some(domain_errors(k, reference).into()),
+        trajectory: Some(k.into()),
+    }
+}
+
 fn params(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
     pairs
         .iter()
@@ -248,58 +267,45 @@ fn compare(state: &AppState, req: &ComparisonRequest) -> Result<ComparisonRespon
     };
     let dual_cal = "least squares in speed–time over its four parameters";
     models.push(match &fits.dual_regime {
-        Ok(m) => {
-            let k = m.trajectory(dt, t_end);
-            ModelResult {
-                model: "dual_regime".into(),
-                calibration: dual_cal.into(),
-                parameters: params(&[
-                    ("breakpoint_speed_kmh", m.breakpoint_speed_mps * 3.6),
-                    ("breakpoint_time_s", m.breakpoint_time_s),
-                    ("final_speed_kmh", m.final_speed_mps * 3.6),
-                    ("total_time_s", m.total_time_s),
-                    ("a1_mps2", m.a1_mps2()),
-                    ("a2_mps2", m.a2_mps2()),
-                ]),
-                valid: true,
-                note: None,
-                fit: Some(domain_errors(&k, &reference).into()),
-                trajectory: Some((&k).into()),
-            }
-        }
+        Ok(m) => fitted(
+            "dual_regime",
+            dual_cal,
+            &[
+                ("breakpoint_speed_kmh", m.breakpoint_speed_mps * 3.6),
+                ("breakpoint_time_s", m.breakpoint_time_s),
+                ("final_speed_kmh", m.final_speed_mps * 3.6),
+                ("total_time_s", m.total_time_s),
+                ("a1_mps2", m.a1_mps2()),
+                ("a2_mps2", m.a2_mps2()),
+            ],
+            &m.trajectory(dt, t_end),
+            &reference,
+        ),
         Err(e) => failed("dual_regime", dual_cal, e),
     });
     let ld_cal = "linear regression of acceleration on speed";
     models.push(match &fits.linear_decay {
-        Ok(m) => {
-            let k = m.trajectory(dt, t_end);
-            ModelResult {
-                model: "linear_decay".into(),
-                calibration: ld_cal.into(),
-                parameters: params(&[("am_mps2", m.am_mps2), ("ue_kmh", m.ue_mps * 3.6)]),
-                valid: true,
-                note: None,
-                fit: Some(domain_errors(&k, &reference).into()),
-                trajectory: Some((&k).into()),
-            }
-        }
+        Ok(m) => fitted(
+            "linear_decay",
+            ld_cal,
+            &[("am_mps2", m.am_mps2), ("ue_kmh", m.ue_mps * 3.6)],
+            &m.trajectory(dt, t_end),
+            &reference,
+        ),
         Err(e) => failed("linear_decay", ld_cal, e),
     });
     let searle_cal = "least squares in speed–time (closed form from rest)";
     models.push(match &fits.searle {
-        Ok(m) => {
-            let k = m.trajectory(dt, t_end);
-            let eta_a = m.k_m2ps3 * v.mass_kg / (v.power_kw * 1000.0);
-            ModelResult {
-                model: "searle".into(),
-                calibration: searle_cal.into(),
-                parameters: params(&[("k_m2ps3", m.k_m2ps3), ("eta_a", eta_a)]),
-                valid: true,
-                note: None,
-                fit: Some(domain_errors(&k, &reference).into()),
-                trajectory: Some((&k).into()),
-            }
-        }
+        Ok(m) => fitted(
+            "searle",
+            searle_cal,
+            &[
+                ("k_m2ps3", m.k_m2ps3),
+                ("eta_a", m.k_m2ps3 * v.mass_kg / (v.power_kw * 1000.0)),
+            ],
+            &m.trajectory(dt, t_end),
+            &reference,
+        ),
         Err(e) => failed("searle", searle_cal, e),
     });
     Ok(ComparisonResponse {

@@ -128,6 +128,25 @@ impl From<ModelError> for ApiError {
 }
 
 impl ApiError {
+    /// The same error with every field pointer passed through `f`.
+    #[must_use]
+    pub fn map_pointers(self, f: impl Fn(&str) -> String) -> Self {
+        let fix = |errors: Vec<FieldError>| {
+            errors
+                .into_iter()
+                .map(|e| FieldError {
+                    pointer: f(&e.pointer),
+                    detail: e.detail,
+                })
+                .collect()
+        };
+        match self {
+            Self::Invalid(e) => Self::Invalid(fix(e)),
+            Self::Unreachable(e) => Self::Unreachable(fix(e)),
+            other => other,
+        }
+    }
+
     /// The model error with its field put below `base` (a JSON pointer prefix).
     pub fn from_model_at(base: &str, e: ModelError) -> Self {
         match e {

@@ -252,7 +252,13 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
             .resolve(&state.catalogue, state.limits(), "")
             .map_err(|e| {
                 if req.grades_percent.is_some() {
-                    e.repoint("/road/grade/grade_percent", &format!("/grades_percent/{i}"))
+                    e.map_pointers(|p| {
+                        if p == "/road/grade/grade_percent" {
+                            format!("/grades_percent/{i}")
+                        } else {
+                            p.to_owned()
+                        }
+                    })
                 } else {
                     e
                 }
@@ -353,28 +359,6 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
         out.push_str("</additional>\n");
     }
     Ok(out.into_bytes())
-}
-
-impl ApiError {
-    /// The same error with pointer `from` renamed `to`.
-    fn repoint(self, from: &str, to: &str) -> Self {
-        let fix = |errors: Vec<FieldError>| {
-            errors
-                .into_iter()
-                .map(|mut e| {
-                    if e.pointer == from {
-                        e.pointer = to.to_owned();
-                    }
-                    e
-                })
-                .collect()
-        };
-        match self {
-            Self::Invalid(e) => Self::Invalid(fix(e)),
-            Self::Unreachable(e) => Self::Unreachable(fix(e)),
-            other => other,
-        }
-    }
 }
 
 async fn answer(

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::error::{ApiError, ApiJson, ApiQuery, BodyErrors, FieldError, QueryErrors};
+use super::error::{ApiError, ApiJson, ApiQuery, BodyErrors, QueryErrors};
 use super::output::{
     cached, check_decimals, round, Format, OutputQuery, APPLICATION_JSON, TEXT_CSV,
 };
@@ -452,52 +452,24 @@ impl ApiError {
     /// Model errors of a run carry paths relative to the scenario (`until/speed_kmh`,
     /// `road/grade`); put them at their place in the request body.
     pub fn relocate(self) -> Self {
-        let fix = |errors: Vec<FieldError>| {
-            errors
-                .into_iter()
-                .map(|mut e| {
-                    e.pointer = e
-                        .pointer
-                        .replace("/simulation/road/", "/road/")
-                        .replace("/simulation/road", "/road");
-                    e
-                })
-                .collect()
-        };
-        match self {
-            Self::Invalid(e) => Self::Invalid(fix(e)),
-            Self::Unreachable(e) => Self::Unreachable(fix(e)),
-            other => other,
-        }
+        self.map_pointers(|p| p.replace("/simulation/road", "/road"))
     }
 
     /// Pointers into the nested scenario, turned into the flat query object's parameters
     /// (`/vehicle/mass_kg` → `/mass_kg`, `/simulation/until/time_s` → `/until_time_s`).
     pub fn flatten_pointers(self) -> Self {
-        let fix = |errors: Vec<FieldError>| {
-            errors
-                .into_iter()
-                .map(|mut e| {
-                    let last = e.pointer.rsplit('/').next().unwrap_or("").to_owned();
-                    e.pointer = if e.pointer.starts_with("/grades_percent") {
-                        "/grades_percent".to_owned()
-                    } else if e.pointer.contains("/until/") {
-                        format!("/until_{last}")
-                    } else if last == "grade" || e.pointer.contains("/grade/") {
-                        "/grade_percent".to_owned()
-                    } else {
-                        format!("/{last}")
-                    };
-                    e
-                })
-                .collect()
-        };
-        match self {
-            Self::Invalid(e) => Self::Invalid(fix(e)),
-            Self::Unreachable(e) => Self::Unreachable(fix(e)),
-            Self::TooManySteps(d) => Self::TooManySteps(d),
-            other => other,
-        }
+        self.map_pointers(|p| {
+            let last = p.rsplit('/').next().unwrap_or("");
+            if p.starts_with("/grades_percent") {
+                "/grades_percent".to_owned()
+            } else if p.contains("/until/") {
+                format!("/until_{last}")
+            } else if last == "grade" || p.contains("/grade/") {
+                "/grade_percent".to_owned()
+            } else {
+                format!("/{last}")
+            }
+        })
     }
 }
 
