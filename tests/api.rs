@@ -301,6 +301,13 @@ async fn polynomial_calibration_given_and_from_the_dynamics_model() {
     )
     .await;
     assert_eq!(pointers(&both.problem(422, "invalid-input")), ["/uf_kmh"]);
+    // The trajectory's grid is bounded like any run: 1e5 s every 0.01 s would be 1e7 points.
+    let long = post(
+        "/v1/polynomial/calibration",
+        &json!({"uf_kmh": 100, "xf_m": 1e6, "tf_s": 1e5, "dt_s": 0.01}),
+    )
+    .await;
+    assert_eq!(pointers(&long.problem(422, "too-many-steps")), ["/dt_s"]);
     let none = post("/v1/polynomial/calibration", &json!({"uf_kmh": 100})).await;
     assert_eq!(
         pointers(&none.problem(422, "invalid-input")),
@@ -537,6 +544,11 @@ async fn every_error_class_is_problem_json() {
     // Unbounded work is refused: too many steps, and a speed beyond reach.
     let p = post("/v1/trajectories", &json!({"vehicle": {"id": "dodge-intrepid-1995"}, "simulation": {"dt_s": 0.001, "until": {"time_s": 1000}}})).await.problem(422, "too-many-steps");
     assert!(p["detail"].as_str().unwrap().contains("100000"));
+    assert_eq!(pointers(&p), ["/simulation"]);
+    let q = get("/v1/vehicles/geo-metro-1996/trajectory?dt_s=0.001&until_time_s=1000")
+        .await
+        .problem(422, "too-many-steps");
+    assert_eq!(pointers(&q), ["/dt_s"]);
     let p = post(
         "/v1/trajectories",
         &json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"until": {"speed_kmh": 200}}}),

@@ -89,9 +89,14 @@ pub enum ApiError {
     /// The scenario asks for something the vehicle cannot do (422).
     #[error("unreachable")]
     Unreachable(Vec<FieldError>),
-    /// The run would exceed the step limit (422).
-    #[error("{0}")]
-    TooManySteps(String),
+    /// The run would exceed the step limit (422), with the field that sets the step count.
+    #[error("{detail}")]
+    TooManySteps {
+        /// What was asked and the limit.
+        detail: String,
+        /// JSON pointer to the field that sets the step count.
+        pointer: String,
+    },
     /// No such route (404).
     #[error("not found")]
     NotFound(String),
@@ -122,7 +127,10 @@ impl From<ModelError> for ApiError {
             ModelError::Unreachable { .. } => {
                 Self::Unreachable(vec![FieldError::from_model("", &e)])
             }
-            ModelError::StepLimit { .. } => Self::TooManySteps(e.to_string()),
+            ModelError::StepLimit { .. } => Self::TooManySteps {
+                detail: e.to_string(),
+                pointer: "/simulation".into(),
+            },
         }
     }
 }
@@ -143,6 +151,10 @@ impl ApiError {
         match self {
             Self::Invalid(e) => Self::Invalid(fix(e)),
             Self::Unreachable(e) => Self::Unreachable(fix(e)),
+            Self::TooManySteps { detail, pointer } => Self::TooManySteps {
+                detail,
+                pointer: f(&pointer),
+            },
             other => other,
         }
     }
@@ -186,12 +198,12 @@ impl ApiError {
                 errors.first().map(|e| e.detail.clone()).unwrap_or_default(),
                 errors.clone(),
             ),
-            Self::TooManySteps(d) => (
+            Self::TooManySteps { detail, pointer } => (
                 422,
                 "too-many-steps",
                 "Too many steps",
-                format!("{d}; raise dt_s or ask for a shorter run"),
-                vec![FieldError::new("/simulation", d)],
+                format!("{detail}; raise dt_s or ask for a shorter run"),
+                vec![FieldError::new(pointer, detail)],
             ),
             Self::NotFound(path) => (
                 404,

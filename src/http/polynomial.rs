@@ -135,6 +135,21 @@ pub fn respond(p: &Polynomial, source: &str, dt_s: f64) -> PolynomialResponse {
     }
 }
 
+/// The trajectory's grid must stay within the step limit like any run.
+fn check_grid(state: &AppState, tf_s: f64, dt_s: f64) -> Result<(), ApiError> {
+    let points = (tf_s / dt_s).ceil();
+    if points > state.settings.max_steps as f64 {
+        return Err(ApiError::TooManySteps {
+            detail: format!(
+                "the trajectory from 0 to t_f = {tf_s} s every {dt_s} s would be {points} steps, more than the limit of {}",
+                state.settings.max_steps
+            ),
+            pointer: "/dt_s".into(),
+        });
+    }
+    Ok(())
+}
+
 fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResponse, ApiError> {
     let dt = req.dt_s.unwrap_or(0.1);
     if !(dt.is_finite() && (0.01..=10.0).contains(&dt)) {
@@ -171,6 +186,7 @@ fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResp
             u0_mps: resolved.scenario.simulation.initial_speed_mps(),
         })
         .map_err(|e| ApiError::from_model_at("", e))?;
+        check_grid(state, p.inputs.tf_s, dt)?;
         return Ok(respond(&p, "dynamics_model", dt));
     }
     if let Some(name) = ["road", "driver", "simulation"]
@@ -207,6 +223,7 @@ fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResp
         u0_mps: req.u0_kmh.unwrap_or(0.0) / 3.6,
     })
     .map_err(|e| ApiError::from_model_at("", e))?;
+    check_grid(state, p.inputs.tf_s, dt)?;
     Ok(respond(&p, "given", dt))
 }
 

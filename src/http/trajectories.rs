@@ -462,6 +462,8 @@ impl ApiError {
             let last = p.rsplit('/').next().unwrap_or("");
             if p.starts_with("/grades_percent") {
                 "/grades_percent".to_owned()
+            } else if p == "/simulation" {
+                "/dt_s".to_owned()
             } else if p.contains("/until/") {
                 format!("/until_{last}")
             } else if last == "grade" || p.contains("/grade/") {
