@@ -11,7 +11,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, BodyErrors, FieldError};
-use super::output::{cached, to_json};
+use super::output::{cached_request, to_json};
 use super::polynomial::KinematicsColumns;
 use super::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, UntilRequest, VehicleRequest,
@@ -348,13 +348,9 @@ async fn post_comparison(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ComparisonRequest>,
 ) -> Result<Response, ApiError> {
-    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(
-        &state,
-        format!("comparison|{canonical}"),
-        &headers,
-        move |state| to_json(&compare(state, &req)?),
-    )
+    cached_request(&state, "comparison", req, &headers, |state, req| {
+        to_json(&compare(state, req)?)
+    })
     .await
 }
 

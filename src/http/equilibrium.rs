@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, BodyErrors, FieldError};
-use super::output::{cached, to_json};
+use super::output::{cached_request, to_json};
 use super::scenario::{Resolved, ScenarioRequest, UntilRequest};
 use super::trajectories::VehicleRef;
 use super::AppState;
@@ -97,28 +97,22 @@ async fn post_equilibrium(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ScenarioRequest>,
 ) -> Result<Response, ApiError> {
-    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(
-        &state,
-        format!("equilibrium|{canonical}"),
-        &headers,
-        move |state| {
-            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-            let (e, c) = compute(&req, &resolved)?;
-            to_json(&EquilibriumResponse {
-                vehicle: VehicleRef {
-                    id: resolved.vehicle_id,
-                    name: resolved.vehicle_name,
-                },
-                equilibrium_speed_kmh: e.speed_mps * 3.6,
-                grade_percent: e.grade * 100.0,
-                time_s: e.time_s,
-                distance_m: e.distance_m,
-                reached_speed_kmh: e.reached_speed_mps * 3.6,
-                criterion: c.into(),
-            })
-        },
-    )
+    cached_request(&state, "equilibrium", req, &headers, |state, req| {
+        let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+        let (e, c) = compute(req, &resolved)?;
+        to_json(&EquilibriumResponse {
+            vehicle: VehicleRef {
+                id: resolved.vehicle_id,
+                name: resolved.vehicle_name,
+            },
+            equilibrium_speed_kmh: e.speed_mps * 3.6,
+            grade_percent: e.grade * 100.0,
+            time_s: e.time_s,
+            distance_m: e.distance_m,
+            reached_speed_kmh: e.reached_speed_mps * 3.6,
+            criterion: c.into(),
+        })
+    })
     .await
 }
 

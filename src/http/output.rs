@@ -181,6 +181,32 @@ where
     Ok(res)
 }
 
+/// [`cached`] keyed by `kind` and the request's canonical JSON (its fields in declaration
+/// order, defaults left out), so that equal requests share one answer.
+///
+/// # Errors
+/// Whatever `make` fails with.
+pub async fn cached_request<R, F>(
+    state: &AppState,
+    kind: &str,
+    req: R,
+    headers: &HeaderMap,
+    make: F,
+) -> Result<Response, ApiError>
+where
+    R: Serialize + Send + 'static,
+    F: FnOnce(&AppState, &R) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+{
+    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
+    cached(
+        state,
+        format!("{kind}|{canonical}"),
+        headers,
+        move |state| make(state, &req),
+    )
+    .await
+}
+
 /// JSON bytes of `v`.
 ///
 /// # Errors

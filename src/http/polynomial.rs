@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, BodyErrors, FieldError};
-use super::output::{cached, to_json};
+use super::output::{cached_request, to_json};
 use super::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
@@ -241,13 +241,9 @@ async fn post_calibration(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PolynomialRequest>,
 ) -> Result<Response, ApiError> {
-    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(
-        &state,
-        format!("polynomial|{canonical}"),
-        &headers,
-        move |state| to_json(&calibrate(state, &req)?),
-    )
+    cached_request(&state, "polynomial", req, &headers, |state, req| {
+        to_json(&calibrate(state, req)?)
+    })
     .await
 }
 

@@ -13,7 +13,7 @@ use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, ApiQuery, BodyErrors, FieldError, QueryErrors};
-use super::output::cached;
+use super::output::cached_request;
 use super::scenario::{DriverRequest, GradeRequest, RoadRequest, ScenarioRequest, VehicleRequest};
 use super::AppState;
 use crate::model::profile::accel_profile;
@@ -366,9 +366,8 @@ async fn answer(
     req: SumoRequest,
     headers: &HeaderMap,
 ) -> Result<Response, ApiError> {
-    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    cached(state, format!("sumo|{canonical}"), headers, move |state| {
-        Ok((vtypes(state, &req)?, APPLICATION_XML))
+    cached_request(state, "sumo", req, headers, |state, req| {
+        Ok((vtypes(state, req)?, APPLICATION_XML))
     })
     .await
 }

@@ -12,7 +12,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::error::{ApiError, ApiJson, ApiQuery, BodyErrors, QueryErrors};
 use super::output::{
-    cached, check_decimals, round, Format, OutputQuery, APPLICATION_JSON, TEXT_CSV,
+    cached_request, check_decimals, round, Format, OutputQuery, APPLICATION_JSON, TEXT_CSV,
 };
 use super::scenario::{Resolved, ScenarioQuery, ScenarioRequest};
 use super::AppState;
@@ -379,9 +379,8 @@ async fn answer(
 ) -> Result<Response, ApiError> {
     let decimals = check_decimals(decimals)?;
     let format = Format::negotiate(headers);
-    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
-    let key = format!("trajectory|{format:?}|{decimals:?}|{canonical}");
-    cached(state, key, headers, move |state| {
+    let kind = format!("trajectory|{format:?}|{decimals:?}");
+    cached_request(state, &kind, req, headers, move |state, req| {
         let resolved = req
             .resolve(&state.catalogue, state.limits(), "")
             .map_err(|e| if flat { e.flatten_pointers() } else { e })?;
