@@ -159,22 +159,21 @@ fn params(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
 }
 
 fn compare(state: &AppState, req: &ComparisonRequest) -> Result<ComparisonResponse, ApiError> {
-    let scenario_req = ScenarioRequest {
+    let resolved = ScenarioRequest {
         vehicle: req.vehicle.clone(),
         road: req.road.clone(),
         driver: req.driver.clone(),
-        simulation: SimulationRequest {
-            until: match &req.simulation.until {
-                Some(UntilRequest::Equilibrium(_)) | None => req.simulation.until.clone(),
-                Some(_) => None,
-            },
-            ..req.simulation.clone()
-        },
+        simulation: req.simulation.clone(),
+    }
+    .resolve(&state.catalogue, state.limits(), "")?;
+    // The polynomial's criterion: the run's own if it stops at the equilibrium, else the default.
+    let criterion_until = match &req.simulation.until {
+        until @ Some(UntilRequest::Equilibrium(_)) => until.as_ref(),
+        _ => None,
     };
-    let resolved = req_resolve(state, req)?;
     let s = &resolved.scenario;
     // The polynomial: (u_f, x_f, t_f) from the dynamics model (the paper's calibration).
-    let (eq, criterion) = super::equilibrium::compute(&scenario_req, &resolved)?;
+    let (eq, criterion) = super::equilibrium::compute(criterion_until, &resolved)?;
     let poly = Polynomial::calibrate(PolynomialInputs {
         uf_mps: eq.speed_mps,
         xf_m: eq.distance_m,
@@ -318,19 +317,6 @@ fn compare(state: &AppState, req: &ComparisonRequest) -> Result<ComparisonRespon
         reference_trajectory: (&reference).into(),
         models,
     })
-}
-
-fn req_resolve(
-    state: &AppState,
-    req: &ComparisonRequest,
-) -> Result<super::scenario::Resolved, ApiError> {
-    ScenarioRequest {
-        vehicle: req.vehicle.clone(),
-        road: req.road.clone(),
-        driver: req.driver.clone(),
-        simulation: req.simulation.clone(),
-    }
-    .resolve(&state.catalogue, state.limits(), "")
 }
 
 /// All five models on one scenario (the paper's Figure 3): the dynamics model; the

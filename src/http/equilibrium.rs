@@ -65,10 +65,10 @@ pub struct EquilibriumResponse {
 
 /// `u_f`, `t_f`, `x_f` of a resolved scenario, under its `until.equilibrium` criterion.
 pub fn compute(
-    req: &ScenarioRequest,
+    until: Option<&UntilRequest>,
     resolved: &Resolved,
 ) -> Result<(Equilibrium, EquilibriumCriterion), ApiError> {
-    let criterion = match &req.simulation.until {
+    let criterion = match until {
         None => EquilibriumCriterion::default(),
         Some(UntilRequest::Equilibrium(c)) => c.to_model("/simulation/until/equilibrium").map_err(|e| ApiError::Invalid(vec![e]))?,
         Some(_) => {
@@ -99,7 +99,7 @@ async fn post_equilibrium(
 ) -> Result<Response, ApiError> {
     cached_request(&state, "equilibrium", req, &headers, |state, req| {
         let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-        let (e, c) = compute(req, &resolved)?;
+        let (e, c) = compute(req.simulation.until.as_ref(), &resolved)?;
         to_json(&EquilibriumResponse {
             vehicle: VehicleRef {
                 id: resolved.vehicle_id,

@@ -178,7 +178,7 @@ fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResp
             simulation: req.simulation.clone().unwrap_or_default(),
         };
         let resolved = scenario.resolve(&state.catalogue, state.limits(), "")?;
-        let (e, _) = super::equilibrium::compute(&scenario, &resolved)?;
+        let (e, _) = super::equilibrium::compute(scenario.simulation.until.as_ref(), &resolved)?;
         let p = Polynomial::calibrate(PolynomialInputs {
             uf_mps: e.speed_mps,
             xf_m: e.distance_m,
