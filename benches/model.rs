@@ -2,9 +2,10 @@
 //! equilibrium criterion, about 1500 steps) and the equilibrium speed alone.
 
 use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::{simulate, Driver, Scenario, Simulation};
-use accel_profiles::model::equilibrium::equilibrium_speed_mps;
-use accel_profiles::model::road::Road;
+use accel_profiles::model::dynamics::road::Road;
+use accel_profiles::model::dynamics::{
+    equilibrium_speed_mps, simulate, Driver, Scenario, Simulation,
+};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn model(c: &mut Criterion) {
@@ -31,8 +32,10 @@ fn model(c: &mut Criterion) {
 }
 
 fn served(c: &mut Criterion) {
+    use accel_profiles::http::common::VehicleRef;
+    use accel_profiles::http::encode::json::json_body;
+    use accel_profiles::http::encode::trajectory::respond;
     use accel_profiles::http::scenario::{Limits, ScenarioRequest, VehicleRequest};
-    use accel_profiles::http::trajectories::{json_body, respond, run};
     let catalogue = Catalogue::builtin();
     let req = ScenarioRequest {
         vehicle: VehicleRequest {
@@ -44,22 +47,17 @@ fn served(c: &mut Criterion) {
     let resolved = req
         .resolve(&catalogue, Limits { max_steps: 100_000 }, "")
         .unwrap();
+    let vehicle = VehicleRef::from(&resolved);
+    let run = |r: &accel_profiles::http::scenario::Resolved| simulate(&r.scenario).unwrap();
     let mut g = c.benchmark_group("trajectory/computed_and_serialised");
     g.bench_function("one_buffer", |b| {
-        b.iter(|| json_body(&resolved, &run(black_box(&resolved)).unwrap(), None).unwrap())
+        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), None).unwrap())
     });
     g.bench_function("serde_struct", |b| {
-        b.iter(|| {
-            serde_json::to_vec(&respond(
-                &resolved,
-                &run(black_box(&resolved)).unwrap(),
-                None,
-            ))
-            .unwrap()
-        })
+        b.iter(|| serde_json::to_vec(&respond(&vehicle, &run(black_box(&resolved)), None)).unwrap())
     });
     g.bench_function("one_buffer_decimals_3", |b| {
-        b.iter(|| json_body(&resolved, &run(black_box(&resolved)).unwrap(), Some(3)).unwrap())
+        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), Some(3)).unwrap())
     });
     g.finish();
 }

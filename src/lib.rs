@@ -4,11 +4,15 @@
 //!   polynomial, dual-regime, linear-decay and Searle models, calibration and comparison),
 //!   knowing nothing of HTTP;
 //! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary;
-//! - [`http`]: the REST API over both; [`config`]: the server's flags.
+//! - [`export`]: the acceleration profile for other tools (SUMO's vType);
+//! - [`http`]: the REST API over them; [`config`]: the server's flags.
+//!
+//! Imports only go down: `main → config → http → export → catalogue → model`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod catalogue;
 pub mod config;
+pub mod export;
 pub mod http;
 pub mod model;

@@ -2,17 +2,15 @@
 //! and identities between models, and properties for every valid input.
 
 use accel_profiles::catalogue::Catalogue;
+use accel_profiles::model::comparison::polynomial::{Polynomial, PolynomialInputs};
+use accel_profiles::model::comparison::searle::Searle;
+use accel_profiles::model::dynamics::grade::GradeProfile;
+use accel_profiles::model::dynamics::road::{Road, RoadSpec};
+use accel_profiles::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use accel_profiles::model::dynamics::{
-    forces, simulate, Driver, Limit, Scenario, Simulation, StopCondition, StopReason,
+    equilibrium, equilibrium_speed_mps, forces, simulate, Driver, EquilibriumCriterion, Limit,
+    Scenario, Simulation, StopCondition, StopReason,
 };
-use accel_profiles::model::equilibrium::{
-    equilibrium, equilibrium_speed_mps, EquilibriumCriterion,
-};
-use accel_profiles::model::grade::GradeProfile;
-use accel_profiles::model::polynomial::{Polynomial, PolynomialInputs};
-use accel_profiles::model::road::{Road, RoadSpec};
-use accel_profiles::model::searle::Searle;
-use accel_profiles::model::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use accel_profiles::model::ModelError;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
@@ -109,9 +107,9 @@ fn magnitudes_of_model_md_9_on_the_smart_road() {
         ))
         .unwrap();
         (
-            run.speed_mps.last().unwrap() * 3.6,
-            run.accel_mps2[0],
-            run.limit[0],
+            run.trajectory.speed_mps.last().unwrap() * 3.6,
+            run.trajectory.accel_mps2[0],
+            run.trajectory.limit[0],
         )
     };
     let (s10, _, _) = at_1600("chevrolet-s10-1995");
@@ -135,11 +133,11 @@ fn first_step_is_the_hand_calculation_of_eq_24_25() {
     let f = 9.8066 * 0.535 * 2040.0 * 0.6;
     let r = 9.8066 * 2040.0 * 1.25e-3 * 4.575;
     let a1 = (f - r) / 2040.0;
-    assert_relative_eq!(run.accel_mps2[0], a1, max_relative = 1e-12);
-    assert_relative_eq!(run.speed_mps[1], a1 * 0.1, max_relative = 1e-12);
-    assert_relative_eq!(run.x_m[1], a1 * 0.1 * 0.1, max_relative = 1e-12);
-    assert_eq!(run.len(), 3);
-    assert_eq!(run.stop, Some(StopReason::Time));
+    assert_relative_eq!(run.trajectory.accel_mps2[0], a1, max_relative = 1e-12);
+    assert_relative_eq!(run.trajectory.speed_mps[1], a1 * 0.1, max_relative = 1e-12);
+    assert_relative_eq!(run.trajectory.x_m[1], a1 * 0.1 * 0.1, max_relative = 1e-12);
+    assert_eq!(run.trajectory.len(), 3);
+    assert_eq!(run.summary.stop, StopReason::Time);
 }
 
 #[test]
@@ -174,8 +172,8 @@ fn searle_identity_with_the_dynamics_model() {
                 .unwrap(),
         })
         .unwrap();
-        assert!(run.limit.iter().all(|l| *l == Limit::Power));
-        errors.push((run.speed_mps.last().unwrap() - u_exact).abs());
+        assert!(run.trajectory.limit.iter().all(|l| *l == Limit::Power));
+        errors.push((run.trajectory.speed_mps.last().unwrap() - u_exact).abs());
     }
     assert!(errors[2] < 1e-3 * u_exact, "{errors:?}");
     assert!(
@@ -214,8 +212,11 @@ fn smoothing_delays_the_start_and_is_step_independent() {
     };
     let (a, b) = (run(0.1), run(0.05));
     let raw = (forces(&v, &Road::flat(), 0.0, 0.0).net_n()) / 2040.0;
-    assert_relative_eq!(a.accel_mps2[0], 0.08 * raw, max_relative = 1e-12);
-    let (ua, ub) = (a.speed_mps.last().unwrap(), b.speed_mps.last().unwrap());
+    assert_relative_eq!(a.trajectory.accel_mps2[0], 0.08 * raw, max_relative = 1e-12);
+    let (ua, ub) = (
+        a.trajectory.speed_mps.last().unwrap(),
+        b.trajectory.speed_mps.last().unwrap(),
+    );
     assert!((ua - ub).abs() < 0.01 * ua, "{ua} vs {ub}");
 }
 
@@ -228,8 +229,8 @@ fn a_grade_beyond_the_friction_limit_leaves_the_vehicle_at_rest() {
         StopCondition::Time { t_s: 10.0 },
     );
     let run = simulate(&s).unwrap();
-    assert_eq!(run.stop, Some(StopReason::CannotMove));
-    assert_eq!(run.speed_mps, vec![0.0]);
+    assert_eq!(run.summary.stop, StopReason::CannotMove);
+    assert_eq!(run.trajectory.speed_mps, vec![0.0]);
     let e = equilibrium(&s, EquilibriumCriterion::default()).unwrap_err();
     assert!(matches!(e, ModelError::Unreachable { .. }), "{e:?}");
 }
@@ -241,7 +242,10 @@ fn unreachable_speed_is_an_error_not_a_loop() {
         Road::flat(),
         StopCondition::Speed { speed_kmh: 250.0 },
     );
-    assert_eq!(simulate(&s).unwrap_err().field(), "until/speed_kmh");
+    assert_eq!(
+        simulate(&s).unwrap_err().field(),
+        "simulation/until/speed_kmh"
+    );
     // Eq 34's grade is least at its end (2.608 % at 1600 m): a speed above that grade's u_f
     // is refused before any step is taken.
     let v = vehicle("dodge-intrepid-1995");
@@ -287,8 +291,8 @@ fn speed_criteria_stop_near_the_equilibrium() {
             StopCondition::Equilibrium(c),
         ))
         .unwrap();
-        let u = *run.speed_mps.last().unwrap();
-        let before = run.speed_mps[run.len() - 2];
+        let u = *run.trajectory.speed_mps.last().unwrap();
+        let before = run.trajectory.speed_mps[run.trajectory.len() - 2];
         assert!(
             c.is_met(0.0, u, Some(uf)) && !c.is_met(1.0, before, Some(uf)),
             "{c:?}"
@@ -346,17 +350,53 @@ proptest! {
         let (least, _) = r.grade().grade_range();
         let ceiling = equilibrium_speed_mps(&v, &r, least).unwrap_or(0.0);
         let run = simulate(&scenario(v, r, StopCondition::Time { t_s: 120.0 })).unwrap();
-        for w in run.x_m.windows(2) { prop_assert!(w[1] >= w[0]); }
-        for &s in &run.speed_mps {
+        for w in run.trajectory.x_m.windows(2) { prop_assert!(w[1] >= w[0]); }
+        for &s in &run.trajectory.speed_mps {
             prop_assert!(s.is_finite() && s >= 0.0);
             prop_assert!(s <= ceiling * (1.0 + 1e-9) + 1e-12, "{} > {}", s, ceiling);
         }
     }
 
-    /// For any inputs at all, finite or not, building the model types and running them
-    /// returns a value or an error and never panics.
+    /// For any input the validators accept (the whole documented range of every field: any
+    /// vehicle, grade from −50 % to 50 %, friction, step, initial speed, stop condition and
+    /// driver), running the model returns a run or an error, never panics; a run has finite
+    /// values, at most `max_steps + 1` rows, and a summary that agrees with its last row.
     #[test]
-    fn nothing_panics(
+    fn valid_inputs_run_or_are_refused(
+        p in 1.0..5000.0f64, e in 0.01..=1.0f64, m in 10.0..100000.0f64, f in 0.01..=1.0f64,
+        a in 0.01..50.0f64, cd in 0.01..3.0f64, g in -50.0..=50.0f64, mu in 0.01..=1.5f64,
+        dt in 0.001..=1.0f64, u0 in 0.0..=400.0f64, until in 0.001..1.0e4f64, kind in 0..6u8,
+        gamma in 0.01..=1.0f64, alpha in proptest::option::of(0.01..=1.0f64),
+    ) {
+        let v = Vehicle::new(VehicleSpec { power_kw: p, efficiency: e, mass_kg: m,
+            tractive_axle_fraction: f, frontal_area_m2: a, drag_coefficient: cd,
+            power_factor: PowerFactor::FULL }).unwrap();
+        let r = Road::new(RoadSpec { friction_coefficient: mu,
+            ..RoadSpec::with_grade(GradeProfile::constant_percent(g).unwrap()) }).unwrap();
+        let cond = match kind {
+            0 => StopCondition::Time { t_s: until.min(dt * 19_000.0) },
+            1 => StopCondition::Distance { x_m: until },
+            2 => StopCondition::Speed { speed_kmh: u0 + until.min(400.0 - u0).max(1e-3) },
+            3 => StopCondition::Equilibrium(EquilibriumCriterion::AccelBelow { accel_mps2: until.min(10.0) }),
+            4 => StopCondition::Equilibrium(EquilibriumCriterion::WithinKmh { speed_kmh: until.min(100.0) }),
+            _ => StopCondition::Equilibrium(EquilibriumCriterion::FractionOfSpeed { fraction: (until / 1.0e4).min(0.999) }),
+        };
+        let Ok(sim) = Simulation::new(dt, u0, cond, 20_000) else { return Ok(()) };
+        let s = Scenario { vehicle: v, road: r, driver: Driver::new(gamma, alpha).unwrap(), simulation: sim };
+        if let Ok(run) = simulate(&s) {
+            let t = &run.trajectory;
+            prop_assert!(t.len() <= 20_001);
+            prop_assert!(t.speed_mps.iter().chain(&t.x_m).chain(&t.accel_mps2).all(|x| x.is_finite()));
+            prop_assert_eq!(run.summary.rows, t.len());
+            prop_assert_eq!(run.summary.final_speed_mps, *t.speed_mps.last().unwrap());
+        }
+        let _ = equilibrium(&s, EquilibriumCriterion::default());
+    }
+
+    /// For any inputs at all, finite or not, building the model types returns a value or an
+    /// error (non-finite and out-of-range values are refused) and never panics.
+    #[test]
+    fn garbage_is_refused_without_panic(
         p in prop::num::f64::ANY, e in prop::num::f64::ANY, m in prop::num::f64::ANY,
         g in prop::num::f64::ANY, dt in prop::num::f64::ANY, until in prop::num::f64::ANY,
         kind in 0..4u8,
@@ -370,11 +410,9 @@ proptest! {
             _ => StopCondition::Equilibrium(EquilibriumCriterion::AccelBelow { accel_mps2: until }),
         };
         let built = (Vehicle::new(spec), GradeProfile::constant_percent(g), Simulation::new(dt, 0.0, cond, 20_000));
-        if let (Ok(v), Ok(g), Ok(sim)) = built {
-            let s = Scenario { vehicle: v, road: road(g, 1.0), driver: Driver::default(), simulation: sim };
-            let _ = simulate(&s);
-            let _ = equilibrium(&s, EquilibriumCriterion::default());
-        }
+        if !p.is_finite() { prop_assert!(built.0.is_err()); }
+        if !g.is_finite() { prop_assert!(built.1.is_err()); }
+        if !dt.is_finite() { prop_assert!(built.2.is_err()); }
         let _ = Polynomial::calibrate(PolynomialInputs { uf_mps: p, xf_m: e, tf_s: m, u0_mps: g });
     }
 }

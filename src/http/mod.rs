@@ -1,29 +1,33 @@
 //! The HTTP layer: translates requests to model calls and model results to responses.
 //! `app(state)` builds the exact production router, used by `main` and by the tests.
+//!
+//! - [`endpoints`]: one file per endpoint group, each read top to bottom;
+//! - [`scenario`]: the request types of a scenario and their translation to the model's;
+//! - [`encode`]: the trajectory's column table and its JSON and CSV writers;
+//! - [`common`], [`cache`]: what several endpoints use (formats, rounding, the response
+//!   cache and ETags);
+//! - [`state`], [`extract`], [`error`], [`responses`], [`observe`]: the shared state, the
+//!   extractors, the problem+json errors and their OpenAPI responses, logs and metrics.
 
-pub mod comparisons;
-pub mod dashboard;
-pub mod equilibrium;
+pub mod cache;
+pub mod common;
+pub mod encode;
+pub mod endpoints;
 pub mod error;
-pub mod ops;
-pub mod output;
-pub mod polynomial;
+pub mod extract;
+pub mod observe;
+pub mod responses;
 pub mod scenario;
-pub mod sumo;
-pub mod trajectories;
-pub mod vehicles;
-
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+pub mod state;
 
 use axum::error_handling::HandleErrorLayer;
-use axum::extract::{MatchedPath, Request};
+use axum::extract::Request;
 use axum::http::{header, HeaderName, HeaderValue, Method, Uri};
 use axum::middleware::{self, Next};
-use axum::response::{IntoResponse, Response};
-use axum::{BoxError, Router};
+use axum::response::IntoResponse;
+use axum::{BoxError, Extension, Router};
 use bytes::Bytes;
+use tower::util::option_layer;
 use tower::ServiceBuilder;
 use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
@@ -31,109 +35,12 @@ use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetReques
 use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
-use crate::catalogue::Catalogue;
-use error::{ApiError, BodyLimit};
-use scenario::Limits;
-
-/// Settings of the HTTP layer.
-#[derive(Debug, Clone)]
-pub struct Settings {
-    /// Bytes of computed responses the cache may hold.
-    pub cache_bytes: u64,
-    /// Longest a request may take.
-    pub request_timeout: Duration,
-    /// Largest request body, bytes.
-    pub body_limit: usize,
-    /// Most requests in flight; more are answered 503 at once.
-    pub concurrency_limit: usize,
-    /// Origins allowed by CORS (`*` for any); empty for none.
-    pub cors_origins: Vec<String>,
-    /// Most integration steps of one run.
-    pub max_steps: usize,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            cache_bytes: 48 * 1024 * 1024,
-            request_timeout: Duration::from_secs(10),
-            body_limit: 2 * 1024 * 1024,
-            concurrency_limit: 512,
-            cors_origins: Vec::new(),
-            max_steps: 100_000,
-        }
-    }
-}
-
-/// A computed response body, shared between requests that ask the same.
-#[derive(Debug)]
-pub struct Cached {
-    /// The body.
-    pub body: Bytes,
-    /// Its media type.
-    pub content_type: &'static str,
-    /// Its entity tag (quoted).
-    pub etag: HeaderValue,
-}
-
-/// What every handler shares: the catalogue, the response cache, the settings.
-#[derive(Clone)]
-pub struct AppState {
-    /// The vehicles, loaded and validated once.
-    pub catalogue: Arc<Catalogue>,
-    /// Computed responses by canonical request.
-    pub cache: moka::sync::Cache<String, Arc<Cached>>,
-    /// The settings.
-    pub settings: Arc<Settings>,
-    /// Cleared when shutdown begins: `/readyz` then answers 503.
-    pub ready: Arc<AtomicBool>,
-    /// The Prometheus recorder's handle.
-    pub metrics: metrics_exporter_prometheus::PrometheusHandle,
-    /// The OpenAPI document, serialised once.
-    pub openapi_json: Bytes,
-    /// Permits for computations running at once (twice the cores).
-    pub compute: Arc<tokio::sync::Semaphore>,
-}
-
-impl AppState {
-    /// State over `catalogue` with `settings`.
-    pub fn new(catalogue: Catalogue, settings: Settings) -> Self {
-        let cache = moka::sync::Cache::builder()
-            .weigher(|k: &String, v: &Arc<Cached>| {
-                u32::try_from(k.len() + v.body.len() + 64).unwrap_or(u32::MAX)
-            })
-            .max_capacity(settings.cache_bytes)
-            .build();
-        let openapi_json = Bytes::from(
-            openapi()
-                .to_pretty_json()
-                .expect("the OpenAPI document serialises"),
-        );
-        Self {
-            catalogue: Arc::new(catalogue),
-            cache,
-            settings: Arc::new(settings),
-            ready: Arc::new(AtomicBool::new(true)),
-            metrics: ops::metrics_handle(),
-            openapi_json,
-            compute: Arc::new(tokio::sync::Semaphore::new(
-                2 * std::thread::available_parallelism().map_or(2, std::num::NonZeroUsize::get),
-            )),
-        }
-    }
-
-    /// Limits put on scenarios.
-    pub fn limits(&self) -> Limits {
-        Limits {
-            max_steps: self.settings.max_steps,
-        }
-    }
-
-    /// Marks the service as shutting down.
-    pub fn begin_shutdown(&self) {
-        self.ready.store(false, Ordering::SeqCst);
-    }
-}
+use endpoints::{
+    comparisons, dashboard, equilibrium, ops, polynomial, sumo, trajectories, vehicles,
+};
+use error::ApiError;
+use extract::BodyLimit;
+pub use state::{AppState, Cached, Settings};
 
 /// The document's top level; the paths come from the routers.
 #[derive(OpenApi)]
@@ -170,7 +77,12 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
 
 /// The production router with every layer.
 pub fn app(state: AppState) -> Router {
-    let (router, _) = routes().split_for_parts();
+    let (router, document) = routes().split_for_parts();
+    let document = Bytes::from(
+        document
+            .to_pretty_json()
+            .expect("the OpenAPI document serialises"),
+    );
     let settings = state.settings.clone();
     let request_id = HeaderName::from_static("x-request-id");
     let cors = if settings.cors_origins.is_empty() {
@@ -203,6 +115,7 @@ pub fn app(state: AppState) -> Router {
     router
         .merge(ops::docs_router())
         .merge(dashboard::assets_router())
+        .layer(Extension(ops::OpenApiJson(document)))
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
         .layer(axum::extract::DefaultBodyLimit::max(body_limit))
@@ -228,7 +141,7 @@ pub fn app(state: AppState) -> Router {
                 ))
                 .timeout(settings.request_timeout),
         )
-        .layer(middleware::from_fn(observe))
+        .layer(middleware::from_fn(observe::observe))
         .layer(tower_http::catch_panic::CatchPanicLayer::custom(|_| {
             ApiError::Internal("a handler panicked".into()).into_response()
         }))
@@ -236,35 +149,4 @@ pub fn app(state: AppState) -> Router {
         .layer(SetRequestIdLayer::new(request_id, MakeRequestUuid))
         .layer(option_layer(cors))
         .with_state(state)
-}
-
-fn option_layer<L>(l: Option<L>) -> tower::util::Either<L, tower::layer::util::Identity> {
-    match l {
-        Some(l) => tower::util::Either::Left(l),
-        None => tower::util::Either::Right(tower::layer::util::Identity::new()),
-    }
-}
-
-/// One log line and the metrics for each request: method, matched route, status, latency.
-async fn observe(req: Request, next: Next) -> Response {
-    let start = Instant::now();
-    let method = req.method().clone();
-    let route = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map_or_else(|| "unmatched".to_owned(), |p| p.as_str().to_owned());
-    let id = req
-        .headers()
-        .get("x-request-id")
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("")
-        .to_owned();
-    let res = next.run(req).await;
-    let latency = start.elapsed();
-    let status = res.status().as_u16();
-    metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
-    metrics::histogram!("http_request_duration_seconds", "route" => route.clone())
-        .record(latency.as_secs_f64());
-    tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "request");
-    res
 }

@@ -1,78 +1,21 @@
-//! The physics of Rakha, Snare & Dion (2004), as `../shared/MODEL.md` states it.
+//! The physics of Rakha, Snare & Dion (2004), as `docs/model.md` states it.
 //!
 //! Nothing here knows about HTTP or JSON: pure functions over plain, validated types.
 //! Every quantity is SI inside (m, s, m/s, N, W); speeds in km/h appear only where the
 //! paper writes them (the force formulas) and in names that say so (`_kmh`).
+//!
+//! - [`dynamics`]: the Rakha–Lucic vehicle dynamics model (Eq 20–35) and its equilibrium;
+//! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
+//!   the five-domain goodness of fit (its Figure 3);
+//! - [`kinematics`]: a trajectory of any model on a common time base;
+//! - [`numeric`], [`units`], [`error`]: what the others share.
 
-pub mod calibration;
-pub mod dual_regime;
+pub mod comparison;
 pub mod dynamics;
-pub mod equilibrium;
 pub mod error;
-pub mod grade;
-pub mod linear_decay;
-pub mod polynomial;
-pub mod profile;
-pub mod road;
-pub mod searle;
-pub mod spline;
+pub mod kinematics;
+pub mod numeric;
 pub mod units;
-pub mod vehicle;
 
 pub use error::ModelError;
-
-/// A trajectory of any model as four columns on a common time base: what the comparison
-/// models give and what the five-domain fit compares (§6).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Kinematics {
-    /// Time, s.
-    pub t_s: Vec<f64>,
-    /// Distance, m.
-    pub x_m: Vec<f64>,
-    /// Speed, m/s.
-    pub speed_mps: Vec<f64>,
-    /// Acceleration, m/s².
-    pub accel_mps2: Vec<f64>,
-}
-
-impl Kinematics {
-    /// `f(t) = (x, u, a)` on the grid `0, dt, 2dt, …` up to and including `t_end_s`.
-    pub fn sample(dt_s: f64, t_end_s: f64, f: impl Fn(f64) -> (f64, f64, f64)) -> Self {
-        let n = (t_end_s / dt_s).ceil().max(0.0) as usize;
-        let mut k = Self {
-            t_s: Vec::with_capacity(n + 1),
-            x_m: Vec::with_capacity(n + 1),
-            speed_mps: Vec::with_capacity(n + 1),
-            accel_mps2: Vec::with_capacity(n + 1),
-        };
-        for i in 0..=n {
-            let t = ((i as f64 * dt_s * 1e9).round() / 1e9).min(t_end_s);
-            let (x, u, a) = f(t);
-            k.t_s.push(t);
-            k.x_m.push(x);
-            k.speed_mps.push(u);
-            k.accel_mps2.push(a);
-        }
-        k
-    }
-
-    /// The time, distance, speed and acceleration columns of a dynamics-model run.
-    pub fn from_trajectory(run: &dynamics::Trajectory) -> Self {
-        Self {
-            t_s: run.t_s.clone(),
-            x_m: run.x_m.clone(),
-            speed_mps: run.speed_mps.clone(),
-            accel_mps2: run.accel_mps2.clone(),
-        }
-    }
-
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.t_s.len()
-    }
-
-    /// Whether there are no samples.
-    pub fn is_empty(&self) -> bool {
-        self.t_s.is_empty()
-    }
-}
+pub use kinematics::Kinematics;

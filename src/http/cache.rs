@@ -1,0 +1,121 @@
+//! The response cache and entity tags: a body is a pure function of the canonical request,
+//! computed once on the blocking pool and shared by every request that asks the same.
+
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use bytes::Bytes;
+use serde::Serialize;
+
+use super::error::ApiError;
+use super::state::{AppState, Cached};
+
+/// Entity tag of the answer to a canonical request: a body is a pure function of the
+/// request and the service's version, so hashing those (a few hundred bytes) tags it as
+/// well as hashing the body would (hundreds of kB, measured at ~100 µs with SipHash).
+pub fn etag_of(key: &str, body_len: usize) -> HeaderValue {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    env!("CARGO_PKG_VERSION").hash(&mut h);
+    key.hash(&mut h);
+    HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), body_len))
+        .expect("hex is a valid header value")
+}
+
+fn not_modified(headers: &HeaderMap, etag: &HeaderValue) -> bool {
+    headers
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| {
+            v.split(',').any(|t| {
+                let t = t.trim();
+                t == "*" || t.trim_start_matches("W/") == etag.to_str().unwrap_or("")
+            })
+        })
+}
+
+/// Answers from the cache under `key`, or computes the body with `make`, caches it and
+/// answers. Sets `ETag`; answers 304 when `If-None-Match` matches.
+///
+/// The computation runs on the blocking pool, at most [`AppState::compute`]'s permits at a
+/// time (twice the cores), so that the async workers keep accepting and answering, and the
+/// memory of runs in progress stays bounded.
+///
+/// # Errors
+/// Whatever `make` fails with (errors are not cached).
+pub async fn cached<F>(
+    state: &AppState,
+    key: String,
+    headers: &HeaderMap,
+    make: F,
+) -> Result<Response, ApiError>
+where
+    F: FnOnce(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+{
+    let entry = if let Some(hit) = state.cache.get(&key) {
+        metrics::counter!("cache_hits_total").increment(1);
+        hit
+    } else {
+        metrics::counter!("cache_misses_total").increment(1);
+        let _permit = state
+            .compute
+            .acquire()
+            .await
+            .map_err(|e| ApiError::Internal(e.to_string()))?;
+        let worker = state.clone();
+        let (mut body, content_type) = tokio::task::spawn_blocking(move || make(&worker))
+            .await
+            .map_err(|e| ApiError::Internal(e.to_string()))??;
+        // A grown Vec may hold up to twice its length: the cache must weigh what it holds.
+        body.shrink_to_fit();
+        let etag = etag_of(&key, body.len());
+        let entry = Arc::new(Cached {
+            body: Bytes::from(body),
+            content_type,
+            etag,
+        });
+        state.cache.insert(key, entry.clone());
+        entry
+    };
+    let mut res = if not_modified(headers, &entry.etag) {
+        StatusCode::NOT_MODIFIED.into_response()
+    } else {
+        (
+            [(
+                header::CONTENT_TYPE,
+                HeaderValue::from_static(entry.content_type),
+            )],
+            entry.body.clone(),
+        )
+            .into_response()
+    };
+    res.headers_mut().insert(header::ETAG, entry.etag.clone());
+    Ok(res)
+}
+
+/// [`cached`] keyed by `kind` and the request's canonical JSON (its fields in declaration
+/// order, defaults left out), so that equal requests share one answer.
+///
+/// # Errors
+/// Whatever `make` fails with.
+pub async fn cached_request<R, F>(
+    state: &AppState,
+    kind: &str,
+    req: R,
+    headers: &HeaderMap,
+    make: F,
+) -> Result<Response, ApiError>
+where
+    R: Serialize + Send + 'static,
+    F: FnOnce(&AppState, &R) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+{
+    let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
+    cached(
+        state,
+        format!("{kind}|{canonical}"),
+        headers,
+        move |state| make(state, &req),
+    )
+    .await
+}

@@ -1,0 +1,200 @@
+//! What several endpoints use: the response's vehicle, output options and rounding, content
+//! negotiation, model trajectories as columns, the names of limits and stop reasons.
+
+use axum::http::{header, HeaderMap};
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
+
+use super::error::{ApiError, FieldError};
+use super::scenario::Resolved;
+use crate::model::dynamics::{Limit, StopReason};
+use crate::model::units::mps_to_kmh;
+use crate::model::Kinematics;
+
+/// The media type of CSV answers.
+pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
+/// The media type of JSON answers.
+pub const APPLICATION_JSON: &str = "application/json";
+
+/// Output options of the POST endpoints, given in the query string.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct OutputQuery {
+    /// Round output values to this many decimals, 0 to 12 (default: full precision). Shrinks
+    /// the body for clients that need fewer digits.
+    #[param(maximum = 12)]
+    pub decimals: Option<u8>,
+}
+
+/// Checks `decimals`.
+///
+/// # Errors
+/// 422 naming `/decimals` above 12.
+pub fn check_decimals(d: Option<u8>) -> Result<Option<u8>, ApiError> {
+    match d {
+        Some(d) if d > 12 => Err(ApiError::Invalid(vec![FieldError::new(
+            "/decimals",
+            "must be an integer in [0, 12]",
+        )])),
+        other => Ok(other),
+    }
+}
+
+/// Rounds `v` to `decimals` places (none: unchanged).
+#[inline]
+pub fn round(v: f64, decimals: Option<u8>) -> f64 {
+    match decimals {
+        None => v,
+        Some(d) => {
+            let p = 10f64.powi(i32::from(d));
+            let r = (v * p).round() / p;
+            if r.is_finite() {
+                r
+            } else {
+                v
+            }
+        }
+    }
+}
+
+/// The format a client asked for with `Accept`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// `application/json` (the default).
+    Json,
+    /// `text/csv`.
+    Csv,
+}
+
+impl Format {
+    /// CSV when `Accept` prefers `text/csv`, else JSON.
+    pub fn negotiate(headers: &HeaderMap) -> Self {
+        let accept = headers
+            .get(header::ACCEPT)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("");
+        let mut best = (Self::Json, -1.0f32);
+        for part in accept.split(',') {
+            let mut it = part.split(';');
+            let media = it.next().unwrap_or("").trim().to_ascii_lowercase();
+            let q = it
+                .find_map(|p| {
+                    p.trim()
+                        .strip_prefix("q=")
+                        .and_then(|q| q.parse::<f32>().ok())
+                })
+                .unwrap_or(1.0);
+            let f = match media.as_str() {
+                "text/csv" => Self::Csv,
+                "application/json" | "*/*" | "application/*" => Self::Json,
+                _ => continue,
+            };
+            if q > best.1 {
+                best = (f, q);
+            }
+        }
+        best.0
+    }
+}
+
+/// JSON bytes of `v`.
+///
+/// # Errors
+/// 500 if serialisation fails (it does not for these types).
+pub fn to_json<T: Serialize>(v: &T) -> Result<(Vec<u8>, &'static str), ApiError> {
+    serde_json::to_vec(v)
+        .map(|b| (b, APPLICATION_JSON))
+        .map_err(|e| ApiError::Internal(e.to_string()))
+}
+
+/// Which limit sets the tractive force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitName {
+    /// Engine power.
+    Power,
+    /// Tyre–pavement friction.
+    Friction,
+}
+
+impl From<Limit> for LimitName {
+    fn from(l: Limit) -> Self {
+        match l {
+            Limit::Power => Self::Power,
+            Limit::Friction => Self::Friction,
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum StopName {
+    /// `until.time_s` reached.
+    Time,
+    /// `until.distance_m` reached.
+    Distance,
+    /// `until.speed_kmh` reached.
+    Speed,
+    /// The equilibrium criterion met.
+    Equilibrium,
+    /// At rest with F ≤ R: the vehicle cannot move here and stays at rest.
+    CannotMove,
+}
+
+impl From<StopReason> for StopName {
+    fn from(s: StopReason) -> Self {
+        match s {
+            StopReason::Time => Self::Time,
+            StopReason::Distance => Self::Distance,
+            StopReason::Speed => Self::Speed,
+            StopReason::Equilibrium => Self::Equilibrium,
+            StopReason::CannotMove => Self::CannotMove,
+        }
+    }
+}
+
+/// The vehicle a response is about.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct VehicleRef {
+    /// Catalogue id, if from the catalogue.
+    pub id: Option<String>,
+    /// Name, if known.
+    pub name: Option<String>,
+}
+
+impl From<&Resolved> for VehicleRef {
+    fn from(r: &Resolved) -> Self {
+        Self {
+            id: r.vehicle_id.clone(),
+            name: r.vehicle_name.clone(),
+        }
+    }
+}
+
+/// A model trajectory on a time grid.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct KinematicsColumns {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// Distance, m.
+    pub x_m: Vec<f64>,
+    /// Speed, km/h.
+    pub speed_kmh: Vec<f64>,
+    /// Acceleration, m/s² (`null` where infinite: Searle's and an out-of-domain
+    /// polynomial's at rest).
+    pub accel_mps2: Vec<Option<f64>>,
+}
+
+impl From<&Kinematics> for KinematicsColumns {
+    fn from(k: &Kinematics) -> Self {
+        let fin = |v: f64| v.is_finite().then_some(v);
+        Self {
+            t_s: k.t_s.clone(),
+            x_m: k.x_m.clone(),
+            speed_kmh: k.speed_mps.iter().map(|&v| mps_to_kmh(v)).collect(),
+            accel_mps2: k.accel_mps2.iter().map(|&v| fin(v)).collect(),
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! `POST /v1/equilibrium`: the equilibrium speed and the time and distance to reach it.
+
+use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::Response;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use crate::http::cache::cached_request;
+use crate::http::common::{to_json, VehicleRef};
+use crate::http::error::ApiError;
+use crate::http::extract::ApiJson;
+use crate::http::responses::BodyErrors;
+use crate::http::scenario::ScenarioRequest;
+use crate::http::state::AppState;
+use crate::model::dynamics::{equilibrium, EquilibriumCriterion};
+use crate::model::units::mps_to_kmh;
+
+/// The stopping criterion used for `t_f` and `x_f`.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct CriterionUsed {
+    /// `accel_below_mps2`, `within_kmh` or `fraction`.
+    #[schema(example = "accel_below_mps2")]
+    pub kind: String,
+    /// Its number (m/s², km/h, or a fraction).
+    #[schema(example = 0.005)]
+    pub value: f64,
+    /// For people.
+    pub description: String,
+}
+
+impl From<EquilibriumCriterion> for CriterionUsed {
+    fn from(c: EquilibriumCriterion) -> Self {
+        let (kind, value) = match c {
+            EquilibriumCriterion::AccelBelow { accel_mps2 } => ("accel_below_mps2", accel_mps2),
+            EquilibriumCriterion::WithinKmh { speed_kmh } => ("within_kmh", speed_kmh),
+            EquilibriumCriterion::FractionOfSpeed { fraction } => ("fraction", fraction),
+        };
+        Self {
+            kind: kind.into(),
+            value,
+            description: c.describe(),
+        }
+    }
+}
+
+/// The equilibrium of a scenario.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct EquilibriumResponse {
+    /// The vehicle.
+    pub vehicle: VehicleRef,
+    /// `u_f`: where `F(u) = R(u)` on the grade where the road's profile ends, km/h (root
+    /// finding, not simulation).
+    #[schema(example = 192.8)]
+    pub equilibrium_speed_kmh: f64,
+    /// The grade `u_f` refers to, percent.
+    pub grade_percent: f64,
+    /// `t_f`: time of the first step meeting the criterion, s.
+    pub time_s: f64,
+    /// `x_f`: distance at that step, m.
+    pub distance_m: f64,
+    /// Speed at that step, km/h.
+    pub reached_speed_kmh: f64,
+    /// The criterion used.
+    pub criterion: CriterionUsed,
+}
+
+/// The equilibrium (top, or crawl) speed `u_f` where tractive force equals resistance, by
+/// root finding on the grade where the road's profile ends (§3), and the time `t_f` and
+/// distance `x_f` to reach it under the `until.equilibrium` criterion (default: the first
+/// step with |acceleration| below 0.005 m/s²). A grade the vehicle cannot climb is 422
+/// `unreachable`.
+#[utoipa::path(post, path = "/v1/equilibrium", tag = "models",
+    request_body(content = ScenarioRequest, content_type = "application/json"),
+    responses((status = 200, description = "The equilibrium", body = EquilibriumResponse,
+        headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
+async fn post_equilibrium(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    ApiJson(req): ApiJson<ScenarioRequest>,
+) -> Result<Response, ApiError> {
+    cached_request(&state, "equilibrium", req, &headers, |state, req| {
+        let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+        let criterion = resolved.equilibrium_criterion()?;
+        let e = equilibrium(&resolved.scenario, criterion)
+            .map_err(|e| ApiError::from_model_at("", e))?;
+        to_json(&EquilibriumResponse {
+            vehicle: VehicleRef::from(&resolved),
+            equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
+            grade_percent: e.grade * 100.0,
+            time_s: e.time_s,
+            distance_m: e.distance_m,
+            reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
+            criterion: e.criterion.into(),
+        })
+    })
+    .await
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(post_equilibrium))
+}

@@ -1,0 +1,11 @@
+//! The endpoints, one file per group; each only translates: parse, resolve the scenario,
+//! call the model, encode the answer.
+
+pub mod comparisons;
+pub mod dashboard;
+pub mod equilibrium;
+pub mod ops;
+pub mod polynomial;
+pub mod sumo;
+pub mod trajectories;
+pub mod vehicles;

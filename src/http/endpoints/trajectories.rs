@@ -1,0 +1,238 @@
+//! `POST /v1/trajectories` and `GET /v1/vehicles/{id}/trajectory`: the dynamics model's
+//! maximum-acceleration run, columnar JSON or CSV.
+
+use axum::extract::{Path, State};
+use axum::http::HeaderMap;
+use axum::response::Response;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use crate::http::cache::cached_request;
+use crate::http::common::{
+    check_decimals, Format, OutputQuery, VehicleRef, APPLICATION_JSON, TEXT_CSV,
+};
+use crate::http::encode::trajectory::TrajectoryResponse;
+use crate::http::encode::{csv, json};
+use crate::http::error::ApiError;
+use crate::http::extract::{ApiJson, ApiQuery};
+use crate::http::responses::{BodyErrors, QueryErrors};
+use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
+use crate::http::state::AppState;
+use crate::model::dynamics::simulate;
+
+/// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
+/// named by the query parameters (`pointers`).
+async fn answer(
+    state: &AppState,
+    req: ScenarioRequest,
+    decimals: Option<u8>,
+    headers: &HeaderMap,
+    pointers: Option<QueryPointers>,
+) -> Result<Response, ApiError> {
+    let decimals = check_decimals(decimals)?;
+    let format = Format::negotiate(headers);
+    let kind = format!("trajectory|{format:?}|{decimals:?}");
+    cached_request(state, &kind, req, headers, move |state, req| {
+        let body = (|| {
+            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+            let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
+            Ok(match format {
+                Format::Json => (
+                    json::json_body(&VehicleRef::from(&resolved), &run, decimals)?,
+                    APPLICATION_JSON,
+                ),
+                Format::Csv => (csv::to_csv(&run.trajectory, decimals), TEXT_CSV),
+            })
+        })();
+        body.map_err(|e| match pointers {
+            Some(p) => p.apply(e),
+            None => e,
+        })
+    })
+    .await
+}
+
+/// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a
+/// scenario. Columnar JSON, or CSV with `Accept: text/csv` (a header row of the same names).
+///
+/// The integration is the paper's: forces at the previous speed and position,
+/// `v_n = v_{n−1} + a_n·Δt`, `x_n = x_{n−1} + v_n·Δt`. A run takes at most the server's step
+/// limit (default 100 000 steps); beyond it the answer is 422 `too-many-steps`. Responses
+/// carry an `ETag`; repeated scenarios are answered from a cache.
+#[utoipa::path(post, path = "/v1/trajectories", tag = "models",
+    params(OutputQuery),
+    request_body(content = ScenarioRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The run", body = TrajectoryResponse,
+            content(
+                (TrajectoryResponse = "application/json"),
+                (String = "text/csv", example = json!(csv::example()))
+            ),
+            headers(("ETag" = String, description = "Entity tag of the body"))),
+        BodyErrors,
+    ))]
+async fn post_trajectory(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<OutputQuery>,
+    headers: HeaderMap,
+    ApiJson(req): ApiJson<ScenarioRequest>,
+) -> Result<Response, ApiError> {
+    answer(&state, req, q.decimals, &headers, None).await
+}
+
+/// The same run for a catalogue vehicle, the scenario flat in the query string
+/// (`grade_percent`, `altitude_m`, overrides such as `mass_kg`, `until_time_s`, …; default:
+/// flat road to the equilibrium criterion). Cacheable: a second call with `If-None-Match`
+/// and the `ETag` gets 304 Not Modified.
+#[utoipa::path(get, path = "/v1/vehicles/{id}/trajectory", tag = "models",
+    params(("id" = String, Path, description = "Catalogue vehicle id"), ScenarioQuery),
+    responses(
+        (status = 200, description = "The run",
+            content(
+                (TrajectoryResponse = "application/json"),
+                (String = "text/csv")
+            ),
+            headers(("ETag" = String, description = "Entity tag of the body"))),
+        (status = 304, description = "Not modified (the `If-None-Match` tag matches)"),
+        QueryErrors,
+    ))]
+async fn get_trajectory(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiQuery(q): ApiQuery<ScenarioQuery>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let req = q.to_request(&id)?;
+    answer(
+        &state,
+        req,
+        q.decimals,
+        &headers,
+        Some(ScenarioQuery::POINTERS),
+    )
+    .await
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(post_trajectory))
+        .routes(routes!(get_trajectory))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::Catalogue;
+    use crate::http::common::round;
+    use crate::http::encode::json::write_fixed;
+    use crate::http::encode::trajectory::respond;
+    use crate::http::encode::TRAJECTORY_COLUMNS;
+    use crate::http::scenario::{GradeRequest, Limits, RoadRequest, VehicleRequest};
+
+    proptest::proptest! {
+        /// For any finite value and any `decimals`, the integer-digit writer gives a number
+        /// that reads back as exactly the rounded value.
+        #[test]
+        fn fixed_decimals_read_back_exactly(v in -1.0e7..1.0e7f64, d in 0u8..=12) {
+            let r = round(v, Some(d));
+            let mut out = Vec::new();
+            write_fixed(&mut out, (v * 10f64.powi(i32::from(d))).round(), d);
+            let text = std::str::from_utf8(&out).unwrap();
+            proptest::prop_assert_eq!(text.parse::<f64>().unwrap(), r, "{}", text);
+        }
+    }
+
+    #[test]
+    fn fixed_decimals_edge_cases() {
+        for (v, d, want) in [
+            (0.0, 3, "0.0"),
+            (-0.0, 2, "-0.0"),
+            (1.0, 3, "1.0"),
+            (0.03, 2, "0.03"),
+            (-2.5, 1, "-2.5"),
+            (6421.753944, 3, "6421.754"),
+            (1e-7, 12, "0.0000001"),
+            (0.30000000000000004, 9, "0.3"),
+        ] {
+            let mut out = Vec::new();
+            write_fixed(&mut out, (v * 10f64.powi(i32::from(d))).round(), d);
+            assert_eq!(std::str::from_utf8(&out).unwrap(), want);
+        }
+    }
+
+    #[test]
+    fn the_hand_written_body_is_the_documented_document() {
+        for (grade, decimals) in [
+            (GradeRequest::SmartRoad {}, None),
+            (
+                GradeRequest::Constant {
+                    grade_percent: -2.0,
+                },
+                Some(3),
+            ),
+        ] {
+            let req = ScenarioRequest {
+                vehicle: VehicleRequest {
+                    id: Some("geo-metro-1996".into()),
+                    ..VehicleRequest::default()
+                },
+                road: RoadRequest {
+                    grade,
+                    ..RoadRequest::default()
+                },
+                ..ScenarioRequest::default()
+            };
+            let resolved = req
+                .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+                .unwrap();
+            let run = simulate(&resolved.scenario).unwrap();
+            let vehicle = VehicleRef::from(&resolved);
+            let fast = json::json_body(&vehicle, &run, decimals).unwrap();
+            let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals)).unwrap();
+            assert!(
+                fast == typed,
+                "the hand-written body differs from the serde one"
+            );
+            // And it parses as the schema's type.
+            let _: TrajectoryResponse = serde_json::from_slice(&fast).unwrap();
+        }
+    }
+
+    #[test]
+    fn the_column_table_names_the_documents_columns_in_order() {
+        let resolved = ScenarioRequest {
+            vehicle: VehicleRequest {
+                id: Some("geo-metro-1996".into()),
+                ..VehicleRequest::default()
+            },
+            ..ScenarioRequest::default()
+        }
+        .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+        .unwrap();
+        let run = simulate(&resolved.scenario).unwrap();
+        let typed = respond(&VehicleRef::from(&resolved), &run, None);
+        let text = serde_json::to_string(&typed).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let mut want = vec!["vehicle"];
+        want.extend(TRAJECTORY_COLUMNS.iter().map(|c| c.name));
+        want.push("summary");
+        // The document's top-level keys are exactly these, in this order.
+        assert_eq!(doc.as_object().unwrap().len(), want.len());
+        let at: Vec<usize> = want
+            .iter()
+            .map(|k| text.find(&format!("\"{k}\":")).unwrap())
+            .collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
+        // The CSV header is the same names, and its rows parse back to the JSON's numbers.
+        let text = String::from_utf8(csv::to_csv(&run.trajectory, None)).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next().unwrap(), want[1..=10].join(","));
+        let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(
+            first[2].parse::<f64>().unwrap(),
+            doc["speed_kmh"][0].as_f64().unwrap()
+        );
+        assert_eq!(first[9], "friction");
+        assert_eq!(text.lines().count(), run.trajectory.len() + 1);
+    }
+}

@@ -1,0 +1,195 @@
+//! Extractors: the JSON body and the query string, every failure a problem naming the
+//! field by JSON pointer; unknown fields and parameters are errors.
+
+use axum::extract::{FromRequest, FromRequestParts, Request};
+use axum::http::{header, request::Parts, StatusCode};
+use bytes::Bytes;
+use serde::de::DeserializeOwned;
+
+use super::error::{ApiError, FieldError};
+
+/// Turns a serde error with its path into a field error at a JSON pointer below `base`.
+fn pointer_of(path: &serde_path_to_error::Path, base: &str) -> String {
+    use serde_path_to_error::Segment;
+    let mut p = base.to_owned();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => p.push_str(&format!("/{index}")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                p.push('/');
+                p.push_str(&key.replace('~', "~0").replace('/', "~1"));
+            }
+            Segment::Unknown => {}
+        }
+    }
+    p
+}
+
+/// A serde message, with the unknown field named in the pointer.
+fn data_error(e: &serde_path_to_error::Error<serde_json::Error>, base: &str) -> FieldError {
+    let msg = e.inner().to_string();
+    let msg = msg.split(" at line ").next().unwrap_or(&msg).to_owned();
+    let mut pointer = pointer_of(e.path(), base);
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some(name) = rest.split('`').next() {
+            if !pointer.ends_with(&format!("/{name}")) {
+                pointer.push('/');
+                pointer.push_str(name);
+            }
+        }
+    }
+    FieldError {
+        pointer,
+        detail: msg,
+    }
+}
+
+/// The request fields that hold arrays: of numbers in these, of objects in `stations`.
+const NUMBER_ARRAYS: [&str; 5] = [
+    "coefficients",
+    "t_s",
+    "speed_kmh",
+    "distance_m",
+    "grades_percent",
+];
+
+/// serde lets a struct be written as a JSON array of its fields in order (`"driver": [1,
+/// null]`); the API's objects are objects. Finds the first array where the document has an
+/// object.
+fn misplaced_array(
+    v: &serde_json::Value,
+    key: Option<&str>,
+    pointer: &mut String,
+) -> Option<FieldError> {
+    use serde_json::Value;
+    match v {
+        Value::Array(items) => {
+            let objects_here = key == Some("stations");
+            if !objects_here && !key.is_some_and(|k| NUMBER_ARRAYS.contains(&k)) {
+                return Some(FieldError::new(
+                    pointer,
+                    "must be a JSON object, not an array",
+                ));
+            }
+            for (i, item) in items.iter().enumerate() {
+                let len = pointer.len();
+                pointer.push_str(&format!("/{i}"));
+                let found = match item {
+                    Value::Array(_) if objects_here => Some(FieldError::new(
+                        pointer,
+                        "must be a JSON object, not an array",
+                    )),
+                    Value::Object(_) | Value::Array(_) => misplaced_array(item, None, pointer),
+                    _ => None,
+                };
+                pointer.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        Value::Object(map) => {
+            for (k, item) in map {
+                let len = pointer.len();
+                pointer.push('/');
+                pointer.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                let found = misplaced_array(item, Some(k), pointer);
+                pointer.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        _ => None,
+    }
+}
+
+/// Parses a JSON body into `T`, every failure a problem with the field's pointer.
+///
+/// # Errors
+/// 400 for a body that is not JSON; 422 for wrong types, missing and unknown fields, and
+/// arrays where the document has objects.
+pub fn parse_json<T: DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
+    let value: serde_json::Value =
+        serde_json::from_slice(body).map_err(|e| ApiError::MalformedJson(e.to_string()))?;
+    if let Some(e) = misplaced_array(&value, None, &mut String::new()) {
+        return Err(ApiError::Invalid(vec![e]));
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
+}
+
+/// A JSON body extractor that checks the content type and answers in problem+json.
+#[derive(Debug, Clone)]
+pub struct ApiJson<T>(pub T);
+
+impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, ApiError> {
+        let ct = req
+            .headers()
+            .get(header::CONTENT_TYPE)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_owned();
+        let essence = ct
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        if essence != "application/json"
+            && !(essence.starts_with("application/") && essence.ends_with("+json"))
+        {
+            return Err(ApiError::UnsupportedMediaType(ct));
+        }
+        let limit = req.extensions().get::<BodyLimit>().map_or(0, |l| l.0);
+        let body = Bytes::from_request(req, state).await.map_err(|e| {
+            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+                ApiError::PayloadTooLarge(limit)
+            } else {
+                ApiError::MalformedJson(e.body_text())
+            }
+        })?;
+        parse_json(&body).map(ApiJson)
+    }
+}
+
+/// The configured body limit, put in each request's extensions for the error message.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyLimit(pub usize);
+
+/// A query-string extractor that refuses unknown parameters and answers in problem+json.
+#[derive(Debug, Clone)]
+pub struct ApiQuery<T>(pub T);
+
+impl<S: Send + Sync, T: DeserializeOwned> FromRequestParts<S> for ApiQuery<T> {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, ApiError> {
+        let q = parts.uri.query().unwrap_or("");
+        let de = serde_urlencoded::Deserializer::new(form_urlencoded_parse(q));
+        serde_path_to_error::deserialize(de)
+            .map(ApiQuery)
+            .map_err(|e| {
+                let msg = e.inner().to_string();
+                let mut pointer = pointer_of(e.path(), "");
+                if let Some(name) = msg
+                    .strip_prefix("unknown field `")
+                    .and_then(|r| r.split('`').next())
+                {
+                    pointer = format!("/{name}");
+                }
+                ApiError::Invalid(vec![FieldError {
+                    pointer,
+                    detail: msg,
+                }])
+            })
+    }
+}
+
+fn form_urlencoded_parse(q: &str) -> form_urlencoded::Parse<'_> {
+    form_urlencoded::parse(q.as_bytes())
+}

@@ -1,0 +1,249 @@
+//! The scenario as the API takes it: request types (every struct refuses unknown fields: a
+//! typo such as `mass_kgs` is an error, not ignored), their translation to the model's types
+//! ([`resolve`]), and the flat form of the GET endpoints' query strings ([`query`]).
+
+pub mod query;
+pub mod resolve;
+
+pub use query::{QueryPointers, ScenarioQuery};
+pub use resolve::{Limits, Resolved};
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// A scenario: a vehicle on a road with a driver, and how to integrate.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "vehicle": { "id": "dodge-intrepid-1995" },
+    "road": { "grade": { "kind": "constant", "grade_percent": 0.0 }, "friction_coefficient": 0.6, "altitude_m": 0.0 },
+    "driver": { "acceleration_factor": 1.0 },
+    "simulation": { "dt_s": 0.1, "until": { "equilibrium": {} } }
+}))]
+pub struct ScenarioRequest {
+    /// The vehicle: a catalogue id, an id with overrides, or a full inline specification.
+    pub vehicle: VehicleRequest,
+    /// The road (default: flat, the paper's friction and rolling coefficients, sea level).
+    #[serde(default)]
+    pub road: RoadRequest,
+    /// The driver (default: maximum acceleration, no smoothing).
+    #[serde(default)]
+    pub driver: DriverRequest,
+    /// The integration (default: Δt = 0.1 s from rest to the equilibrium criterion).
+    #[serde(default)]
+    pub simulation: SimulationRequest,
+}
+
+/// A vehicle: `{ "id": ... }`, `{ "id": ..., <overrides> }`, or every parameter inline
+/// (`power_kw`, `efficiency`, `mass_kg`, `tractive_axle_fraction`, `frontal_area_m2`,
+/// `drag_coefficient`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleRequest {
+    /// Catalogue id (see `GET /v1/vehicles`).
+    #[schema(example = "dodge-intrepid-1995")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// A name for an inline vehicle.
+    #[schema(max_length = 200)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Engine power, kW, in (0, 5000].
+    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power_kw: Option<f64>,
+    /// Efficiency η, in (0, 1].
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub efficiency: Option<f64>,
+    /// Mass with passengers, kg, in [10, 100000].
+    #[schema(minimum = 10.0, maximum = 100000.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    /// Fraction of the mass on the tractive axle, in (0, 1] (1 for 4WD).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tractive_axle_fraction: Option<f64>,
+    /// Frontal area, m², in (0, 50].
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frontal_area_m2: Option<f64>,
+    /// Drag coefficient, in (0, 3].
+    #[schema(exclusive_minimum = 0.0, maximum = 3.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drag_coefficient: Option<f64>,
+    /// Power factor β (default constant 1.0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power_factor: Option<PowerFactorRequest>,
+}
+
+/// The power factor β of Eq 26.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PowerFactorRequest {
+    /// A constant β in (0, 1] (default 1.0).
+    Constant {
+        /// β.
+        #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+        #[serde(default = "one")]
+        beta: f64,
+    },
+    /// Eq 27: β rises linearly from `1/u_p` at rest to 1 at `u_p`. Default `u_p` from Eq 28
+    /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
+    Variable {
+        /// `u_p`, km/h, in [1, 500].
+        #[schema(minimum = 1.0, maximum = 500.0)]
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        max_power_speed_kmh: Option<f64>,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The road.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RoadRequest {
+    /// The grade profile (default: flat).
+    #[serde(default)]
+    pub grade: GradeRequest,
+    /// Tyre–pavement friction μ, in (0, 1.5] (default 0.6).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.5)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_coefficient: Option<f64>,
+    /// Rolling coefficient `C_r`, in [0, 20] (default 1.25).
+    #[schema(minimum = 0.0, maximum = 20.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_cr: Option<f64>,
+    /// Rolling coefficient `c2`, per km/h, in [0, 1] (default 0.0328).
+    #[schema(minimum = 0.0, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_c2: Option<f64>,
+    /// Rolling coefficient `c3`, in [0, 50] (default 4.575).
+    #[schema(minimum = 0.0, maximum = 50.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_c3: Option<f64>,
+    /// Altitude, m, in [−1000, 5000] (default 0): `C_h = 1 − 8.5e−5·H`. Not with
+    /// `altitude_coefficient`.
+    #[schema(minimum = -1000.0, maximum = 5000.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub altitude_m: Option<f64>,
+    /// Altitude coefficient `C_h` directly, in (0.5, 1.1] (the paper's Smart Road: 0.95).
+    #[schema(exclusive_minimum = 0.5, maximum = 1.1)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub altitude_coefficient: Option<f64>,
+}
+
+/// A grade profile.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GradeRequest {
+    /// The same grade everywhere.
+    Constant {
+        /// Grade, percent, in [−50, 50] (positive uphill).
+        #[schema(minimum = -50.0, maximum = 50.0)]
+        grade_percent: f64,
+    },
+    /// The paper's Smart Road test section (Eq 34 on 0–1600 m, 5.96 % to 2.608 %), held at
+    /// its end grade beyond. Its altitude (600 m) is the road's own field.
+    SmartRoad {},
+    /// `G(x) = Σ c_k·x^k`, `G` a fraction (0.03 = 3 %), `x` in m, on `[0, max_distance_m]`
+    /// and held at its end value beyond.
+    Polynomial {
+        /// `c_k` in fraction per m^k, 1 to 8 of them.
+        #[schema(min_items = 1, max_items = 8)]
+        coefficients: Vec<f64>,
+        /// End of the valid range, m, in (0, 1e6].
+        #[schema(exclusive_minimum = 0.0, maximum = 1000000.0)]
+        max_distance_m: f64,
+    },
+    /// Surveyed stations through a not-a-knot cubic spline; the grade is its slope, held
+    /// beyond the last station.
+    Stations {
+        /// 2 to 10 000 stations, distances strictly increasing.
+        #[schema(min_items = 2, max_items = 10000)]
+        stations: Vec<Station>,
+    },
+}
+
+impl Default for GradeRequest {
+    fn default() -> Self {
+        Self::Constant { grade_percent: 0.0 }
+    }
+}
+
+/// A surveyed station.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Distance along the road, m.
+    pub distance_m: f64,
+    /// Elevation, m.
+    pub elevation_m: f64,
+}
+
+/// The driver.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DriverRequest {
+    /// γ of Eq 33, in (0, 1] (default 1: maximum acceleration).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_factor: Option<f64>,
+    /// α of Eq 35 per 0.1 s step, in (0, 1] (the paper's 0.08); default off. Rescaled for
+    /// other steps so that the physics does not depend on `dt_s`.
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smoothing_alpha: Option<f64>,
+}
+
+/// The integration.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationRequest {
+    /// Time step, s, in [0.001, 1] (default 0.1, the paper's).
+    #[schema(minimum = 0.001, maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+    /// Initial speed, km/h, in [0, 400] (default 0).
+    #[schema(minimum = 0.0, maximum = 400.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_speed_kmh: Option<f64>,
+    /// When to stop (default: the equilibrium criterion).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub until: Option<UntilRequest>,
+}
+
+/// When to stop: exactly one of these.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum UntilRequest {
+    /// After this time, s.
+    TimeS(f64),
+    /// At the first step at or beyond this distance, m.
+    DistanceM(f64),
+    /// At the first step at or above this speed, km/h (an error if out of reach).
+    SpeedKmh(f64),
+    /// When the equilibrium criterion is met.
+    Equilibrium(CriterionRequest),
+}
+
+/// The equilibrium criterion: at most one field (default: `accel_below_mps2` = 0.005).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CriterionRequest {
+    /// The first step with |acceleration| below this, m/s², in (0, 10].
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accel_below_mps2: Option<f64>,
+    /// The first step within this many km/h of the equilibrium speed, in (0, 100].
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub within_kmh: Option<f64>,
+    /// The first step within `(1 − fraction)·u_f` of `u_f`, fraction in (0, 1).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fraction: Option<f64>,
+}

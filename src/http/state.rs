@@ -1,0 +1,105 @@
+//! What every handler shares: the catalogue, the response cache, the settings, readiness,
+//! metrics, the OpenAPI document and the permits for computations.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::http::HeaderValue;
+use bytes::Bytes;
+
+use super::observe::metrics_handle;
+use super::scenario::Limits;
+use crate::catalogue::Catalogue;
+
+/// Settings of the HTTP layer.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// Bytes of computed responses the cache may hold.
+    pub cache_bytes: u64,
+    /// Longest a request may take.
+    pub request_timeout: Duration,
+    /// Largest request body, bytes.
+    pub body_limit: usize,
+    /// Most requests in flight; more are answered 503 at once.
+    pub concurrency_limit: usize,
+    /// Origins allowed by CORS (`*` for any); empty for none.
+    pub cors_origins: Vec<String>,
+    /// Most integration steps of one run.
+    pub max_steps: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            cache_bytes: 48 * 1024 * 1024,
+            request_timeout: Duration::from_secs(10),
+            body_limit: 2 * 1024 * 1024,
+            concurrency_limit: 512,
+            cors_origins: Vec::new(),
+            max_steps: 100_000,
+        }
+    }
+}
+
+/// A computed response body, shared between requests that ask the same.
+#[derive(Debug)]
+pub struct Cached {
+    /// The body.
+    pub body: Bytes,
+    /// Its media type.
+    pub content_type: &'static str,
+    /// Its entity tag (quoted).
+    pub etag: HeaderValue,
+}
+
+/// What every handler shares: the catalogue, the response cache, the settings.
+#[derive(Clone)]
+pub struct AppState {
+    /// The vehicles, loaded and validated once.
+    pub catalogue: Arc<Catalogue>,
+    /// Computed responses by canonical request.
+    pub cache: moka::sync::Cache<String, Arc<Cached>>,
+    /// The settings.
+    pub settings: Arc<Settings>,
+    /// Cleared when shutdown begins: `/readyz` then answers 503.
+    pub ready: Arc<AtomicBool>,
+    /// The Prometheus recorder's handle.
+    pub metrics: metrics_exporter_prometheus::PrometheusHandle,
+    /// Permits for computations running at once (twice the cores).
+    pub compute: Arc<tokio::sync::Semaphore>,
+}
+
+impl AppState {
+    /// State over `catalogue` with `settings`.
+    pub fn new(catalogue: Catalogue, settings: Settings) -> Self {
+        let cache = moka::sync::Cache::builder()
+            .weigher(|k: &String, v: &Arc<Cached>| {
+                u32::try_from(k.len() + v.body.len() + 64).unwrap_or(u32::MAX)
+            })
+            .max_capacity(settings.cache_bytes)
+            .build();
+        Self {
+            catalogue: Arc::new(catalogue),
+            cache,
+            settings: Arc::new(settings),
+            ready: Arc::new(AtomicBool::new(true)),
+            metrics: metrics_handle(),
+            compute: Arc::new(tokio::sync::Semaphore::new(
+                2 * std::thread::available_parallelism().map_or(2, std::num::NonZeroUsize::get),
+            )),
+        }
+    }
+
+    /// Limits put on scenarios.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_steps: self.settings.max_steps,
+        }
+    }
+
+    /// Marks the service as shutting down.
+    pub fn begin_shutdown(&self) {
+        self.ready.store(false, Ordering::SeqCst);
+    }
+}

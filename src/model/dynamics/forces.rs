@@ -1,0 +1,80 @@
+//! The forces on the vehicle (Eq 26, 29): the tractive force, the lesser of the power and
+//! friction limits, against aerodynamic, rolling and grade resistance.
+
+use super::road::Road;
+use super::vehicle::Vehicle;
+use crate::model::units::{mps_to_kmh, C1, G_MPS2};
+
+/// Which limit sets the tractive force (Eq 26).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Limit {
+    /// `3600·η·β·P/u`: the engine's power.
+    Power,
+    /// `9.8066·M_ta·μ`: tyre–pavement friction.
+    Friction,
+}
+
+/// The forces on the vehicle at one speed and grade, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forces {
+    /// Tractive force `F = min(power limit, friction limit)` (Eq 26).
+    pub tractive_n: f64,
+    /// The limit that sets `F`.
+    pub limit: Limit,
+    /// Aerodynamic resistance `c1·C_d·C_h·A_f·u²` (Eq 29).
+    pub aero_n: f64,
+    /// Rolling resistance `9.8066·M·(C_r/1000)·(c2·u + c3)` (Eq 29, with the `/1000` the
+    /// paper omits).
+    pub rolling_n: f64,
+    /// Grade resistance `9.8066·M·G` (Eq 29, `sin θ ≈ G`).
+    pub grade_n: f64,
+}
+
+impl Forces {
+    /// Total resistance `R = aero + rolling + grade`, N (Eq 29).
+    #[inline]
+    pub fn resistance_n(&self) -> f64 {
+        self.aero_n + self.rolling_n + self.grade_n
+    }
+
+    /// Net force `F − R`, N.
+    #[inline]
+    pub fn net_n(&self) -> f64 {
+        self.tractive_n - self.resistance_n()
+    }
+}
+
+/// Tractive force and the three resistance parts at `speed_mps` on grade `grade` (fraction).
+///
+/// ```
+/// use accel_profiles::catalogue::Catalogue;
+/// use accel_profiles::model::dynamics::{forces, road::Road, Limit};
+/// let intrepid = Catalogue::builtin().vehicle("dodge-intrepid-1995").unwrap().vehicle.clone();
+/// let f = forces(&intrepid, &Road::flat(), 0.0, 0.0);
+/// assert_eq!(f.limit, Limit::Friction); // at rest the power term is infinite (Eq 26)
+/// assert!((f.tractive_n - 9.8066 * 0.535 * 2040.0 * 0.6).abs() < 1e-9);
+/// ```
+#[inline]
+pub fn forces(vehicle: &Vehicle, road: &Road, speed_mps: f64, grade: f64) -> Forces {
+    let v = vehicle.spec();
+    let r = road.spec();
+    let u = mps_to_kmh(speed_mps);
+    let friction = vehicle.friction_limit_n(r.friction_coefficient);
+    let (tractive_n, limit) = if speed_mps > 0.0 {
+        let power = vehicle.power_limit_n(speed_mps);
+        if power < friction {
+            (power, Limit::Power)
+        } else {
+            (friction, Limit::Friction)
+        }
+    } else {
+        (friction, Limit::Friction)
+    };
+    Forces {
+        tractive_n,
+        limit,
+        aero_n: C1 * v.drag_coefficient * r.altitude_coefficient * v.frontal_area_m2 * u * u,
+        rolling_n: G_MPS2 * v.mass_kg * (r.rolling_cr / 1000.0) * (r.rolling_c2 * u + r.rolling_c3),
+        grade_n: G_MPS2 * v.mass_kg * grade,
+    }
+}
