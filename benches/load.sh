@@ -3,6 +3,7 @@
 # exact bytes of the same answers as static files (the bound for those bytes).
 #
 #   bash benches/load.sh [SECONDS_PER_RUN]      (default 8)
+#   ACCEL_BIN=/path/to/accel-profiles bash benches/load.sh 5   (another build, not rebuilt)
 #
 # Builds the release binary, starts it on 127.0.0.1:18080, installs wrk and nginx (Debian)
 # if missing, starts nginx on 127.0.0.1:18081, runs wrk at 16 and 64 connections, and prints
@@ -26,8 +27,13 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 NGINX=$(command -v nginx || echo /usr/sbin/nginx)
 
-cargo build --release --locked -q
-./target/release/accel-profiles --bind "127.0.0.1:$PORT" > "$WORK/service.log" 2>&1 &
+# ACCEL_BIN=path runs that binary instead (to compare two builds side by side in one sitting).
+BIN=${ACCEL_BIN:-}
+if [ -z "$BIN" ]; then
+  cargo build --release --locked -q
+  BIN=./target/release/accel-profiles
+fi
+"$BIN" --bind "127.0.0.1:$PORT" > "$WORK/service.log" 2>&1 &
 svc=$!
 cleanup() {
   kill -TERM "$svc" 2> /dev/null || true

@@ -251,7 +251,7 @@ mod tests {
     fn builtin_holds_the_13_vehicles_of_table_1_under_their_ids() {
         let c = Catalogue::builtin();
         let ids: Vec<&str> = c.entries().iter().map(|e| e.file.id.as_str()).collect();
-        // MODEL.md §8's identifiers, in Table 1's order.
+        // docs/model.md §8's identifiers, in Table 1's order.
         assert_eq!(
             ids,
             [

@@ -96,7 +96,7 @@ async fn vehicles_list_and_detail() {
     let v = r.json();
     assert_eq!(v["count"], 13);
     assert_eq!(v["vehicles"][8]["id"], "dodge-intrepid-1995");
-    // MODEL.md §9: the Intrepid's flat-road u_f at C_h = 1.0 is 192.8 km/h.
+    // docs/model.md §9: the Intrepid's flat-road u_f at C_h = 1.0 is 192.8 km/h.
     let uf = v["vehicles"][8]["flat_road_equilibrium_speed_kmh"]
         .as_f64()
         .unwrap();
@@ -139,7 +139,7 @@ async fn trajectory_post_intrepid_on_the_smart_road() {
     ] {
         assert_eq!(t[col].as_array().unwrap().len(), n, "{col}");
     }
-    // MODEL.md §9: u_f = 169.09 km/h, about 151.3 s and 5999 m to the default criterion.
+    // docs/model.md §9: u_f = 169.09 km/h, about 151.3 s and 5999 m to the default criterion.
     let s = &t["summary"];
     assert_eq!(s["stop_reason"], "equilibrium");
     assert!((s["equilibrium_speed_kmh"].as_f64().unwrap() - 169.09).abs() < 0.01);
@@ -238,7 +238,7 @@ async fn equilibrium_endpoint() {
     .await;
     assert_eq!(e.status, 200);
     let e = e.json();
-    // MODEL.md §9: 195.7 km/h at C_h = 0.95.
+    // docs/model.md §9: 195.7 km/h at C_h = 0.95.
     assert!((e["equilibrium_speed_kmh"].as_f64().unwrap() - 195.7).abs() < 0.05);
     assert_eq!(e["criterion"]["kind"], "accel_below_mps2");
     assert_eq!(e["criterion"]["value"], 0.005);
@@ -271,7 +271,7 @@ async fn equilibrium_endpoint() {
 
 #[tokio::test]
 async fn polynomial_calibration_given_and_from_the_dynamics_model() {
-    // MODEL.md §4: the paper's (169 km/h, 5994 m, 152 s) give ρ = 0.840, m = −0.643: not valid.
+    // docs/model.md §4: the paper's (169 km/h, 5994 m, 152 s) give ρ = 0.840, m = −0.643: not valid.
     let p = post(
         "/v1/polynomial/calibration",
         &json!({"uf_kmh": 169, "xf_m": 5994, "tf_s": 152}),

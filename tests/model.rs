@@ -1,4 +1,4 @@
-//! The model against numbers with a source: MODEL.md §9 (the paper's Intrepid), closed forms
+//! The model against numbers with a source: docs/model.md §9 (the paper's Intrepid), closed forms
 //! and identities between models, and properties for every valid input.
 
 use accel_profiles::catalogue::Catalogue;
@@ -42,7 +42,7 @@ fn to_equilibrium() -> StopCondition {
 
 #[test]
 fn intrepid_flat_road_equilibrium_speeds_of_model_md_9() {
-    // MODEL.md §9: 195.7 km/h with C_h = 0.95, 192.8 km/h with C_h = 1.0.
+    // docs/model.md §9: 195.7 km/h with C_h = 0.95, 192.8 km/h with C_h = 1.0.
     let v = vehicle("dodge-intrepid-1995");
     let uf95 = equilibrium_speed_mps(&v, &road(GradeProfile::flat(), 0.95), 0.0).unwrap() * 3.6;
     let uf100 = equilibrium_speed_mps(&v, &road(GradeProfile::flat(), 1.0), 0.0).unwrap() * 3.6;
@@ -143,7 +143,7 @@ fn first_step_is_the_hand_calculation_of_eq_24_25() {
 #[test]
 fn searle_identity_with_the_dynamics_model() {
     // No resistance, no friction limit, β = γ = 1: constant power, i.e. Searle with η_a = η
-    // and k = η·P/M (MODEL.md §5). From 5 m/s, the error shrinks as Δt → 0 (first order).
+    // and k = η·P/M (docs/model.md §5). From 5 m/s, the error shrinks as Δt → 0 (first order).
     let v = Vehicle::new(VehicleSpec {
         power_kw: 120.1,
         efficiency: 0.68,
@@ -184,7 +184,7 @@ fn searle_identity_with_the_dynamics_model() {
 
 #[test]
 fn polynomial_for_the_papers_intrepid_inputs_is_not_valid() {
-    // MODEL.md §9: (169 km/h, 5994 m, 152 s) gives m ≈ −0.643, not valid.
+    // docs/model.md §9: (169 km/h, 5994 m, 152 s) gives m ≈ −0.643, not valid.
     let p = Polynomial::calibrate(PolynomialInputs {
         uf_mps: 169.0 / 3.6,
         xf_m: 5994.0,

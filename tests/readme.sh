@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every `curl` line of README.md's examples against BASE_URL (the README's examples use
-# http://127.0.0.1:8080) and checks that each succeeds: so that no example can rot.
+# Runs every `curl` line of the examples in README.md and docs/api.md against BASE_URL (the
+# examples use http://127.0.0.1:8080) and checks that each succeeds: so that no example can rot.
 set -uo pipefail
 BASE=${1:?usage: readme.sh BASE_URL}
 cd "$(dirname "$0")/.."
@@ -14,6 +14,6 @@ while IFS= read -r line; do
     fail=$((fail + 1))
     printf 'FAIL README example: %s\n%s\n' "$line" "$(printf '%s' "$out" | head -c 300)" >&2
   fi
-done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on && /^curl / {print}' README.md)
-echo "README examples: $pass passed, $fail failed"
+done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on && /^curl / {print}' README.md docs/api.md)
+echo "README and docs/api.md examples: $pass passed, $fail failed"
 [ "$fail" -eq 0 ] && [ "$pass" -gt 0 ]

@@ -5,9 +5,15 @@
 #   2. the release binary started by the README's run command, and against it the curl
 #      suite, every curl example of README.md, the dashboard's browser test, and the SUMO
 #      check (the exported vType in a real SUMO run against the model's trajectory).
-# Needs curl, jq, python3-venv, chromium and chromium-driver (.ci/run installs them).
+# Needs curl, jq, python3-venv, chromium and chromium-driver: tests/setup.sh installs them
+# (as root or with passwordless sudo) or stops with the command to run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=tests/setup.sh
+source tests/setup.sh
+
+# The architecture: imports only go down, no cycle between files.
+python3 tests/arch/imports.py
 
 cargo test --locked
 

@@ -13,5 +13,8 @@ if [ ! -x target/venv-schemathesis/bin/schemathesis ]; then
   python3 -m venv target/venv-schemathesis
   target/venv-schemathesis/bin/pip install --quiet --disable-pip-version-check schemathesis
 fi
-target/venv-schemathesis/bin/schemathesis run "$BASE/openapi.json" \
+# Run from target/, so that the tool's cache (.schemathesis/) never lands in the checkout.
+mkdir -p target/schemathesis
+cd target/schemathesis
+../venv-schemathesis/bin/schemathesis run "$BASE/openapi.json" \
   --checks all --exclude-checks positive_data_acceptance --max-examples "${2:-200}" --workers 2

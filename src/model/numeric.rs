@@ -91,6 +91,32 @@ pub(crate) fn rk4_step(f: impl Fn(f64) -> f64, x: f64, u: f64, h: f64) -> (f64, 
     )
 }
 
+/// Integrates the law `du/dt = law(u)`, `dx/dt = u` from `(0, u0)` by RK4 with `h = 1 ms`
+/// for `steps` steps, and checks the closed form `at(t) = (x, u, a)` every `every` steps to
+/// `tol` relative (absolute below 1): the tests' check of a model's closed form.
+#[cfg(test)]
+pub(crate) fn check_against_rk4(
+    at: impl Fn(f64) -> (f64, f64, f64),
+    law: impl Fn(f64) -> f64,
+    u0: f64,
+    steps: u32,
+    every: u32,
+    tol: f64,
+) {
+    let close = |a: f64, b: f64| (a - b).abs() <= tol * b.abs().max(1.0);
+    let (mut x, mut u, h) = (0.0, u0, 1e-3);
+    for step in 1..=steps {
+        (x, u) = rk4_step(&law, x, u, h);
+        if step % every == 0 {
+            let (xe, ue, ae) = at(f64::from(step) * h);
+            assert!(
+                close(u, ue) && close(x, xe) && close(law(u), ae),
+                "at step {step}: ({x}, {u}) vs ({xe}, {ue}, {ae})"
+            );
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,8 +7,8 @@ pub const G_MPS2: f64 = 9.8066;
 /// `c1·C_d·C_h·A_f·u²` is in N for `u` in km/h (Eq 29).
 pub const C1: f64 = 0.047285;
 
-/// Metres per second in one km/h.
-pub const KMH_TO_MPS: f64 = 1.0 / 3.6;
+/// km/h in one m/s: `u [km/h] = 3.6 · v [m/s]`.
+pub const KMH_PER_MPS: f64 = 3.6;
 
 /// km/h → m/s.
 ///
@@ -17,7 +17,7 @@ pub const KMH_TO_MPS: f64 = 1.0 / 3.6;
 /// ```
 #[inline]
 pub fn kmh_to_mps(kmh: f64) -> f64 {
-    kmh / 3.6
+    kmh / KMH_PER_MPS
 }
 
 /// m/s → km/h.
@@ -27,5 +27,5 @@ pub fn kmh_to_mps(kmh: f64) -> f64 {
 /// ```
 #[inline]
 pub fn mps_to_kmh(mps: f64) -> f64 {
-    mps * 3.6
+    mps * KMH_PER_MPS
 }

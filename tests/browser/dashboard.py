@@ -71,7 +71,7 @@ try:
     check("two series per panel (active limit)", all(p["series"] == 2 for p in panels), panels)
     check("canvases drew", all(p["painted"] > 2000 and p["points"] > 100 for p in panels), panels)
     summary = d.find_element(By.ID, "summary").text
-    # MODEL.md §9: the Intrepid's flat-road equilibrium speed at C_h = 1 is 192.8 km/h.
+    # docs/model.md §9: the Intrepid's flat-road equilibrium speed at C_h = 1 is 192.8 km/h.
     check("summary shows the equilibrium speed", "192.76" in summary, summary)
     check("summary shows 0-100 km/h", "0–100 km/h (s)" in summary, summary)
 

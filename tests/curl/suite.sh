@@ -80,7 +80,7 @@ functional() {
   expect_status vehicles 200
   expect_type vehicles application/json
   expect_jq vehicles '.count == 13 and (.vehicles | map(.id) | index("dodge-intrepid-1995")) == 8'
-  # MODEL.md §9: the Intrepid's flat-road equilibrium speed is 192.8 km/h with C_h = 1.
+  # docs/model.md §9: the Intrepid's flat-road equilibrium speed is 192.8 km/h with C_h = 1.
   expect_jq vehicles '.vehicles[8].flat_road_equilibrium_speed_kmh - 192.8 | fabs < 0.05'
   req vehicle GET /v1/vehicles/chevrolet-s10-1995
   expect_status vehicle 200
@@ -97,7 +97,7 @@ functional() {
   expect_jq trajectory '(.t_s | length) == (.speed_kmh | length) and (.limit[0] == "friction") and (.limit[-1] == "power")'
   post smart-road /v1/trajectories '{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"smart_road"}}}'
   expect_status smart-road 200
-  # MODEL.md §9: u_f 169.09 km/h, about 151.3 s and 5999 m.
+  # docs/model.md §9: u_f 169.09 km/h, about 151.3 s and 5999 m.
   expect_jq smart-road '(.summary.equilibrium_speed_kmh - 169.09 | fabs) < 0.01 and (.summary.duration_s - 151.3 | fabs) < 0.25 and (.summary.distance_m - 5999 | fabs) < 10'
   post stations /v1/trajectories '{"vehicle":{"id":"honda-accord-1998"},"road":{"grade":{"kind":"stations","stations":[{"distance_m":0,"elevation_m":600},{"distance_m":500,"elevation_m":615},{"distance_m":1000,"elevation_m":630},{"distance_m":1500,"elevation_m":645}]}},"simulation":{"until":{"distance_m":1000}}}'
   expect_status stations 200

@@ -19,7 +19,7 @@ pub fn example() -> String {
 /// The run as CSV, each number rounded to `d` decimals (none: as computed) and written in
 /// its shortest round-trip form.
 pub fn to_csv(run: &Trajectory, d: Option<u8>) -> Vec<u8> {
-    let columns = TRAJECTORY_COLUMNS.map(|c| (c.values)(run));
+    let columns = TRAJECTORY_COLUMNS.map(|c| c.values(run));
     let mut out = String::with_capacity(64 + run.len() * 120);
     out.push_str(&header());
     out.push('\n');

@@ -22,7 +22,7 @@ pub fn json_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u
         out.push(b'"');
         out.extend_from_slice(column.name.as_bytes());
         out.extend_from_slice(b"\":[");
-        match (column.values)(t) {
+        match column.values(t) {
             Values::Numbers { values, scale } => {
                 let digits = match column.max_decimals {
                     Some(max) => Some(d.unwrap_or(max).min(max)),

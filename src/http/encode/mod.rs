@@ -7,6 +7,7 @@ pub mod json;
 pub mod trajectory;
 
 use crate::model::dynamics::{Limit, Trajectory};
+use crate::model::units::KMH_PER_MPS;
 
 /// The values of one column of a run.
 #[derive(Debug, Clone, Copy)]
@@ -22,6 +23,15 @@ pub enum Values<'a> {
     Limits(&'a [Limit]),
 }
 
+/// Where a column's values come from.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    /// A column of numbers of the run, and the factor to the column's unit.
+    Numbers(for<'a> fn(&'a Trajectory) -> &'a [f64], f64),
+    /// The active limit of each step.
+    Limits,
+}
+
 /// One column of a trajectory answer.
 #[derive(Debug, Clone, Copy)]
 pub struct Column {
@@ -30,65 +40,53 @@ pub struct Column {
     /// At most this many decimals in JSON whatever `decimals` asks (times are whole
     /// nanoseconds), if set.
     pub max_decimals: Option<u8>,
+    source: Source,
+}
+
+impl Column {
+    const fn numbers(
+        name: &'static str,
+        values: for<'a> fn(&'a Trajectory) -> &'a [f64],
+        scale: f64,
+    ) -> Self {
+        Self {
+            name,
+            max_decimals: None,
+            source: Source::Numbers(values, scale),
+        }
+    }
+
     /// The run's values of this column.
-    pub values: for<'a> fn(&'a Trajectory) -> Values<'a>,
+    pub fn values<'a>(&self, run: &'a Trajectory) -> Values<'a> {
+        match self.source {
+            Source::Numbers(values, scale) => Values::Numbers {
+                values: values(run),
+                scale,
+            },
+            Source::Limits => Values::Limits(&run.limit),
+        }
+    }
 }
 
-fn numbers(values: &[f64], scale: f64) -> Values<'_> {
-    Values::Numbers { values, scale }
-}
-
-/// The columns of a dynamics-model run, in the order of the answer.
+/// The columns of a dynamics-model run, in the order of the answer, with the factor from the
+/// run's SI values to the column's unit.
 pub const TRAJECTORY_COLUMNS: [Column; 10] = [
     Column {
-        name: "t_s",
         max_decimals: Some(9),
-        values: |t| numbers(&t.t_s, 1.0),
+        ..Column::numbers("t_s", |t| &t.t_s, 1.0)
     },
-    Column {
-        name: "x_m",
-        max_decimals: None,
-        values: |t| numbers(&t.x_m, 1.0),
-    },
-    Column {
-        name: "speed_kmh",
-        max_decimals: None,
-        values: |t| numbers(&t.speed_mps, 3.6),
-    },
-    Column {
-        name: "accel_mps2",
-        max_decimals: None,
-        values: |t| numbers(&t.accel_mps2, 1.0),
-    },
-    Column {
-        name: "grade_percent",
-        max_decimals: None,
-        values: |t| numbers(&t.grade, 100.0),
-    },
-    Column {
-        name: "tractive_force_n",
-        max_decimals: None,
-        values: |t| numbers(&t.tractive_force_n, 1.0),
-    },
-    Column {
-        name: "aero_resistance_n",
-        max_decimals: None,
-        values: |t| numbers(&t.aero_resistance_n, 1.0),
-    },
-    Column {
-        name: "rolling_resistance_n",
-        max_decimals: None,
-        values: |t| numbers(&t.rolling_resistance_n, 1.0),
-    },
-    Column {
-        name: "grade_resistance_n",
-        max_decimals: None,
-        values: |t| numbers(&t.grade_resistance_n, 1.0),
-    },
+    Column::numbers("x_m", |t| &t.x_m, 1.0),
+    Column::numbers("speed_kmh", |t| &t.speed_mps, KMH_PER_MPS),
+    Column::numbers("accel_mps2", |t| &t.accel_mps2, 1.0),
+    Column::numbers("grade_percent", |t| &t.grade, 100.0),
+    Column::numbers("tractive_force_n", |t| &t.tractive_force_n, 1.0),
+    Column::numbers("aero_resistance_n", |t| &t.aero_resistance_n, 1.0),
+    Column::numbers("rolling_resistance_n", |t| &t.rolling_resistance_n, 1.0),
+    Column::numbers("grade_resistance_n", |t| &t.grade_resistance_n, 1.0),
     Column {
         name: "limit",
         max_decimals: None,
-        values: |t| Values::Limits(&t.limit),
+        source: Source::Limits,
     },
 ];
 

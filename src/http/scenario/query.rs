@@ -10,7 +10,7 @@ use super::{
 };
 use crate::http::error::{ApiError, FieldError};
 
-/// The flat scenario of the GET endpoints' query strings (API.md), for a catalogue vehicle.
+/// The flat scenario of the GET endpoints' query strings (docs/api.md), for a catalogue vehicle.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]

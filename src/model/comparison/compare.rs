@@ -5,6 +5,7 @@
 
 use super::fit::{domain_errors, fit_all, reference_from_observations, DomainErrors};
 use super::polynomial::{Polynomial, PolynomialInputs};
+use super::ClosedForm;
 use crate::model::dynamics::{
     equilibrium, simulate, EquilibriumCriterion, Scenario, StopCondition,
 };
@@ -187,50 +188,46 @@ pub fn compare(
         fit: poly_traj.as_ref().map(|k| domain_errors(k, &reference)),
         trajectory: poly_traj,
     });
-    let dual_cal = "least squares in speed–time over its four parameters";
-    models.push(match &fits.dual_regime {
-        Ok(m) => ModelFit::fitted(
-            "dual_regime",
-            dual_cal,
-            vec![
+    let scored =
+        |model, calibration, fitted: Result<(Vec<_>, Kinematics), &ModelError>| match fitted {
+            Ok((parameters, k)) => ModelFit::fitted(model, calibration, parameters, k, &reference),
+            Err(e) => ModelFit::failed(model, calibration, e),
+        };
+    models.push(scored(
+        "dual_regime",
+        "least squares in speed–time over its four parameters",
+        fits.dual_regime.as_ref().map(|m| {
+            let parameters = vec![
                 ("breakpoint_speed_kmh", mps_to_kmh(m.breakpoint_speed_mps)),
                 ("breakpoint_time_s", m.breakpoint_time_s),
                 ("final_speed_kmh", mps_to_kmh(m.final_speed_mps)),
                 ("total_time_s", m.total_time_s),
                 ("a1_mps2", m.a1_mps2()),
                 ("a2_mps2", m.a2_mps2()),
-            ],
-            m.trajectory(dt, t_end),
-            &reference,
-        ),
-        Err(e) => ModelFit::failed("dual_regime", dual_cal, e),
-    });
-    let ld_cal = "linear regression of acceleration on speed";
-    models.push(match &fits.linear_decay {
-        Ok(m) => ModelFit::fitted(
-            "linear_decay",
-            ld_cal,
-            vec![("am_mps2", m.am_mps2), ("ue_kmh", mps_to_kmh(m.ue_mps))],
-            m.trajectory(dt, t_end),
-            &reference,
-        ),
-        Err(e) => ModelFit::failed("linear_decay", ld_cal, e),
-    });
-    let searle_cal = "least squares in speed–time (closed form from rest)";
-    models.push(match &fits.searle {
-        Ok(m) => ModelFit::fitted(
-            "searle",
-            searle_cal,
-            vec![
-                ("k_m2ps3", m.k_m2ps3),
-                // η_a = k·M/P, the inverse of `Searle::k_from_power`.
-                ("eta_a", m.k_m2ps3 * v.mass_kg / (v.power_kw * 1000.0)),
-            ],
-            m.trajectory(dt, t_end),
-            &reference,
-        ),
-        Err(e) => ModelFit::failed("searle", searle_cal, e),
-    });
+            ];
+            (parameters, m.trajectory(dt, t_end))
+        }),
+    ));
+    models.push(scored(
+        "linear_decay",
+        "linear regression of acceleration on speed",
+        fits.linear_decay.as_ref().map(|m| {
+            let parameters = vec![("am_mps2", m.am_mps2), ("ue_kmh", mps_to_kmh(m.ue_mps))];
+            (parameters, m.trajectory(dt, t_end))
+        }),
+    ));
+    models.push(scored(
+        "searle",
+        "least squares in speed–time (closed form from rest)",
+        fits.searle.as_ref().map(|m| {
+            // η_a = k·M/P, the inverse of `Searle::k_from_power`.
+            let eta_a = m.k_m2ps3 * v.mass_kg / (v.power_kw * 1000.0);
+            (
+                vec![("k_m2ps3", m.k_m2ps3), ("eta_a", eta_a)],
+                m.trajectory(dt, t_end),
+            )
+        }),
+    ));
     Ok(Comparison {
         reference_kind,
         reference,

@@ -1,8 +1,8 @@
 //! The dual-regime model (Eq 5; Bham & Benekohal): constant `a1` up to a breakpoint speed,
 //! constant `a2` above it, up to a final speed, then constant speed.
 
+use super::ClosedForm;
 use crate::model::error::{check_range, ModelError};
-use crate::model::kinematics::Kinematics;
 use crate::model::numeric::golden_section_min;
 
 /// A dual-regime model, from its four parameters and the initial speed.
@@ -160,10 +160,11 @@ impl DualRegime {
         let uf = ub + a2 * (tt - tb);
         Self::new(u0_mps, ub.max(0.0), tb, uf.max(0.0), tt).map_err(|e| e.within("reference"))
     }
+}
 
-    /// The model on the grid `0, dt, …, t_end_s`.
-    pub fn trajectory(&self, dt_s: f64, t_end_s: f64) -> Kinematics {
-        Kinematics::sample(dt_s, t_end_s, |t| self.at(t))
+impl ClosedForm for DualRegime {
+    fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        Self::at(self, t_s)
     }
 }
 

@@ -196,6 +196,7 @@ pub fn fit_all(reference: &Kinematics) -> Fits {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::comparison::ClosedForm;
     use approx::assert_relative_eq;
 
     #[test]

@@ -1,7 +1,7 @@
 //! The linear-decay model (Eq 6–8): `a = a_m·(1 − u/u_e)`.
 
+use super::ClosedForm;
 use crate::model::error::{check_range, ModelError};
-use crate::model::kinematics::Kinematics;
 
 /// A linear-decay model: maximum acceleration `a_m` at rest, falling linearly to 0 at `u_e`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,35 +79,18 @@ impl LinearDecay {
         }
         Self::new(intercept, -intercept / slope, u0_mps).map_err(|e| e.within("reference"))
     }
+}
 
-    /// The model on the grid `0, dt, …, t_end_s`.
-    pub fn trajectory(&self, dt_s: f64, t_end_s: f64) -> Kinematics {
-        Kinematics::sample(dt_s, t_end_s, |t| self.at(t))
+impl ClosedForm for LinearDecay {
+    fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        Self::at(self, t_s)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::numeric::rk4_step;
     use approx::assert_relative_eq;
-
-    #[test]
-    fn closed_form_matches_integrating_its_own_law() {
-        // RK4 on du/dt = a_m(1 − u/u_e), dx/dt = u, with h = 1e−3 s, against Eq 7–8.
-        let m = LinearDecay::new(2.4, 45.0, 3.0).unwrap();
-        let f = |u: f64| 2.4 * (1.0 - u / 45.0);
-        let (mut x, mut u, h) = (0.0, 3.0, 1e-3);
-        for step in 1..=60_000 {
-            (x, u) = rk4_step(f, x, u, h);
-            if step % 5000 == 0 {
-                let (xe, ue, ae) = m.at(f64::from(step) * h);
-                assert_relative_eq!(u, ue, max_relative = 1e-10);
-                assert_relative_eq!(x, xe, max_relative = 1e-10);
-                assert_relative_eq!(f(u), ae, epsilon = 1e-10);
-            }
-        }
-    }
 
     #[test]
     fn fit_recovers_an_exact_line() {

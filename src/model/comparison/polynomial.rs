@@ -201,7 +201,7 @@ mod tests {
         .unwrap()
     }
 
-    /// Eq 9, 10, 14, 15 as printed (with the corrections of MODEL.md), for checking the
+    /// Eq 9, 10, 14, 15 as printed (with the corrections of docs/model.md), for checking the
     /// cancellation-free form against.
     fn paper_forms(p: &Polynomial, t: f64) -> (f64, f64, f64) {
         let PolynomialInputs {
@@ -331,7 +331,7 @@ mod tests {
 
     #[test]
     fn the_papers_intrepid_is_outside_the_domain() {
-        // MODEL.md §4: (169 km/h, 5994 m, 152 s) → ρ = 0.840, m = −0.643.
+        // docs/model.md §4: (169 km/h, 5994 m, 152 s) → ρ = 0.840, m = −0.643.
         let p = model(169.0, 5994.0, 152.0, 0.0);
         assert_relative_eq!(p.rho, 5994.0 / 152.0 / (169.0 / 3.6), max_relative = 1e-12);
         assert!((p.rho - 0.840).abs() < 5e-4);

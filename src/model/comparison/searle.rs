@@ -4,8 +4,8 @@
 //! long tons and ft/s (7.9 = 550·32.174/2240); applied to kW and tonnes it overstates k
 //! 7.9-fold.
 
+use super::ClosedForm;
 use crate::model::error::{check_range, ModelError};
-use crate::model::kinematics::Kinematics;
 use crate::model::numeric::golden_section_min;
 
 /// A Searle model: `k` and the initial speed.
@@ -75,34 +75,22 @@ impl Searle {
         };
         Self::new(k, u0_mps).map_err(|e| e.within("reference"))
     }
+}
 
-    /// The model on the grid `0, dt, …, t_end_s`.
-    pub fn trajectory(&self, dt_s: f64, t_end_s: f64) -> Kinematics {
-        Kinematics::sample(dt_s, t_end_s, |t| self.at(t))
+impl ClosedForm for Searle {
+    fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        Self::at(self, t_s)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::numeric::rk4_step;
     use approx::assert_relative_eq;
 
     #[test]
-    fn closed_form_matches_integrating_its_own_law() {
-        // RK4 on du/dt = k/u, dx/dt = u from u_0 = 2 m/s, h = 1e−3 s.
+    fn distance_and_speed_satisfy_eq_17() {
         let m = Searle::new(40.0, 2.0).unwrap();
-        let (mut x, mut u, h) = (0.0f64, 2.0f64, 1e-3);
-        let f = |u: f64| 40.0 / u;
-        for step in 1..=30_000 {
-            (x, u) = rk4_step(f, x, u, h);
-            if step % 3000 == 0 {
-                let (xe, ue, ae) = m.at(f64::from(step) * h);
-                assert_relative_eq!(u, ue, max_relative = 1e-9);
-                assert_relative_eq!(x, xe, max_relative = 1e-9);
-                assert_relative_eq!(f(u), ae, max_relative = 1e-9);
-            }
-        }
         // Eq 17: u³ = u_0³ + 3kx.
         let (x, u, _) = m.at(17.0);
         assert_relative_eq!(u.powi(3), 8.0 + 3.0 * 40.0 * x, max_relative = 1e-12);

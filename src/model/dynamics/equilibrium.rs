@@ -35,7 +35,7 @@ pub struct CannotClimb {
 /// use accel_profiles::catalogue::Catalogue;
 /// use accel_profiles::model::dynamics::{equilibrium::equilibrium_speed_mps, road::Road};
 /// let intrepid = Catalogue::builtin().vehicle("dodge-intrepid-1995").unwrap().vehicle.clone();
-/// // MODEL.md §9: 192.8 km/h on a flat road with C_h = 1.
+/// // docs/model.md §9: 192.8 km/h on a flat road with C_h = 1.
 /// let uf = equilibrium_speed_mps(&intrepid, &Road::flat(), 0.0).unwrap() * 3.6;
 /// assert!((uf - 192.8).abs() < 0.05);
 /// ```

@@ -225,7 +225,7 @@ mod tests {
         let g = GradeProfile::smart_road();
         // Eq 34 by hand at 800 m: 0.059628 + 0.002656 − 0.024256 + 0.0072704 = 0.0452984.
         assert_relative_eq!(g.grade_at(800.0), 0.045_298_4, epsilon = 1e-12);
-        // At 1600 m: 0.059628 + 0.005312 − 0.097024 + 0.0581632 = 0.0260792 (MODEL.md: 2.608 %).
+        // At 1600 m: 0.059628 + 0.005312 − 0.097024 + 0.0581632 = 0.0260792 (docs/model.md: 2.608 %).
         assert_relative_eq!(g.end_grade(), 0.026_079_2, epsilon = 1e-12);
         assert_eq!(g.grade_at(6000.0), g.end_grade());
         // Extrapolated to 6000 m Eq 34 would give 178 %: never used.
