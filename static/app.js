@@ -1,5 +1,8 @@
 // The dashboard: a client of the public API only (GET /v1/vehicles, POST /v1/trajectories,
-// POST /v1/comparisons). The scenario lives in the URL, so a view can be shared and reloaded.
+// POST /v1/comparisons, POST /v1/sumo/vtype). The scenario lives in the URL, so a view can be
+// shared and reloaded. It draws on first load and re-runs on every change (debounced); each
+// run carries a sequence number and an answer older than the newest request is dropped, so a
+// slow answer never overwrites a newer one.
 "use strict";
 
 const PARAMS = ["power_kw", "efficiency", "mass_kg", "tractive_axle_fraction", "frontal_area_m2", "drag_coefficient"];
@@ -17,8 +20,14 @@ const PANELS = [
 const $ = (id) => document.getElementById(id);
 const catalogue = new Map(); // id -> vehicle detail
 const pinned = []; // { label, traj }
-let shown = null; // { kind: "trajectory"|"comparison", label, data }
-window.__charts = { panels: [], view: null };
+let shown = null; // { kind: "trajectory"|"comparison", label, data, scenario }
+let view = "trajectory"; // what a change re-runs
+let seq = 0; // the newest run's number
+let inflight = null; // its AbortController
+let debounce = null;
+const DEBOUNCE_MS = 300;
+// For the browser test: the drawn panels, the view, the scenario behind them, runs drawn.
+window.__charts = { panels: [], view: null, scenario: null, drawn: 0 };
 
 function num(id) {
   const v = $(id).value.trim();
@@ -100,14 +109,22 @@ function showProblem(problem) {
   $("form-error").textContent = unplaced.join("; ");
 }
 
-async function call(path, body) {
-  const res = await fetch(path, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body) });
-  const data = await res.json();
-  if (!res.ok) {
-    showProblem(data);
-    return null;
-  }
-  return data;
+// One POST; resolves to { ok, data } (data: the answer, or its problem+json). Throws only on
+// abort or when the service does not answer.
+async function post(path, body, signal) {
+  const res = await fetch(path, { method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify(body), signal });
+  const type = res.headers.get("content-type") ?? "";
+  const data = type.includes("json") ? await res.json() : await res.text();
+  return { ok: res.ok, status: res.status, data };
+}
+
+// The loading / error / ready state, shown above the charts and on #results (aria-busy).
+function setStatus(state, text) {
+  const el = $("status");
+  el.dataset.state = state;
+  el.textContent = text;
+  $("results").setAttribute("aria-busy", state === "loading" ? "true" : "false");
+  $("charts").classList.toggle("stale", state === "error");
 }
 
 function fmt(v, digits = 1) {
@@ -161,8 +178,8 @@ function draw(series) {
       height: 260,
       scales: { x: { time: false }, y: yMax ? { range: [Math.min(0, ...series.flatMap((s) => s.t[panel.y].filter((v) => v !== null && Number.isFinite(v)))), yMax * 1.05] } : {} },
       axes: [{ label: panel.xl }, { label: panel.yl }],
-      legend: { show: panel.id === "chart-speed-time" || series.length <= 4 },
-      series: [{ label: panel.xl }, ...series.map((s) => ({ label: s.name, stroke: s.color, width: 2, dash: s.dash ?? undefined, spanGaps: true }))],
+      legend: { show: true },
+      series: [{ label: panel.xl }, ...series.map((s) => ({ label: s.name, stroke: s.color, width: s.width ?? 2, dash: s.dash ?? undefined, spanGaps: true }))],
     };
     window.__charts.panels.push(new uPlot(opts, data, el));
   }
@@ -172,20 +189,15 @@ function traceOf(cols) {
   return { t_s: cols.t_s, x_m: cols.x_m, speed_kmh: cols.speed_kmh, accel_mps2: cols.accel_mps2 };
 }
 
-async function runTrajectory() {
-  clearErrors();
-  saveUrl("trajectory");
-  const t = await call("/v1/trajectories", scenario());
-  if (!t) return;
-  shown = { kind: "trajectory", label: label(), data: t };
-  $("view-title").textContent = `Dynamics model: ${label()}`;
+function showTrajectory(t, lbl) {
+  $("view-title").textContent = `Dynamics model: ${lbl}`;
   $("summary").innerHTML = summaryHtml(t);
   $("tables").innerHTML = pinned.length ? `<p>Overlaid: ${pinned.map((p) => p.label).join("; ")}</p>` : "";
   const series = [];
   pinned.forEach((p, i) => series.push(...dynamicsSeries(p.traj, p.label, i + 1)));
-  series.unshift(...dynamicsSeries(t, label(), 0));
+  // The current run last, so that it is drawn on top of the kept ones.
+  series.push(...dynamicsSeries(t, lbl, 0));
   draw(series);
-  window.__charts.view = "trajectory";
 }
 
 function table(head, rows) {
@@ -194,15 +206,17 @@ function table(head, rows) {
     .join("")}</tbody></table></div>`;
 }
 
-async function runComparison() {
-  clearErrors();
-  saveUrl("comparison");
-  const c = await call("/v1/comparisons", scenario());
-  if (!c) return;
-  shown = { kind: "comparison", label: label(), data: c };
-  $("view-title").textContent = `Five models: ${label()} (reference: ${c.reference.replace("_", " ")})`;
+function showComparison(c, lbl) {
+  $("view-title").textContent = `Five models: ${lbl} (reference: ${c.reference.replace("_", " ")})`;
   $("summary").innerHTML = "";
-  const series = c.models.filter((m) => m.trajectory).map((m, i) => ({ name: m.model.replace("_", " "), color: COLORS[i], t: traceOf(m.trajectory) }));
+  // The closed forms first, the dynamics model last: drawn on top, black and wider.
+  const withTrace = c.models.filter((m) => m.trajectory);
+  const closed = withTrace.filter((m) => m.model !== "dynamics");
+  const dyn = withTrace.filter((m) => m.model === "dynamics");
+  const series = [
+    ...closed.map((m, i) => ({ name: m.model.replace("_", " "), color: COLORS[i + 1], t: traceOf(m.trajectory) })),
+    ...dyn.map((m) => ({ name: "dynamics model", color: COLORS[0], width: 3.5, t: traceOf(m.trajectory) })),
+  ];
   draw(series);
   const params = c.models.map((m) => [m.model.replace("_", " "), m.calibration,
     Object.entries(m.parameters).map(([k, v]) => `${k} = ${Math.abs(v) >= 100 ? v.toFixed(1) : v.toPrecision(4)}`).join(", "),
@@ -211,7 +225,64 @@ async function runComparison() {
     ...(m.fit ? [fmt(m.fit.speed_distance_kmh, 2), fmt(m.fit.speed_time_kmh, 2), fmt(m.fit.accel_speed_mps2, 3), fmt(m.fit.accel_time_mps2, 3), fmt(m.fit.accel_distance_mps2, 3)] : ["—", "—", "—", "—", "—"])]);
   $("tables").innerHTML = `<h3>Fitted parameters</h3>${table(["model", "calibration", "parameters", "in its domain"], params)}
     <h3>RMSE against the reference, in the paper's five domains</h3>${table(["model", "speed–distance (km/h)", "speed–time (km/h)", "accel–speed (m/s²)", "accel–time (m/s²)", "accel–distance (m/s²)"], fits)}`;
-  window.__charts.view = "comparison";
+}
+
+// Runs the current view for the current form. Only the newest run may draw: an older one is
+// aborted, and an answer that arrives after a newer request is dropped.
+async function run(which = view) {
+  view = which;
+  clearTimeout(debounce);
+  const my = ++seq;
+  if (inflight) inflight.abort();
+  inflight = new AbortController();
+  clearErrors();
+  saveUrl(view);
+  const sc = scenario();
+  const lbl = label();
+  setStatus("loading", view === "comparison" ? "Computing the five models…" : "Computing the trajectory…");
+  let res;
+  try {
+    res = await post(view === "comparison" ? "/v1/comparisons" : "/v1/trajectories", sc, inflight.signal);
+  } catch (e) {
+    if (my === seq) setStatus("error", e.name === "AbortError" ? "" : `The service did not answer: ${e.message}`);
+    return;
+  }
+  if (my !== seq) return; // a newer run was started meanwhile: this answer is stale
+  if (!res.ok) {
+    showProblem(res.data);
+    setStatus("error", "Not updated: the answer below is for the last valid input. " + ($("form-error").textContent ? "" : "See the highlighted fields."));
+    return;
+  }
+  if (view === "comparison") showComparison(res.data, lbl);
+  else showTrajectory(res.data, lbl);
+  shown = { kind: view, label: lbl, data: res.data, scenario: sc };
+  Object.assign(window.__charts, { view, scenario: sc, drawn: window.__charts.drawn + 1 });
+  setStatus("ready", `${lbl}: up to date.`);
+}
+
+// Every change re-runs after a pause in typing.
+function scheduleRun() {
+  clearTimeout(debounce);
+  debounce = setTimeout(() => run(), DEBOUNCE_MS);
+}
+
+// The vType of what is shown (constant grade only: SUMO applies one profile on any slope).
+async function downloadSumo() {
+  clearErrors();
+  const sc = scenario();
+  const body = { vehicle: sc.vehicle, road: sc.road };
+  if (sc.driver.acceleration_factor !== undefined) body.driver = { acceleration_factor: sc.driver.acceleration_factor };
+  const res = await post("/v1/sumo/vtype", body);
+  if (!res.ok) {
+    showProblem(res.data);
+    return;
+  }
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(new Blob([res.data], { type: "application/xml" }));
+  a.download = `${sc.vehicle.id ?? "vehicle"}.vtype.xml`;
+  a.click();
+  URL.revokeObjectURL(a.href);
+  window.__charts.sumo = res.data;
 }
 
 function downloadCsv() {
@@ -249,6 +320,7 @@ async function fillVehicle(id) {
 }
 
 async function init() {
+  setStatus("loading", "Loading the catalogue…");
   const res = await fetch("/v1/vehicles");
   const list = await res.json();
   for (const v of list.vehicles) {
@@ -261,30 +333,35 @@ async function init() {
   $("vehicle").value = q.get("vehicle") ?? "dodge-intrepid-1995";
   await fillVehicle($("vehicle").value);
   for (const f of FIELDS) if (q.has(f) && f !== "vehicle") $(f).value = q.get(f);
-  $("vehicle").addEventListener("change", () => fillVehicle($("vehicle").value));
+  $("vehicle").addEventListener("change", async () => { await fillVehicle($("vehicle").value); run(); });
   $("grade_kind").addEventListener("change", () => {
     const smart = $("grade_kind").value === "smart_road";
     $("grade_percent").disabled = smart;
     if (smart && (num("altitude_m") ?? 0) === 0) $("altitude_m").value = 600; // the Smart Road's altitude
   });
   $("grade_percent").disabled = $("grade_kind").value === "smart_road";
-  $("scenario").addEventListener("submit", (e) => { e.preventDefault(); runTrajectory(); });
-  $("compare").addEventListener("click", runComparison);
+  for (const f of FIELDS) {
+    if (f === "vehicle") continue;
+    $(f).addEventListener("input", scheduleRun);
+    $(f).addEventListener("change", scheduleRun);
+  }
+  $("scenario").addEventListener("submit", (e) => { e.preventDefault(); run("trajectory"); });
+  $("compare").addEventListener("click", () => run("comparison"));
   $("pin").addEventListener("click", () => {
     if (shown?.kind === "trajectory") {
       pinned.push({ label: shown.label, traj: shown.data });
-      $("tables").innerHTML = `<p>Kept for overlay: ${pinned.map((p) => p.label).join("; ")}. Change the scenario and run again.</p>`;
+      $("tables").innerHTML = `<p>Kept for overlay: ${pinned.map((p) => p.label).join("; ")}. Change the scenario: it is drawn over them.</p>`;
     }
   });
-  $("clear").addEventListener("click", () => { pinned.length = 0; $("tables").innerHTML = ""; });
+  $("clear").addEventListener("click", () => { pinned.length = 0; if (shown?.kind === "trajectory") run(); });
   $("csv").addEventListener("click", downloadCsv);
+  $("sumo").addEventListener("click", downloadSumo);
   new ResizeObserver(() => {
     for (const [i, u] of window.__charts.panels.entries()) u.setSize({ width: Math.max(280, $(PANELS[i].id).clientWidth), height: 260 });
   }).observe($("charts"));
-  const view = q.get("view");
-  if (view === "comparison") await runComparison();
-  else if (view === "trajectory") await runTrajectory();
   window.__charts.ready = true;
+  // First load: the URL's view, or the default scenario's trajectory, drawn without a click.
+  await run(q.get("view") === "comparison" ? "comparison" : "trajectory");
 }
 
-init().catch((e) => { $("form-error").textContent = `the page could not start: ${e}`; });
+init().catch((e) => setStatus("error", `The page could not start: ${e}`));

@@ -1,8 +1,10 @@
 """Browser test of the dashboard: headless Chromium (Debian's chromium and chromium-driver)
-loads the page from a running service, picks a vehicle, runs a trajectory and a comparison,
-and checks that the charts drew (canvas with content, the expected number of series), that an
-invalid field shows the API's error next to it, that a shared URL reloads the same view, and
-that the page logged no console error. Keeps screenshots under target/browser/.
+loads the page from a running service and checks that the default scenario is drawn on first
+load without a click, that a changed field is re-run and drawn without a click, that a stale
+answer never overwrites a newer one, that every panel has a legend and units, that the
+comparison draws the dynamics model on top, that the SUMO vType downloads, that an invalid
+field shows the API's error next to it, that a shared URL reloads the same view, and that the
+page logged no console error. Keeps screenshots under target/browser/.
 
     python tests/browser/dashboard.py BASE_URL [SCREENSHOT_DIR]
 """
@@ -54,26 +56,56 @@ PANELS_JS = """return window.__charts.panels.map(u => {
   return {series: u.series.length - 1, painted, points: u.data[0].length};
 });"""
 
+# Per panel: legend entries in the DOM, the caption, and the axis labels uPlot paints.
+LEGENDS_JS = """return [...document.querySelectorAll('#charts figure')].map((f, i) => ({
+  legend: f.querySelectorAll('.u-legend .u-series').length, caption: f.querySelector('figcaption').textContent,
+  axes: window.__charts.panels[i].axes.map(a => a.label)}));"""
+
 d = browser()
 try:
+    # First load: the default scenario (the paper's Intrepid on a flat road) drawn, no click.
     d.get(BASE + "/")
-    wait(d, "document.querySelectorAll('#vehicle option').length > 13")
+    wait(d, "window.__charts.drawn >= 1 && window.__charts.view === 'trajectory'")
     check("catalogue listed", len(d.find_elements(By.CSS_SELECTOR, "#vehicle option")) == 14)
-    Select(d.find_element(By.ID, "vehicle")).select_by_value("dodge-intrepid-1995")
-    wait(d, "document.getElementById('mass_kg').value === '2040'")
     check("parameters pre-filled", d.find_element(By.ID, "power_kw").get_attribute("value") == "120.1")
-
-    # A trajectory: five panels, each with the friction- and power-limited parts.
-    d.find_element(By.ID, "run").click()
-    wait(d, "window.__charts.view === 'trajectory' && window.__charts.panels.length === 5")
     panels = d.execute_script(PANELS_JS)
-    check("five panels", len(panels) == 5, panels)
+    check("five panels on first load", len(panels) == 5, panels)
     check("two series per panel (active limit)", all(p["series"] == 2 for p in panels), panels)
-    check("canvases drew", all(p["painted"] > 2000 and p["points"] > 100 for p in panels), panels)
+    check("canvases drew on first load", all(p["painted"] > 2000 and p["points"] > 100 for p in panels), panels)
+    legends = d.execute_script(LEGENDS_JS)
+    check("a legend on every panel", all(f["legend"] >= 3 for f in legends), legends)
+    check("units on every panel", all("(" in f["caption"] and all("(" in a for a in f["axes"]) and len(f["axes"]) == 2
+                                      for f in legends), legends)
+    check("status says up to date", "up to date" in d.find_element(By.ID, "status").text)
     summary = d.find_element(By.ID, "summary").text
     # docs/model.md §9: the Intrepid's flat-road equilibrium speed at C_h = 1 is 192.8 km/h.
     check("summary shows the equilibrium speed", "192.76" in summary, summary)
     check("summary shows 0-100 km/h", "0–100 km/h (s)" in summary, summary)
+    d.save_screenshot(os.path.join(OUT, "first-load.png"))
+
+    # A changed mass is re-run and drawn without a click: the drawn answer is for 1500 kg, and
+    # a lighter car reaches 100 km/h sooner than the 2040 kg one.
+    drawn = d.execute_script("return window.__charts.drawn")
+    before = d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent")
+    m = d.find_element(By.ID, "mass_kg")
+    m.clear()
+    m.send_keys("1500")
+    wait(d, f"window.__charts.drawn > {drawn} && window.__charts.scenario.vehicle.mass_kg === 1500")
+    after = d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent")
+    check("changed mass drawn without a click", float(after) < float(before), (before, after))
+    check("redrawn panels", all(p["painted"] > 2000 for p in d.execute_script(PANELS_JS)))
+
+    # Stale answers: a slow comparison started first, a trajectory right after; only the
+    # trajectory (the newer request) may be drawn, whichever answer arrives last.
+    drawn = d.execute_script("return window.__charts.drawn")
+    d.execute_script("run('comparison'); run('trajectory');")
+    time.sleep(1.5)
+    wait(d, "document.getElementById('status').dataset.state === 'ready'")
+    state = d.execute_script("return [window.__charts.view, window.__charts.drawn]")
+    check("a stale answer never overwrites a newer one", state == ["trajectory", drawn + 1], (state, drawn))
+    m.clear()
+    m.send_keys("2040")
+    wait(d, "window.__charts.scenario.vehicle.mass_kg === undefined")  # back to the catalogue's
 
     # Overlay: keep this run, change the grade, run again: four series.
     d.find_element(By.ID, "pin").click()
@@ -95,6 +127,9 @@ try:
     wait(d, "window.__charts.view === 'comparison' && window.__charts.panels.length === 5", 30)
     panels = d.execute_script(PANELS_JS)
     check("five models per panel", all(p["series"] == 5 for p in panels), panels)
+    top = d.execute_script("return window.__charts.panels.map(u => { const s = u.series[u.series.length - 1]; "
+                           "return [s.label, s.width, u.series.slice(1, -1).every(o => o.width < s.width)]; })")
+    check("the dynamics model drawn on top and wider", all(t[0] == "dynamics model" and t[2] for t in top), top)
     check("comparison canvases drew", all(p["painted"] > 2000 for p in panels), panels)
     rows = d.find_elements(By.CSS_SELECTOR, "#tables tbody tr")
     check("parameter and fit tables", len(rows) == 10, len(rows))
@@ -107,6 +142,15 @@ try:
     d.get(url)
     wait(d, "window.__charts.view === 'comparison' && window.__charts.panels.length === 5", 30)
     check("shared URL reloads the view", d.find_element(By.ID, "grade_kind").get_attribute("value") == "smart_road")
+
+    # The SUMO vType of what is shown: Smart Road is refused next to the grade field, a
+    # constant grade downloads.
+    d.find_element(By.ID, "sumo").click()
+    wait(d, "document.getElementById('grade_kind').getAttribute('aria-invalid') === 'true'")
+    Select(d.find_element(By.ID, "grade_kind")).select_by_value("constant")
+    d.find_element(By.ID, "sumo").click()
+    wait(d, "(window.__charts.sumo ?? '').includes('<vType')")
+    check("SUMO vType downloaded", 'id="dodge-intrepid-1995"' in d.execute_script("return window.__charts.sumo"))
 
     # An invalid field: the API's error next to it.
     m = d.find_element(By.ID, "mass_kg")
