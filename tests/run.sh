@@ -3,7 +3,8 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite, every curl example of README.md, the dashboard's browser test, and the SUMO
+#      suite, every curl example of README.md and docs/api.md, the Python example and the
+#      generated Python client, the dashboard's browser test, and the SUMO
 #      check (the exported vType in a real SUMO run against the model's trajectory).
 # Needs curl, jq, python3-venv, chromium and chromium-driver: tests/setup.sh installs them
 # (as root or with passwordless sudo) or stops with the command to run.
@@ -32,6 +33,8 @@ curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat t
 
 bash tests/curl/suite.sh "$BASE"
 bash tests/readme.sh "$BASE"
+# Python: the requests + pandas example, and a client generated from the OpenAPI document.
+bash tests/python.sh "$BASE"
 
 # The dashboard in headless Chromium (Debian's chromium and chromium-driver; selenium in a
 # venv of its own). Screenshots are kept in target/browser/.

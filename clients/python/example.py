@@ -1,0 +1,109 @@
+"""accel-profiles from Python: a trajectory, a grade sweep and the five-model comparison as
+pandas DataFrames, with requests.
+
+    pip install -r clients/python/requirements.txt
+    python clients/python/example.py [BASE_URL]        # default http://127.0.0.1:8080
+
+Every answer is checked against what it must satisfy (the test command runs this file against
+the real service), so the script doubles as a test of the API from Python.
+"""
+
+from __future__ import annotations
+
+import io
+import sys
+
+import pandas as pd
+import requests
+
+BASE = (sys.argv[1] if len(sys.argv) > 1 else "http://127.0.0.1:8080").rstrip("/")
+session = requests.Session()
+
+
+class ApiError(Exception):
+    """A problem+json answer: `status`, `title`, and each offending field by JSON pointer."""
+
+    def __init__(self, problem: dict):
+        self.problem = problem
+        fields = "; ".join(f"{e['pointer']}: {e['detail']}" for e in problem.get("errors", []))
+        super().__init__(f"{problem['status']} {problem['title']}: {fields or problem.get('detail', '')}")
+
+
+def post(path: str, body: dict, **kwargs) -> requests.Response:
+    r = session.post(f"{BASE}{path}", json=body, timeout=30, **kwargs)
+    if r.headers.get("content-type", "").startswith("application/problem+json"):
+        raise ApiError(r.json())
+    r.raise_for_status()
+    return r
+
+
+def trajectory(scenario: dict) -> tuple[pd.DataFrame, dict]:
+    """The dynamics model's run: one row per time step, and the run's summary."""
+    body = post("/v1/trajectories", scenario).json()
+    columns = {name: values for name, values in body.items() if isinstance(values, list)}
+    return pd.DataFrame(columns), body["summary"]
+
+
+def trajectory_csv(scenario: dict) -> pd.DataFrame:
+    """The same run as CSV (`Accept: text/csv`), read straight into pandas."""
+    r = post("/v1/trajectories", scenario, headers={"accept": "text/csv"})
+    # Every column is f64 but `limit`; round_trip: pandas' fast parser may be 1 ulp off.
+    frame = pd.read_csv(io.StringIO(r.text), float_precision="round_trip", dtype={"limit": str})
+    return frame.astype({c: "float64" for c in frame.columns if c != "limit"})
+
+
+def equilibrium_by_grade(vehicle: dict, grades_percent: list[float]) -> pd.DataFrame:
+    """Top (or crawl) speed and the time and distance to reach it, one row per grade."""
+    rows = []
+    for g in grades_percent:
+        e = post("/v1/equilibrium", {"vehicle": vehicle, "road": {"grade": {"kind": "constant", "grade_percent": g}}}).json()
+        rows.append({"grade_percent": g, "equilibrium_speed_kmh": e["equilibrium_speed_kmh"],
+                     "time_s": e["time_s"], "distance_m": e["distance_m"]})
+    return pd.DataFrame(rows).set_index("grade_percent")
+
+
+def comparison(scenario: dict) -> pd.DataFrame:
+    """RMSE of each model against the dynamics model, in the paper's five domains."""
+    c = post("/v1/comparisons", scenario).json()
+    return pd.DataFrame({m["model"]: m["fit"] for m in c["models"] if m["fit"]}).T
+
+
+def main() -> None:
+    accord = {"vehicle": {"id": "honda-accord-1998"}}
+
+    run, summary = trajectory(accord)
+    print(f"1998 Honda Accord: 0-100 km/h in {summary['time_to_100_kmh_s']:.2f} s, "
+          f"top speed {summary['equilibrium_speed_kmh']:.1f} km/h, {len(run)} steps")
+    print(run[["t_s", "x_m", "speed_kmh", "accel_mps2", "limit"]].iloc[::200].to_string(index=False))
+    # The summary's 0-100 time lies between the last step below and the first at 100 km/h.
+    first = run.index[run.speed_kmh >= 100][0]
+    assert run.t_s[first - 1] <= summary["time_to_100_kmh_s"] <= run.t_s[first], summary
+    assert len(run) == summary["rows"]
+    # Friction-limited from rest, power-limited above the crossover speed (Eq 26).
+    assert run.limit.iloc[0] == "friction" and run.limit.iloc[-1] == "power"
+    # CSV and JSON carry the same numbers (both shortest round-trip decimals).
+    pd.testing.assert_frame_equal(trajectory_csv(accord), run, check_exact=True)
+
+    sweep = equilibrium_by_grade(accord["vehicle"], [0, 2, 4, 6])
+    print("\nEquilibrium speed by grade:\n" + sweep.round(2).to_string())
+    assert sweep.equilibrium_speed_kmh.is_monotonic_decreasing
+    # The flat-road equilibrium is the summary's u_f of the same vehicle.
+    assert abs(sweep.equilibrium_speed_kmh[0] - summary["equilibrium_speed_kmh"]) < 1e-9
+
+    rmse = comparison({**accord, "simulation": {"until": {"time_s": 40}}})
+    print("\nRMSE against the dynamics model (five domains):\n" + rmse.round(3).to_string())
+    assert (rmse.loc["dynamics"].drop("points") == 0).all()  # the reference against itself
+    assert set(rmse.index) >= {"polynomial", "dual_regime", "linear_decay", "searle"}
+
+    # Bad input is a problem+json naming the field and the rule.
+    try:
+        post("/v1/trajectories", {"vehicle": {"id": "honda-accord-1998", "mass_kg": -5}})
+        raise AssertionError("a negative mass was accepted")
+    except ApiError as e:
+        print(f"\nRefused as expected: {e}")
+        assert e.problem["errors"][0]["pointer"] == "/vehicle/mass_kg"
+    print("\npython example: all checks passed")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,83 @@
+"""Calls every operation of openapi/openapi.json once through a client generated from it by
+openapi-python-client, and checks each typed answer. Fails if the document gains an operation
+this file does not call: the document must stay good enough for the tools users point at it.
+
+    python clients/python/generated_check.py BASE_URL GENERATED_DIR
+
+GENERATED_DIR holds the package `accel_profiles_client` (tests/python.sh generates it).
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import sys
+
+BASE, GENERATED = sys.argv[1].rstrip("/"), sys.argv[2]
+sys.path.insert(0, GENERATED)
+
+from accel_profiles_client import Client  # noqa: E402
+from accel_profiles_client.api.models import (  # noqa: E402
+    get_trajectory, get_vtype, post_calibration, post_comparison, post_equilibrium, post_trajectory, post_vtype)
+from accel_profiles_client.api.operations import healthz, index, metrics_text, openapi_json, readyz  # noqa: E402
+from accel_profiles_client.api.vehicles import detail, list_  # noqa: E402
+from accel_profiles_client.models import (  # noqa: E402
+    ComparisonRequest, PolynomialRequest, Problem, ScenarioRequest, SumoRequest)
+
+client = Client(base_url=BASE, timeout=30.0, raise_on_unexpected_status=True)
+# openapi-python-client 0.29 has no model for application/xml answers and treats their 200 as
+# undocumented; the SUMO operations are called with a client that keeps the raw bytes instead.
+xml_client = Client(base_url=BASE, timeout=30.0)
+called: set[str] = set()
+ACCORD = {"vehicle": {"id": "honda-accord-1998"}}
+
+
+def call(module, *args, via=None, **kwargs):
+    """The detailed response (status, headers, raw bytes, parsed model) of one operation."""
+    called.add(module.__name__.rsplit(".", 1)[1].rstrip("_"))
+    r = module.sync_detailed(*args, client=via or client, **kwargs)
+    assert not isinstance(r.parsed, Problem), (module.__name__, r.parsed)
+    return r
+
+
+# Operations
+assert call(healthz).parsed.status == "ok"
+assert call(readyz).status_code == 200
+assert "<title>" in call(index).content.decode()
+assert "http_requests_total" in call(metrics_text).content.decode()
+doc = json.loads(call(openapi_json).content)
+assert doc["openapi"].startswith("3.")
+
+# Vehicles
+vehicles = call(list_).parsed.vehicles
+assert len(vehicles) == 13 and any(v.id == "honda-accord-1998" for v in vehicles)
+accord = call(detail, "honda-accord-1998").parsed
+assert accord.mass_kg > 0 and accord.power_kw > 0
+
+# Models: typed request bodies built from plain dicts, typed answers.
+t = call(post_trajectory, body=ScenarioRequest.from_dict(ACCORD)).parsed
+assert len(t.t_s) == t.summary.rows and t.summary.time_to_100_kmh_s > 0
+g = call(get_trajectory, "honda-accord-1998", mass_kg=accord.mass_kg).parsed
+assert g.t_s == t.t_s and g.speed_kmh == t.speed_kmh  # GET and POST: the same run
+e = call(post_equilibrium, body=ScenarioRequest.from_dict(
+    {**ACCORD, "road": {"grade": {"kind": "constant", "grade_percent": 4}}})).parsed
+assert 0 < e.equilibrium_speed_kmh < t.summary.equilibrium_speed_kmh  # slower uphill
+p = call(post_calibration, body=PolynomialRequest.from_dict(ACCORD)).parsed
+# Calibrated by the same run: u_f, t_f, x_f are its own, and ρ = (x_f/t_f − u_0)/(u_f − u_0)
+# (Eq 12, u_avg = x_f/t_f) with u_0 = 0.
+assert (p.uf_kmh, p.tf_s, p.xf_m) == (t.summary.equilibrium_speed_kmh, t.summary.duration_s, t.summary.distance_m)
+assert abs(p.rho - p.xf_m / (p.uf_kmh / 3.6 * p.tf_s)) < 1e-12
+c = call(post_comparison, body=ComparisonRequest.from_dict({**ACCORD, "simulation": {"until": {"time_s": 40}}})).parsed
+assert {m.model for m in c.models} == {"dynamics", "polynomial", "dual_regime", "linear_decay", "searle"}
+# The XML answers: the generator has no model for application/xml; the bytes are there.
+x = call(post_vtype, body=SumoRequest.from_dict(ACCORD), via=xml_client)
+assert x.status_code == 200 and b'<vType id="honda-accord-1998"' in x.content
+y = call(get_vtype, "honda-accord-1998", grades_percent="0,4", via=xml_client)
+assert y.status_code == 200 and y.content.count(b"<vType ") == 2
+
+# Every operation of the document was called.
+spec = json.loads(pathlib.Path(__file__).resolve().parents[2].joinpath("openapi/openapi.json").read_text())
+operations = {op["operationId"] for item in spec["paths"].values() for op in item.values()}
+missing = operations - called
+assert not missing, f"operations not called through the generated client: {sorted(missing)}"
+print(f"generated client: {len(called)} operations called, all checks passed")
