@@ -15,6 +15,8 @@ source tests/setup.sh
 
 # The architecture: imports only go down, no cycle between files.
 python3 tests/arch/imports.py
+# The Kubernetes manifests, validated offline and held to the service's settings.
+bash tests/deploy/run.sh
 
 cargo test --locked
 
