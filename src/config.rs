@@ -7,6 +7,7 @@ use std::time::Duration;
 use clap::{Parser, ValueEnum};
 
 use crate::http::Settings;
+use crate::server::Limits;
 
 /// Log line format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -45,6 +46,26 @@ pub struct Config {
     /// Origins allowed by CORS, comma-separated (`*` for any; default none).
     #[arg(long, env = "ACCEL_CORS_ORIGINS", value_delimiter = ',')]
     pub cors_origins: Vec<String>,
+    /// Time a request head (start line and headers) may take to arrive, in milliseconds;
+    /// a slower client is disconnected.
+    #[arg(long, env = "ACCEL_HEADER_TIMEOUT_MS", default_value_t = 5_000)]
+    pub header_timeout_ms: u64,
+    /// Time a request body may take to arrive, in milliseconds (then 408).
+    #[arg(long, env = "ACCEL_BODY_TIMEOUT_MS", default_value_t = 5_000)]
+    pub body_timeout_ms: u64,
+    /// Time a connection may sit with no request being computed and no byte moved either
+    /// way, in milliseconds: a client that stopped reading its answer. (Between requests
+    /// hyper waits for the next head, so the header timeout closes idle keep-alive
+    /// connections first when it is the shorter.)
+    #[arg(long, env = "ACCEL_IDLE_TIMEOUT_MS", default_value_t = 10_000)]
+    pub idle_timeout_ms: u64,
+    /// Largest request head, bytes (start line and headers; larger: 431).
+    #[arg(long, env = "ACCEL_MAX_HEADER_BYTES", default_value_t = 16 * 1024)]
+    pub max_header_bytes: usize,
+    /// Most connections open at once; one more gets a 503 and is closed at once. Keep it
+    /// below the process's file descriptor limit (`ulimit -n`).
+    #[arg(long, env = "ACCEL_MAX_CONNECTIONS", default_value_t = 10_000)]
+    pub max_connections: usize,
     /// Log format.
     #[arg(long, env = "ACCEL_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -91,6 +112,20 @@ impl Config {
             concurrency_limit: self.concurrency_limit.max(1),
             cors_origins: self.cors_origins.clone(),
             max_steps: self.max_steps.clamp(1, 10_000_000),
+            body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
+            max_header_bytes: self.max_header_bytes.max(1024),
+        }
+    }
+
+    /// The connection layer's limits. hyper reads heads up to twice `max_header_bytes` (at
+    /// least 8 KiB) and refuses larger ones with a bare 431; the router refuses those above
+    /// `max_header_bytes` with a 431 problem+json.
+    pub fn server_limits(&self) -> Limits {
+        Limits {
+            header_timeout: Duration::from_millis(self.header_timeout_ms.max(1)),
+            idle_timeout: Duration::from_millis(self.idle_timeout_ms.max(1)),
+            max_header_bytes: (2 * self.max_header_bytes).max(8192),
+            max_connections: self.max_connections.max(1),
         }
     }
 }

@@ -5,9 +5,10 @@
 //!   knowing nothing of HTTP;
 //! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary;
 //! - [`export`]: the acceleration profile for other tools (SUMO's vType);
-//! - [`http`]: the REST API over them; [`config`]: the server's flags.
+//! - [`http`]: the REST API over them; [`server`]: the connections under it (timeouts, caps);
+//!   [`config`]: the server's flags.
 //!
-//! Imports only go down: `main → config → http → export → catalogue → model`.
+//! Imports only go down: `main → config → server → http → export → catalogue → model`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -16,3 +17,4 @@ pub mod config;
 pub mod export;
 pub mod http;
 pub mod model;
+pub mod server;

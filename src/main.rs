@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::config::{probe, Config, LogFormat};
 use accel_profiles::http::{app, openapi, AppState};
+use accel_profiles::server;
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
 
@@ -45,7 +46,20 @@ async fn main() -> ExitCode {
         },
     };
     let state = AppState::new(catalogue, config.settings());
-    let listener = match tokio::net::TcpListener::bind(config.bind).await {
+    let mut limits = config.server_limits();
+    // Descriptors beyond connections: the listener, stdio, the runtime's own; 64 spare.
+    if let Some(files) = raise_fd_limit() {
+        let room = usize::try_from(files.saturating_sub(64)).unwrap_or(usize::MAX);
+        if room < limits.max_connections {
+            tracing::warn!(
+                max_connections = room,
+                "open-file limit {files}: connection cap lowered from {}",
+                limits.max_connections
+            );
+            limits.max_connections = room.max(1);
+        }
+    }
+    let listener = match listen(config.bind) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: cannot listen on {}: {e}", config.bind);
@@ -54,13 +68,12 @@ async fn main() -> ExitCode {
     };
     tracing::info!(address = %config.bind, vehicles = state.catalogue.entries().len(), "listening");
     let shutdown_state = state.clone();
-    let served = axum::serve(listener, app(state))
-        .with_graceful_shutdown(async move {
-            shutdown_signal().await;
-            shutdown_state.begin_shutdown();
-            tracing::info!("shutting down: finishing requests in flight");
-        })
-        .await;
+    let served = server::serve(listener, app(state), limits, async move {
+        shutdown_signal().await;
+        shutdown_state.begin_shutdown();
+        tracing::info!("shutting down: finishing requests in flight");
+    })
+    .await;
     match served {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -68,6 +81,21 @@ async fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The listening socket, with a backlog of 4096 (the kernel caps it at `somaxconn`): with
+/// std's 128, a burst of connections overflows the accept queue and the kernel drops SYNs
+/// that clients then retry only after 1, 3, 7 s (measured: 3 000 connections took 12 s to
+/// open, against 0.1 s with 4096).
+fn listen(addr: std::net::SocketAddr) -> std::io::Result<tokio::net::TcpListener> {
+    let socket = if addr.is_ipv4() {
+        tokio::net::TcpSocket::new_v4()?
+    } else {
+        tokio::net::TcpSocket::new_v6()?
+    };
+    socket.set_reuseaddr(true)?;
+    socket.bind(addr)?;
+    socket.listen(4096)
 }
 
 async fn shutdown_signal() {
@@ -108,3 +136,39 @@ fn limit_allocator_retention() {
 
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn limit_allocator_retention() {}
+
+/// Raises the soft limit on open files to the hard one (as Go's runtime does) and returns
+/// it: each connection is a descriptor, and the default soft limit (often 1024) is below
+/// the connection cap.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[expect(
+    unsafe_code,
+    reason = "getrlimit/setrlimit have no safe wrapper in std"
+)]
+fn raise_fd_limit() -> Option<u64> {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: `lim` is a valid rlimit for the call to fill and then to read.
+    unsafe {
+        if libc::getrlimit(libc::RLIMIT_NOFILE, &mut lim) != 0 {
+            return None;
+        }
+        if lim.rlim_cur < lim.rlim_max {
+            let raised = libc::rlimit {
+                rlim_cur: lim.rlim_max,
+                rlim_max: lim.rlim_max,
+            };
+            if libc::setrlimit(libc::RLIMIT_NOFILE, &raised) == 0 {
+                lim.rlim_cur = lim.rlim_max;
+            }
+        }
+    }
+    Some(lim.rlim_cur)
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn raise_fd_limit() -> Option<u64> {
+    None
+}

@@ -645,6 +645,34 @@ async fn every_error_class_is_problem_json() {
             &[],
         ),
         with(
+            "oversized body without a length (chunked), read to the limit",
+            Request::post("/v1/trajectories")
+                .header(header::CONTENT_TYPE, "application/json")
+                .body(Body::from_stream(futures_chunks(40, 4096)))
+                .unwrap(),
+            413,
+            "payload-too-large",
+            &[],
+        ),
+        post_case(
+            "a control character in a SUMO attribute (XML cannot carry it)",
+            "/v1/sumo/vtype",
+            json!({"vehicle": {"id": intrepid}, "attributes": {"note": "a\u{1}b"}}),
+            422,
+            "invalid-input",
+            &["/attributes/note"],
+        ),
+        with(
+            "oversized head",
+            Request::get("/healthz")
+                .header("x-padding", "p".repeat(20_000))
+                .body(Body::empty())
+                .unwrap(),
+            431,
+            "headers-too-large",
+            &[],
+        ),
+        with(
             "wrong content type",
             body_request("/v1/trajectories", "text/plain", "{}".into()),
             415,
@@ -862,6 +890,96 @@ async fn a_request_over_the_timeout_is_answered_503() {
     let body: Value =
         serde_json::from_slice(&res.into_body().collect().await.unwrap().to_bytes()).unwrap();
     assert_eq!(body["type"], "/problems/timeout");
+}
+
+/// `n` chunks of `size` spaces, as a body stream with no length.
+fn futures_chunks(
+    n: usize,
+    size: usize,
+) -> impl futures_core::Stream<Item = Result<bytes::Bytes, std::io::Error>> {
+    tokio_stream::iter((0..n).map(move |_| Ok(bytes::Bytes::from(vec![b' '; size]))))
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_body_that_does_not_arrive_in_time_is_answered_408_and_closed() {
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            body_timeout: std::time::Duration::from_millis(100),
+            ..Settings::default()
+        },
+    );
+    // Two bytes, then nothing: a client trickling its body.
+    let trickle = tokio_stream::StreamExt::chain(
+        tokio_stream::iter([Ok::<_, std::io::Error>(bytes::Bytes::from_static(b"{ "))]),
+        tokio_stream::pending(),
+    );
+    let res = app(state)
+        .oneshot(
+            Request::post("/v1/equilibrium")
+                .header(header::CONTENT_TYPE, "application/json")
+                .body(Body::from_stream(trickle))
+                .unwrap(),
+        )
+        .await
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::REQUEST_TIMEOUT);
+    assert_eq!(res.headers()[header::CONNECTION], "close");
+    let body: Value =
+        serde_json::from_slice(&res.into_body().collect().await.unwrap().to_bytes()).unwrap();
+    assert_eq!(body["type"], "/problems/body-timeout");
+    assert!(body["detail"].as_str().unwrap().contains("100 ms"));
+}
+
+#[tokio::test]
+async fn an_oversized_body_is_drained_so_the_connection_can_stay() {
+    // Declared over the limit and all of it sent: read and dropped, then 413 without a close.
+    let body = "x".repeat(200 * 1024);
+    let r = send(body_request("/v1/trajectories", "application/json", body)).await;
+    r.problem(413, "payload-too-large");
+    assert!(!r.headers.contains_key(header::CONNECTION));
+    // A client waiting for 100-continue has sent nothing: refused at once, and closed.
+    let r = send(
+        Request::post("/v1/trajectories")
+            .header(header::CONTENT_TYPE, "application/json")
+            .header(header::EXPECT, "100-continue")
+            .header(header::CONTENT_LENGTH, "200000")
+            .body(Body::from_stream(tokio_stream::pending::<
+                Result<bytes::Bytes, std::io::Error>,
+            >()))
+            .unwrap(),
+    )
+    .await;
+    r.problem(413, "payload-too-large");
+    assert_eq!(r.headers[header::CONNECTION], "close");
+}
+
+#[tokio::test]
+async fn client_request_ids_are_echoed_only_when_safe() {
+    for (id, kept) in [
+        ("abc-123", true),
+        (
+            "00-4bf92f3577b34da6a3ce929d0e0e4736-00f067aa0ba902b7-01",
+            true,
+        ),
+        ("has space", false),
+        ("quote\"", false),
+        (&*"x".repeat(129), false),
+    ] {
+        let r = send(
+            Request::get("/healthz")
+                .header("x-request-id", id)
+                .body(Body::empty())
+                .unwrap(),
+        )
+        .await;
+        let got = r.headers["x-request-id"].to_str().unwrap();
+        if kept {
+            assert_eq!(got, id);
+        } else {
+            assert!(got != id && got.len() == 36, "{id:?} -> {got}");
+        }
+    }
 }
 
 #[tokio::test]

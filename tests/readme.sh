@@ -8,7 +8,10 @@ pass=0
 fail=0
 while IFS= read -r line; do
   cmd=${line//http:\/\/127.0.0.1:8080/$BASE}
-  if out=$(bash -c "set -o pipefail; $cmd" 2>&1) && [ -n "$out" ]; then
+  out=$(bash -c "set -o pipefail; $cmd" 2>&1)
+  rc=$?
+  # 23: curl could not write because `head` had what it wanted and closed the pipe.
+  if { [ "$rc" -eq 0 ] || [ "$rc" -eq 23 ]; } && [ -n "$out" ]; then
     pass=$((pass + 1))
   else
     fail=$((fail + 1))

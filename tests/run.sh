@@ -34,6 +34,8 @@ done
 curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat target/server.log; exit 1; }
 
 bash tests/curl/suite.sh "$BASE"
+# Slow and hostile clients: header, body and idle timeouts, head and body limits, request ids.
+python3 tests/reliability/hostile.py "$BASE"
 bash tests/readme.sh "$BASE"
 # Python: the requests + pandas example, and a client generated from the OpenAPI document.
 bash tests/python.sh "$BASE"

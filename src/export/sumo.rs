@@ -94,19 +94,59 @@ pub struct VTypeOptions<'a> {
     pub several: bool,
 }
 
-/// `&`, `<`, `>`, `"` and `'` as XML entities: safe inside an attribute value in double
-/// quotes and in a comment (where `--` must still be broken, see [`comment_text`]).
-pub fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\'', "&apos;")
+/// Whether XML 1.0 allows `c` in a document at all (§2.2 `Char`): not the C0 controls but
+/// tab, line feed and carriage return, and not U+FFFE, U+FFFF. (Surrogates cannot occur in a
+/// Rust `str`.)
+pub fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r') || (c >= ' ' && c != '\u{FFFE}' && c != '\u{FFFF}')
 }
 
-/// Text that may stand inside `<!-- … -->`: escaped, and no `--`.
+/// Text safe inside a double-quoted XML attribute value: `&`, `<`, `>`, `"` and `'` as
+/// entities; tab, line feed and carriage return as character references (a parser would
+/// otherwise normalise them to spaces, XML 1.0 §3.3.3); a character XML cannot carry at all
+/// (a C0 control, U+FFFE, U+FFFF) as U+FFFD. Whatever `s` is, the result cannot end the
+/// attribute or start markup, and it reads back as `s` where `s` is representable.
+pub fn xml_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\t' => out.push_str("&#9;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            c if !is_xml_char(c) => out.push('\u{FFFD}'),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Text that may stand inside `<!-- … -->` (XML 1.0 §2.5): characters XML cannot carry as
+/// U+FFFD, `<` `>` `&` `"` `'` escaped for readers that look for markup, no `--` anywhere (each
+/// second hyphen of a pair becomes `‐`, U+2010), and no `-` at the end (it would make `--->`).
 pub fn comment_text(s: &str) -> String {
-    xml_escape(s).replace("--", "- -")
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '-' if out.ends_with('-') => out.push('\u{2010}'),
+            c if !is_xml_char(c) => out.push('\u{FFFD}'),
+            c => out.push(c),
+        }
+    }
+    if out.ends_with('-') {
+        out.pop();
+        out.push('\u{2010}');
+    }
+    out
 }
 
 fn list(values: impl Iterator<Item = f64>) -> String {
@@ -184,4 +224,115 @@ pub fn write_vtypes(options: &VTypeOptions<'_>, vtypes: &[VType<'_>]) -> String 
         out.push_str("</additional>\n");
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn profile() -> AccelProfile {
+        AccelProfile {
+            speed_mps: vec![0.0, 0.5, 1.0],
+            accel_mps2: vec![2.0, 1.0, 0.0],
+            equilibrium_speed_mps: 1.0,
+            crossover_speed_mps: None,
+        }
+    }
+
+    /// The document with one caller-given attribute and vehicle name.
+    fn document(name: &str, value: &str) -> String {
+        let p = profile();
+        let attributes = vec![("note".to_owned(), value.to_owned())];
+        let options = VTypeOptions {
+            base_id: "v",
+            car_follow_model: "Krauss",
+            speed_step_mps: 0.5,
+            attributes: &attributes,
+            several: false,
+        };
+        let v = VType {
+            grade_percent: 0.0,
+            vehicle_id: None,
+            vehicle_name: Some(name),
+            friction_coefficient: 0.6,
+            altitude_coefficient: 1.0,
+            acceleration_factor: 1.0,
+            profile: &p,
+        };
+        write_vtypes(&options, &[v])
+    }
+
+    /// What an XML parser reads of `s` after [`xml_escape`]: `s` with the characters XML
+    /// cannot carry as U+FFFD.
+    fn representable(s: &str) -> String {
+        s.chars()
+            .map(|c| if is_xml_char(c) { c } else { '\u{FFFD}' })
+            .collect()
+    }
+
+    fn check(name: &str, value: &str) {
+        let xml = document(name, value);
+        let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e} in {xml}"));
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "vType", "{xml}");
+        // Exactly one element: nothing broke out of the attribute or the comment.
+        assert_eq!(
+            doc.descendants().filter(|n| n.is_element()).count(),
+            1,
+            "{xml}"
+        );
+        assert_eq!(
+            root.attribute("note"),
+            Some(representable(value).as_str()),
+            "{xml}"
+        );
+        assert_eq!(root.attribute("id"), Some("v"));
+        assert_eq!(root.attributes().count(), 8, "{xml}");
+        let comments: Vec<&str> = doc
+            .descendants()
+            .filter(|n| n.is_comment())
+            .filter_map(|n| n.text())
+            .collect();
+        assert_eq!(comments.len(), 1);
+        assert!(!comments[0].contains("--") && comments[0].contains("Rakha-Lucic"));
+    }
+
+    #[test]
+    fn hostile_attribute_values_and_names_stay_inside() {
+        for s in [
+            "\"/><vType id=\"evil\" accel=\"99",
+            "' onload='x",
+            "<!-- a --> <b>&amp;</b>",
+            "a & b && c; &#x41; &unknown;",
+            "--",
+            "---",
+            "----->",
+            "end-",
+            "-",
+            "tab\tnew\nline\rreturn",
+            "nul\u{0}bell\u{7}esc\u{1b}del\u{7f}",
+            "\u{FFFE}\u{FFFF}",
+            "]]> <![CDATA[ x ]]>",
+            "é ü 中文 🚗",
+            "",
+        ] {
+            check(s, s);
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn any_text_stays_inside(name in any::<String>(), value in any::<String>()) {
+            check(&name, &value);
+        }
+
+        #[test]
+        fn markup_heavy_text_stays_inside(
+            name in "[-<>&\"'!\\[\\] \t\n\r\u{0}-\u{1f}a]{0,40}",
+            value in "[-<>&\"'!\\[\\] \t\n\r\u{0}-\u{1f}a]{0,40}",
+        ) {
+            check(&name, &value);
+        }
+    }
 }

@@ -101,9 +101,21 @@ pub enum ApiError {
     /// The route does not take this method (405).
     #[error("method not allowed")]
     MethodNotAllowed,
-    /// The body is larger than the limit (413).
+    /// The body is larger than the limit (413); `keep_alive` when all of it was read (else
+    /// the connection is closed after the answer).
     #[error("payload too large")]
-    PayloadTooLarge(usize),
+    PayloadTooLarge {
+        /// The limit, bytes.
+        limit: usize,
+        /// Whether the whole body was read, so that the connection can serve another request.
+        keep_alive: bool,
+    },
+    /// The body did not arrive within the body timeout (408; the connection is closed).
+    #[error("body timeout")]
+    BodyTimeout(std::time::Duration),
+    /// The request head is larger than the limit (431).
+    #[error("headers too large")]
+    HeadersTooLarge(usize),
     /// The body is not `application/json` (415).
     #[error("unsupported media type")]
     UnsupportedMediaType(String),
@@ -217,11 +229,25 @@ impl ApiError {
                 "this route does not take that method".into(),
                 vec![],
             ),
-            Self::PayloadTooLarge(limit) => (
+            Self::PayloadTooLarge { limit, .. } => (
                 413,
                 "payload-too-large",
                 "Payload too large",
                 format!("the body exceeds the limit of {limit} bytes"),
+                vec![],
+            ),
+            Self::BodyTimeout(t) => (
+                408,
+                "body-timeout",
+                "Request timeout",
+                format!("the body did not arrive within {} ms", t.as_millis()),
+                vec![],
+            ),
+            Self::HeadersTooLarge(limit) => (
+                431,
+                "headers-too-large",
+                "Request header fields too large",
+                format!("the request's headers exceed the limit of {limit} bytes"),
                 vec![],
             ),
             Self::UnsupportedMediaType(got) => (
@@ -281,6 +307,18 @@ impl IntoResponse for ApiError {
         if matches!(self, Self::Overloaded | Self::Timeout) {
             res.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
+        }
+        if matches!(
+            self,
+            Self::BodyTimeout(_)
+                | Self::HeadersTooLarge(_)
+                | Self::PayloadTooLarge {
+                    keep_alive: false,
+                    ..
+                }
+        ) {
+            res.headers_mut()
+                .insert(header::CONNECTION, HeaderValue::from_static("close"));
         }
         res
     }

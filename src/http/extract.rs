@@ -1,9 +1,13 @@
 //! Extractors: the JSON body and the query string, every failure a problem naming the
 //! field by JSON pointer; unknown fields and parameters are errors.
 
+use std::time::Duration;
+
+use axum::body::Body;
 use axum::extract::{FromRequest, FromRequestParts, Request};
-use axum::http::{header, request::Parts, StatusCode};
-use bytes::Bytes;
+use axum::http::{header, request::Parts};
+use bytes::{Bytes, BytesMut};
+use http_body_util::BodyExt;
 use serde::de::DeserializeOwned;
 
 use super::error::{ApiError, FieldError};
@@ -127,7 +131,7 @@ pub struct ApiJson<T>(pub T);
 impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, ApiError> {
+    async fn from_request(req: Request, _state: &S) -> Result<Self, ApiError> {
         let ct = req
             .headers()
             .get(header::CONTENT_TYPE)
@@ -145,21 +149,99 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
         {
             return Err(ApiError::UnsupportedMediaType(ct));
         }
-        let limit = req.extensions().get::<BodyLimit>().map_or(0, |l| l.0);
-        let body = Bytes::from_request(req, state).await.map_err(|e| {
-            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::PayloadTooLarge(limit)
-            } else {
-                ApiError::MalformedJson(e.body_text())
-            }
-        })?;
+        let policy = req
+            .extensions()
+            .get::<BodyPolicy>()
+            .copied()
+            .unwrap_or(BodyPolicy {
+                limit: 0,
+                timeout: Duration::from_secs(5),
+            });
+        let body = read_body(req, policy).await?;
         parse_json(&body).map(ApiJson)
     }
 }
 
-/// The configured body limit, put in each request's extensions for the error message.
+/// How a request body is read: at most `limit` bytes, within `timeout` (set on each request
+/// by `app()` from the settings).
 #[derive(Debug, Clone, Copy)]
-pub struct BodyLimit(pub usize);
+pub struct BodyPolicy {
+    /// Largest body, bytes.
+    pub limit: usize,
+    /// Longest the whole body may take to arrive.
+    pub timeout: Duration,
+}
+
+/// Most bytes read and dropped from an oversized body so that a client which sends all of
+/// it before reading (Python's urllib) receives the 413 instead of a reset: at least 16 MiB,
+/// and eight times the limit.
+fn drain_cap(limit: usize) -> u64 {
+    (16 << 20).max(8 * limit as u64)
+}
+
+/// Reads the body within the policy.
+///
+/// # Errors
+/// 413 when it is over the limit (after draining a bounded amount, like a lingering close:
+/// the answer then keeps the connection if the whole body was read, and closes it if not);
+/// 408 when it does not arrive in time; 400 when the connection fails mid-body.
+pub async fn read_body(req: Request, policy: BodyPolicy) -> Result<Bytes, ApiError> {
+    let headers = req.headers();
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    // A client that waits for `100 Continue` has sent nothing yet: refuse before it does.
+    let expects = headers.contains_key(header::EXPECT);
+    let mut body = req.into_body();
+    let limit = policy.limit;
+    let too_large = |drained: bool| ApiError::PayloadTooLarge {
+        limit,
+        keep_alive: drained,
+    };
+    if declared.is_some_and(|n| n > limit as u64) {
+        if expects || declared.is_some_and(|n| n > drain_cap(limit)) {
+            return Err(too_large(false));
+        }
+        let drained = tokio::time::timeout(policy.timeout, drain(&mut body, drain_cap(limit)))
+            .await
+            .unwrap_or(false);
+        return Err(too_large(drained));
+    }
+    let read = async {
+        let mut buf = BytesMut::with_capacity(declared.map_or(8192, |n| n as usize));
+        while let Some(frame) = body.frame().await {
+            let frame = frame
+                .map_err(|e| ApiError::MalformedJson(format!("the body could not be read: {e}")))?;
+            if let Ok(data) = frame.into_data() {
+                if buf.len() + data.len() > limit {
+                    let drained = drain(&mut body, drain_cap(limit)).await;
+                    return Err(too_large(drained));
+                }
+                buf.extend_from_slice(&data);
+            }
+        }
+        Ok(buf.freeze())
+    };
+    tokio::time::timeout(policy.timeout, read)
+        .await
+        .map_err(|_| ApiError::BodyTimeout(policy.timeout))?
+}
+
+/// Reads and drops up to `cap` bytes; true if the body ended within them.
+async fn drain(body: &mut Body, cap: u64) -> bool {
+    let mut seen = 0u64;
+    while let Some(frame) = body.frame().await {
+        let Ok(frame) = frame else { return false };
+        if let Ok(data) = frame.into_data() {
+            seen += data.len() as u64;
+            if seen > cap {
+                return false;
+            }
+        }
+    }
+    true
+}
 
 /// A query-string extractor that refuses unknown parameters and answers in problem+json.
 #[derive(Debug, Clone)]

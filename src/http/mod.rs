@@ -6,8 +6,10 @@
 //! - [`encode`]: the trajectory's column table and its JSON and CSV writers;
 //! - [`common`], [`cache`]: what several endpoints use (formats, rounding, the response
 //!   cache and ETags);
-//! - [`state`], [`extract`], [`error`], [`responses`], [`observe`]: the shared state, the
-//!   extractors, the problem+json errors and their OpenAPI responses, logs and metrics.
+//! - [`state`], [`extract`], [`guard`], [`error`], [`responses`], [`observe`]: the shared
+//!   state, the extractors (bodies read within a size and a time), the checks of every
+//!   request's head and id, the problem+json errors and their OpenAPI responses, logs and
+//!   metrics.
 
 pub mod cache;
 pub mod common;
@@ -15,6 +17,7 @@ pub mod encode;
 pub mod endpoints;
 pub mod error;
 pub mod extract;
+pub mod guard;
 pub mod observe;
 pub mod responses;
 pub mod scenario;
@@ -39,7 +42,7 @@ use endpoints::{
     comparisons, dashboard, equilibrium, ops, polynomial, sumo, trajectories, vehicles,
 };
 use error::ApiError;
-use extract::BodyLimit;
+use extract::BodyPolicy;
 pub use state::{AppState, Cached, Settings};
 
 /// The document's top level; the paths come from the routers.
@@ -111,16 +114,20 @@ pub fn app(state: AppState) -> Router {
                 .expose_headers([header::ETAG, request_id.clone()]),
         )
     };
-    let body_limit = settings.body_limit;
+    let body = BodyPolicy {
+        limit: settings.body_limit,
+        timeout: settings.body_timeout,
+    };
+    let max_head = settings.max_header_bytes;
     router
         .merge(ops::docs_router())
         .merge(dashboard::assets_router())
         .layer(Extension(ops::OpenApiJson(document)))
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
-        .layer(axum::extract::DefaultBodyLimit::max(body_limit))
+        .layer(axum::extract::DefaultBodyLimit::max(body.limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut().insert(BodyLimit(body_limit));
+            req.extensions_mut().insert(body);
             next.run(req)
         }))
         .layer(CompressionLayer::new())
@@ -141,12 +148,16 @@ pub fn app(state: AppState) -> Router {
                 ))
                 .timeout(settings.request_timeout),
         )
+        .layer(middleware::from_fn(move |req: Request, next: Next| {
+            guard::limit_head(max_head, req, next)
+        }))
         .layer(middleware::from_fn(observe::observe))
         .layer(tower_http::catch_panic::CatchPanicLayer::custom(|_| {
             ApiError::Internal("a handler panicked".into()).into_response()
         }))
         .layer(PropagateRequestIdLayer::new(request_id.clone()))
         .layer(SetRequestIdLayer::new(request_id, MakeRequestUuid))
+        .layer(middleware::from_fn(guard::sanitize_request_id))
         .layer(option_layer(cors))
         .with_state(state)
 }

@@ -20,6 +20,13 @@ pub enum BodyErrors {
         content_type = "application/problem+json"
     )]
     Unknown(Problem),
+    /// The body did not arrive within the body timeout (the connection is closed).
+    #[response(
+        status = 408,
+        description = "Body not received in time",
+        content_type = "application/problem+json"
+    )]
+    BodyTimeout(Problem),
     /// The body exceeds the limit.
     #[response(
         status = 413,

@@ -27,6 +27,10 @@ pub struct Settings {
     pub cors_origins: Vec<String>,
     /// Most integration steps of one run.
     pub max_steps: usize,
+    /// Longest a request body may take to arrive (then 408).
+    pub body_timeout: Duration,
+    /// Largest request head the router accepts, bytes (then 431).
+    pub max_header_bytes: usize,
 }
 
 impl Default for Settings {
@@ -38,6 +42,8 @@ impl Default for Settings {
             concurrency_limit: 512,
             cors_origins: Vec::new(),
             max_steps: 100_000,
+            body_timeout: Duration::from_secs(5),
+            max_header_bytes: 16 * 1024,
         }
     }
 }

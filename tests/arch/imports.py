@@ -3,7 +3,7 @@
 
 Checks that it has no cycle, that nothing in src/model names the HTTP layer, serde_json or
 axum, and that the layers only import downwards:
-main → config → http → export → catalogue → model.
+main → config → server → http → export → catalogue → model.
 Prints the layers' edge counts and exits non-zero on any violation.
 
     python3 tests/arch/imports.py [SRC]
@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 SRC = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parents[2] / "src")
-LAYERS = ["main", "config", "http", "export", "catalogue", "model"]
+LAYERS = ["main", "config", "server", "http", "export", "catalogue", "model"]
 
 
 def module_of(path: Path) -> list[str]:

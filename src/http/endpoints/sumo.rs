@@ -13,7 +13,8 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::export::profile::accel_profile;
 use crate::export::sumo::{
-    is_attribute_name, is_vtype_id, write_vtypes, VType, VTypeOptions, CAR_FOLLOW_MODELS, RESERVED,
+    is_attribute_name, is_vtype_id, is_xml_char, write_vtypes, VType, VTypeOptions,
+    CAR_FOLLOW_MODELS, RESERVED,
 };
 use crate::http::cache::cached_request;
 use crate::http::error::{ApiError, FieldError};
@@ -188,6 +189,12 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
             }
             AttributeValue::Text(t) if t.chars().count() > 200 => {
                 return Err(bad(&pointer, "at most 200 characters"))
+            }
+            AttributeValue::Text(t) if !t.chars().all(is_xml_char) => {
+                return Err(bad(
+                    &pointer,
+                    "must not contain control characters other than tab, line feed and carriage return (XML cannot carry them)",
+                ))
             }
             _ => {}
         }

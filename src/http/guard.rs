@@ -1,0 +1,88 @@
+//! What the router checks of every request before any handler: the size of its head, and the
+//! client's `x-request-id`, which is echoed and logged and so must be harmless.
+
+use axum::extract::Request;
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+
+use super::error::ApiError;
+
+/// The longest `x-request-id` kept from a client.
+pub const MAX_REQUEST_ID: usize = 128;
+
+/// A client's request id is kept when it is 1 to [`MAX_REQUEST_ID`] characters of
+/// `A–Z a–z 0–9 - _ . : / + = @`: enough for UUIDs, ULIDs, W3C trace ids and most tracers'
+/// formats, and nothing that could break a log line, a header or a JSON string.
+pub fn is_safe_request_id(v: &[u8]) -> bool {
+    (1..=MAX_REQUEST_ID).contains(&v.len())
+        && v.iter()
+            .all(|b| b.is_ascii_alphanumeric() || b"-_.:/+=@".contains(b))
+}
+
+/// Drops a client's `x-request-id` that is not [`is_safe_request_id`] (or not the only
+/// one), so that the layer after this one gives the request a fresh UUID instead.
+pub async fn sanitize_request_id(mut req: Request, next: Next) -> Response {
+    let ids = req.headers().get_all("x-request-id");
+    let mut iter = ids.iter();
+    let keep = match (iter.next(), iter.next()) {
+        (Some(v), None) => is_safe_request_id(v.as_bytes()),
+        (None, _) => true,
+        _ => false,
+    };
+    if !keep {
+        req.headers_mut().remove("x-request-id");
+        metrics::counter!("request_ids_replaced_total").increment(1);
+    }
+    next.run(req).await
+}
+
+/// The bytes of a request head as sent: start line and each header line.
+pub fn head_bytes(req: &Request) -> usize {
+    let start = req.method().as_str().len() + req.uri().to_string().len() + 11;
+    req.headers()
+        .iter()
+        .map(|(k, v)| k.as_str().len() + v.len() + 4)
+        .sum::<usize>()
+        + start
+}
+
+/// 431 problem+json for a head over `limit` bytes. (Heads over twice the limit never reach
+/// the router: hyper answers those with a bare 431, see `server`.)
+pub async fn limit_head(limit: usize, req: Request, next: Next) -> Response {
+    if head_bytes(&req) > limit {
+        return ApiError::HeadersTooLarge(limit).into_response();
+    }
+    next.run(req).await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn request_ids_that_are_kept_and_dropped() {
+        for ok in [
+            "3d911684-f247-4552-9a83-b76572b8a52e",
+            "01HZY5C8M3K9",
+            "00-4bf92f3577b34da6a3ce929d0e0e4736-00f067aa0ba902b7-01",
+            "job:42/step=3@host",
+        ] {
+            assert!(is_safe_request_id(ok.as_bytes()), "{ok}");
+        }
+        let long = "a".repeat(MAX_REQUEST_ID + 1);
+        for bad in [
+            "",
+            long.as_str(),
+            "a b",
+            "a\"b",
+            "a\\nb",
+            "x\r\ninjected: 1",
+            "<script>",
+            "id\u{7f}",
+            "é",
+            "{\"json\":1}",
+        ] {
+            assert!(!is_safe_request_id(bad.as_bytes()), "{bad:?}");
+        }
+    }
+}
