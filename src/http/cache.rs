@@ -2,6 +2,7 @@
 //! computed once on the blocking pool and shared by every request that asks the same.
 
 use std::hash::{Hash, Hasher};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
@@ -11,6 +12,7 @@ use serde::Serialize;
 
 use super::error::ApiError;
 use super::state::{AppState, Cached};
+use crate::model::cancel;
 
 /// Entity tag of the answer to a canonical request: a body is a pure function of the
 /// request and the service's version, so hashing those (a few hundred bytes) tags it as
@@ -58,15 +60,28 @@ where
         hit
     } else {
         metrics::counter!("cache_misses_total").increment(1);
-        let _permit = state
+        let permit = state
             .compute
-            .acquire()
+            .clone()
+            .acquire_owned()
             .await
             .map_err(|e| ApiError::Internal(e.to_string()))?;
         let worker = state.clone();
-        let (mut body, content_type) = tokio::task::spawn_blocking(move || make(&worker))
-            .await
-            .map_err(|e| ApiError::Internal(e.to_string()))??;
+        // If this future is dropped (the client went away), the run stops at its next
+        // check; the permit goes with the computation, so the bound holds until it has.
+        let gone = CancelOnDrop::default();
+        let flag = gone.0.clone();
+        let (mut body, content_type) = tokio::task::spawn_blocking(move || {
+            let _permit = permit;
+            let made = cancel::with_flag(flag, || make(&worker));
+            if matches!(made, Err(ApiError::Cancelled)) {
+                metrics::counter!("computations_stopped_total").increment(1);
+            }
+            made
+        })
+        .await
+        .map_err(|e| ApiError::Internal(e.to_string()))??;
+        gone.disarm();
         // A grown Vec may hold up to twice its length: the cache must weigh what it holds.
         body.shrink_to_fit();
         let etag = etag_of(&key, body.len());
@@ -92,6 +107,26 @@ where
     };
     res.headers_mut().insert(header::ETAG, entry.etag.clone());
     Ok(res)
+}
+
+/// Sets its flag when dropped before [`CancelOnDrop::disarm`]: the request's future was
+/// dropped, so nobody waits for the computation.
+#[derive(Default)]
+struct CancelOnDrop(Arc<AtomicBool>, bool);
+
+impl CancelOnDrop {
+    fn disarm(mut self) {
+        self.1 = true;
+    }
+}
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        if !self.1 {
+            self.0.store(true, Ordering::Relaxed);
+            metrics::counter!("computations_cancelled_total").increment(1);
+        }
+    }
 }
 
 /// [`cached`] keyed by `kind` and the request's canonical JSON (its fields in declaration

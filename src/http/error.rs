@@ -125,6 +125,10 @@ pub enum ApiError {
     /// Too many requests in flight (503, with `Retry-After`).
     #[error("overloaded")]
     Overloaded,
+    /// The client went away before the answer was ready and the computation stopped (499,
+    /// nginx's "client closed request": logged, never received).
+    #[error("cancelled")]
+    Cancelled,
     /// A fault of the service; the cause is logged, never shown (500).
     #[error("internal: {0}")]
     Internal(String),
@@ -141,6 +145,7 @@ impl From<ModelError> for ApiError {
                 detail: e.to_string(),
                 pointer: "/simulation".into(),
             },
+            ModelError::Cancelled => Self::Cancelled,
         }
     }
 }
@@ -269,6 +274,13 @@ impl ApiError {
                 "overloaded",
                 "Overloaded",
                 "too many requests in flight; retry after the delay given".into(),
+                vec![],
+            ),
+            Self::Cancelled => (
+                499,
+                "cancelled",
+                "Client closed request",
+                "the client went away before the answer was ready".into(),
                 vec![],
             ),
             Self::Internal(_) => (

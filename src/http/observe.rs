@@ -46,7 +46,11 @@ pub async fn observe(req: Request, next: Next) -> Response {
         .and_then(|v| v.to_str().ok())
         .unwrap_or("")
         .to_owned();
+    // A request whose client goes away is dropped mid-way; it is still logged (status 499,
+    // nginx's "client closed request") and counted.
+    let mut pending = Pending(Some((start, method.clone(), route.clone(), id.clone())));
     let res = next.run(req).await;
+    pending.0 = None;
     let latency = start.elapsed();
     let status = res.status().as_u16();
     metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
@@ -54,4 +58,17 @@ pub async fn observe(req: Request, next: Next) -> Response {
         .record(latency.as_secs_f64());
     tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "request");
     res
+}
+
+/// The request in flight, logged on drop if no answer was produced.
+struct Pending(Option<(Instant, axum::http::Method, String, String)>);
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        if let Some((start, method, route, id)) = self.0.take() {
+            let latency = start.elapsed();
+            metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => "499").increment(1);
+            tracing::info!(request_id = %id, method = %method, route = %route, status = 499u16, latency_us = latency.as_micros() as u64, "request: the client went away");
+        }
+    }
 }

@@ -32,6 +32,9 @@ pub enum ModelError {
         /// What was asked and what would be needed.
         detail: String,
     },
+    /// Nobody waits for the answer any more (see [`crate::model::cancel`]).
+    #[error("cancelled: nobody waits for the answer")]
+    Cancelled,
 }
 
 impl ModelError {
@@ -48,6 +51,7 @@ impl ModelError {
         match self {
             Self::Invalid { field, .. } | Self::Unreachable { field, .. } => field,
             Self::StepLimit { .. } => "simulation",
+            Self::Cancelled => "",
         }
     }
 

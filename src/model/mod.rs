@@ -8,8 +8,9 @@
 //! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
 //!   the five-domain goodness of fit (its Figure 3);
 //! - [`kinematics`]: a trajectory of any model on a common time base;
-//! - [`numeric`], [`units`], [`error`]: what the others share.
+//! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
+pub mod cancel;
 pub mod comparison;
 pub mod dynamics;
 pub mod error;

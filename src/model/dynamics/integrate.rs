@@ -7,6 +7,7 @@ use super::road::Road;
 use super::run::{Run, StopReason, Trajectory};
 use super::simulation::{steps_for_time, Simulation, StopCondition};
 use super::vehicle::Vehicle;
+use crate::model::cancel;
 use crate::model::error::ModelError;
 use crate::model::units::{kmh_to_mps, mps_to_kmh};
 
@@ -117,6 +118,9 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
     let mut smoothed = 0.0_f64;
     let mut checked_end = false;
     for k in 0..=sim.max_steps() {
+        if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
+            return Err(ModelError::Cancelled);
+        }
         let grade = grade_profile.grade_at(x);
         let f = forces(vehicle, road, v, grade);
         let raw = gamma_over_m * f.net_n();
