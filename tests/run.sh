@@ -51,6 +51,9 @@ SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE
 # The SUMO export in a real SUMO run (eclipse-sumo from PyPI, in a venv of its own).
 bash tests/sumo/check.sh "$BASE"
 
+# The soak test with faults, 60 s, on its own port (tests/soak.sh 600 for ten minutes).
+bash tests/soak.sh 60 8181
+
 # Graceful stop: SIGTERM, exit 0.
 kill -TERM "$server"
 wait "$server"
