@@ -48,7 +48,8 @@ fn data_error(e: &serde_path_to_error::Error<serde_json::Error>, base: &str) -> 
     }
 }
 
-/// The request fields that hold arrays: of numbers in these, of objects in `stations`.
+/// The request fields that hold arrays: of numbers in these, of objects in
+/// [`OBJECT_ARRAYS`].
 const NUMBER_ARRAYS: [&str; 5] = [
     "coefficients",
     "t_s",
@@ -56,6 +57,9 @@ const NUMBER_ARRAYS: [&str; 5] = [
     "distance_m",
     "grades_percent",
 ];
+
+/// The request fields that hold arrays of objects.
+const OBJECT_ARRAYS: [&str; 3] = ["stations", "followers", "vehicles"];
 
 /// serde lets a struct be written as a JSON array of its fields in order (`"driver": [1,
 /// null]`); the API's objects are objects. Finds the first array where the document has an
@@ -68,7 +72,7 @@ fn misplaced_array(
     use serde_json::Value;
     match v {
         Value::Array(items) => {
-            let objects_here = key == Some("stations");
+            let objects_here = key.is_some_and(|k| OBJECT_ARRAYS.contains(&k));
             if !objects_here && !key.is_some_and(|k| NUMBER_ARRAYS.contains(&k)) {
                 return Some(FieldError::new(
                     pointer,

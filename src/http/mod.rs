@@ -39,7 +39,8 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
 use endpoints::{
-    comparisons, dashboard, equilibrium, ops, polynomial, sumo, trajectories, vehicles,
+    comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
+    trajectories, vehicles,
 };
 use error::ApiError;
 use extract::BodyPolicy;
@@ -69,6 +70,8 @@ fn routes() -> OpenApiRouter<AppState> {
         .merge(polynomial::router())
         .merge(comparisons::router())
         .merge(sumo::router())
+        .merge(platoons::router())
+        .merge(queue_discharge::router())
         .merge(ops::router())
         .merge(dashboard::router())
 }

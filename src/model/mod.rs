@@ -7,12 +7,14 @@
 //! - [`dynamics`]: the Rakha–Lucic vehicle dynamics model (Eq 20–35) and its equilibrium;
 //! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
 //!   the five-domain goodness of fit (its Figure 3);
+//! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
 pub mod cancel;
 pub mod comparison;
 pub mod dynamics;
+pub mod following;
 pub mod error;
 pub mod kinematics;
 pub mod numeric;

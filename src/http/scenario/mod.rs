@@ -2,6 +2,7 @@
 //! typo such as `mass_kgs` is an error, not ignored), their translation to the model's types
 //! ([`resolve`]), and the flat form of the GET endpoints' query strings ([`query`]).
 
+pub mod following;
 pub mod query;
 pub mod resolve;
 

@@ -1,0 +1,286 @@
+//! `POST /v1/platoons`: a leader and followers on one lane, each follower under the paper's
+//! car following with the dynamics cap (Eq 1–4, 30–33).
+
+use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::Response;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use crate::http::cache::cached_request;
+use crate::http::common::{to_json, VehicleRef};
+use crate::http::error::{ApiError, FieldError};
+use crate::http::extract::ApiJson;
+use crate::http::responses::BodyErrors;
+use crate::http::scenario::following::{dynamics_of, follower, CarFollowingRequest, CarFollowingUsed};
+use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
+use crate::http::state::AppState;
+use crate::model::following::{run_platoon, Constraint, Leader, Until};
+use crate::model::units::{kmh_to_mps, mps_to_kmh};
+
+/// Most followers in one platoon.
+pub const MAX_FOLLOWERS: usize = 100;
+
+/// How the leader moves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LeaderRequest {
+    /// Accelerates at its maximum (the dynamics model) from rest, up to a desired speed.
+    MaxAcceleration {
+        /// The vehicle.
+        vehicle: VehicleRequest,
+        /// The driver (γ).
+        #[serde(default)]
+        driver: DriverRequest,
+        /// Speed it keeps once reached, km/h (default: none, its equilibrium).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        desired_speed_kmh: Option<f64>,
+    },
+    /// Stands until `until_s`, then (with a vehicle) accelerates at its maximum.
+    Stopped {
+        /// Time it starts, s (default: never).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        until_s: Option<f64>,
+        /// The vehicle it starts as (needed with `until_s`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        vehicle: Option<VehicleRequest>,
+        /// Speed it keeps once reached, km/h.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        desired_speed_kmh: Option<f64>,
+    },
+    /// Speed against time, linear between points, held after the last.
+    SpeedProfile {
+        /// Times, s, from 0, increasing (1 to 10 000 points).
+        t_s: Vec<f64>,
+        /// Speeds, km/h, in [0, 400].
+        speed_kmh: Vec<f64>,
+    },
+}
+
+/// A follower.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FollowerRequest {
+    /// The vehicle, as in every scenario.
+    pub vehicle: VehicleRequest,
+    /// The driver: γ of Eq 33 scales the dynamics cap.
+    #[serde(default)]
+    pub driver: DriverRequest,
+    /// Car-following rule and timing (defaults in the schema).
+    #[serde(default)]
+    pub car_following: CarFollowingRequest,
+    /// Spacing behind the vehicle ahead at the start, m, front to front (default: the jam
+    /// spacing), at least the jam spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_spacing_m: Option<f64>,
+    /// Speed at the start, km/h (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_speed_kmh: Option<f64>,
+}
+
+/// A platoon.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "leader": { "kind": "stopped", "until_s": 2, "vehicle": { "id": "honda-accord-1998" }, "desired_speed_kmh": 50 },
+    "followers": [ { "vehicle": { "id": "geo-metro-1996" } }, { "vehicle": { "id": "dodge-intrepid-1995" } } ],
+    "road": { "grade": { "kind": "constant", "grade_percent": 3 } },
+    "duration_s": 30
+}))]
+pub struct PlatoonRequest {
+    /// The leader.
+    pub leader: LeaderRequest,
+    /// The followers, in order behind the leader (1 to 100).
+    pub followers: Vec<FollowerRequest>,
+    /// The road, every grade kind; positions are the leader's front from 0 m.
+    #[serde(default)]
+    pub road: RoadRequest,
+    /// Duration, s, in (0, 3600].
+    pub duration_s: f64,
+    /// Step, s, in [0.01, 1] (default 0.1, the paper's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+}
+
+/// Steps by the constraint that set the speed.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ConstraintSteps {
+    /// Steps set by the steady-state rule (Eq 1).
+    pub car_following: usize,
+    /// Steps set by the dynamics cap (Eq 2).
+    pub dynamics: usize,
+    /// Steps set by collision avoidance (Eq 3–4, the jam spacing).
+    pub collision: usize,
+}
+
+/// One vehicle of the platoon.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct PlatoonVehicle {
+    /// `leader` or `follower`.
+    pub role: String,
+    /// The vehicle (none for a speed-profile leader).
+    pub vehicle: Option<VehicleRef>,
+    /// Car-following parameters used (followers).
+    pub car_following: Option<CarFollowingUsed>,
+    /// Front position, m, per step.
+    pub x_m: Vec<f64>,
+    /// Speed, km/h.
+    pub speed_kmh: Vec<f64>,
+    /// Acceleration applied from this step to the next, m/s².
+    pub accel_mps2: Vec<f64>,
+    /// What set the next speed: `leader`, `car_following`, `dynamics` or `collision`.
+    pub constraint: Vec<String>,
+    /// Least spacing to the vehicle ahead, m (followers).
+    pub min_spacing_m: Option<f64>,
+    /// Strongest deceleration, m/s² (positive).
+    pub peak_decel_mps2: f64,
+    /// Steps by constraint (followers).
+    pub steps_by_constraint: Option<ConstraintSteps>,
+}
+
+/// A platoon's run: one time column, then each vehicle's columns.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct PlatoonResponse {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// The leader, then the followers in order.
+    pub vehicles: Vec<PlatoonVehicle>,
+}
+
+fn bad(pointer: &str, detail: &str) -> ApiError {
+    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
+}
+
+fn check(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(bad(pointer, &format!("must be a finite number in [{lo}, {hi}] (got {v})")))
+    }
+}
+
+fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static str), ApiError> {
+    let dt = check("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
+    let duration = check("/duration_s", req.duration_s, 1e-9, 3600.0)?;
+    if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
+        return Err(bad("/followers", &format!("must hold 1 to {MAX_FOLLOWERS} vehicles")));
+    }
+    let steps = (duration / dt).round() as usize;
+    let vehicles = req.followers.len() + 1;
+    // Vehicles × steps is bounded as one trajectory's steps are, ten times over.
+    let bound = state.settings.max_steps.saturating_mul(10);
+    if steps.saturating_mul(vehicles) > bound {
+        return Err(ApiError::TooManySteps {
+            detail: format!("{vehicles} vehicles × {steps} steps exceed the bound of {bound} vehicle-steps"),
+            pointer: "/duration_s".into(),
+        });
+    }
+    let (catalogue, limits) = (&state.catalogue, state.limits());
+    let desired = |p: &str, v: Option<f64>| -> Result<f64, ApiError> {
+        v.map_or(Ok(f64::INFINITY), |v| check(p, v, 1.0, 400.0).map(kmh_to_mps))
+    };
+    let (leader, leader_ref) = match &req.leader {
+        LeaderRequest::MaxAcceleration { vehicle, driver, desired_speed_kmh } => {
+            let (d, r) = dynamics_of(catalogue, limits, vehicle, &req.road, None, driver, "/leader")?;
+            let u = desired("/leader/desired_speed_kmh", *desired_speed_kmh)?;
+            (Leader::MaxAcceleration { dynamics: d, desired_speed_mps: u }, Some(VehicleRef::from(&r)))
+        }
+        LeaderRequest::Stopped { until_s, vehicle, desired_speed_kmh } => match (until_s, vehicle) {
+            (Some(t), Some(v)) => {
+                let t = check("/leader/until_s", *t, 0.0, 3600.0)?;
+                let (d, r) = dynamics_of(catalogue, limits, v, &req.road, None, &DriverRequest::default(), "/leader")?;
+                let u = desired("/leader/desired_speed_kmh", *desired_speed_kmh)?;
+                (Leader::Stopped { release: Some((d, u)), until_s: t }, Some(VehicleRef::from(&r)))
+            }
+            (Some(_), None) => return Err(bad("/leader/vehicle", "is needed to start at until_s")),
+            (None, _) => (Leader::Stopped { release: None, until_s: f64::INFINITY }, None),
+        },
+        LeaderRequest::SpeedProfile { t_s, speed_kmh } => {
+            if t_s.is_empty() || t_s.len() > 10_000 || t_s.len() != speed_kmh.len() {
+                return Err(bad("/leader", "t_s and speed_kmh must hold the same number of points, 1 to 10 000"));
+            }
+            if t_s[0] != 0.0 || t_s.windows(2).any(|w| !(w[1] > w[0]) || !w[1].is_finite()) {
+                return Err(bad("/leader/t_s", "must start at 0 and increase strictly"));
+            }
+            for (i, &v) in speed_kmh.iter().enumerate() {
+                check(&format!("/leader/speed_kmh/{i}"), v, 0.0, 400.0)?;
+            }
+            (
+                Leader::Profile { t_s: t_s.clone(), speed_mps: speed_kmh.iter().map(|&v| kmh_to_mps(v)).collect() },
+                None,
+            )
+        }
+    };
+    let mut followers = Vec::with_capacity(req.followers.len());
+    let mut refs = Vec::with_capacity(req.followers.len());
+    for (i, f) in req.followers.iter().enumerate() {
+        let base = format!("/followers/{i}");
+        let (d, r) = dynamics_of(catalogue, limits, &f.vehicle, &req.road, None, &f.driver, &base)?;
+        let (rule, reaction, braking, used) = f.car_following.to_model(&format!("{base}/car_following"))?;
+        let spacing = f.initial_spacing_m.unwrap_or(rule.jam_spacing_m());
+        check(&format!("{base}/initial_spacing_m"), spacing, rule.jam_spacing_m(), 1e7)?;
+        let speed = check(&format!("{base}/initial_speed_kmh"), f.initial_speed_kmh.unwrap_or(0.0), 0.0, 400.0)?;
+        followers.push(follower(d, rule, reaction, braking, spacing, kmh_to_mps(speed)));
+        refs.push((VehicleRef::from(&r), used));
+    }
+    let run = run_platoon(&leader, 0.0, &followers, dt, Until::Steps(steps))?;
+    let mut out = Vec::with_capacity(vehicles);
+    for (j, track) in run.tracks.iter().enumerate() {
+        let peak_decel = track.accel_mps2.iter().fold(0.0_f64, |m, &a| m.max(-a));
+        let (vehicle, car_following, min_spacing, by) = if j == 0 {
+            (leader_ref.clone(), None, None, None)
+        } else {
+            let ahead = &run.tracks[j - 1];
+            let min = ahead.x_m.iter().zip(&track.x_m).map(|(a, b)| a - b).fold(f64::INFINITY, f64::min);
+            let mut by = ConstraintSteps::default();
+            for c in &track.constraint {
+                match c {
+                    Constraint::CarFollowing => by.car_following += 1,
+                    Constraint::Dynamics => by.dynamics += 1,
+                    Constraint::Collision => by.collision += 1,
+                    Constraint::Leader => {}
+                }
+            }
+            let (r, used) = refs[j - 1].clone();
+            (Some(r), Some(used), Some(min), Some(by))
+        };
+        out.push(PlatoonVehicle {
+            role: if j == 0 { "leader" } else { "follower" }.into(),
+            vehicle,
+            car_following,
+            x_m: track.x_m.clone(),
+            speed_kmh: track.speed_mps.iter().map(|&v| mps_to_kmh(v)).collect(),
+            accel_mps2: track.accel_mps2.clone(),
+            constraint: track.constraint.iter().map(|c| c.name().to_owned()).collect(),
+            min_spacing_m: min_spacing,
+            peak_decel_mps2: peak_decel,
+            steps_by_constraint: by,
+        });
+    }
+    to_json(&PlatoonResponse { t_s: run.t_s, vehicles: out })
+}
+
+/// A platoon on one lane: the leader moves as given (its maximum acceleration, stopped
+/// until a time, or a speed profile); each follower's speed is the least of the
+/// steady-state car-following speed at its predicted headway a reaction time ago (Eq 1,
+/// Pipes or Van Aerde), the most its dynamics allow in a step on that grade (Eq 2 with
+/// Eq 30–33), and the collision-avoidance speed behind a slower leader (Eq 3–4, never
+/// closer than the jam spacing). Per vehicle: columns of position, speed, acceleration and
+/// the constraint that set each step. Vehicles × steps is bounded (10 × the step limit).
+#[utoipa::path(post, path = "/v1/platoons", tag = "models",
+    request_body(content = PlatoonRequest, content_type = "application/json"),
+    responses((status = 200, description = "The platoon's run", body = PlatoonResponse,
+        headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
+async fn post_platoon(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    ApiJson(req): ApiJson<PlatoonRequest>,
+) -> Result<Response, ApiError> {
+    cached_request(&state, "platoon", req, &headers, |state, req| platoon(state, req)).await
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(post_platoon))
+}
