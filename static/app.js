@@ -1,6 +1,6 @@
 // The dashboard: a client of the public API only (GET /v1/vehicles, POST /v1/trajectories,
-// POST /v1/comparisons, POST /v1/sumo/vtype). The scenario lives in the URL, so a view can be
-// shared and reloaded. It draws on first load and re-runs on every change (debounced); each
+// POST /v1/comparisons, POST /v1/sumo/vtype, POST /v1/platoons, POST /v1/queue-discharge).
+// The scenario lives in the URL, so a view can be shared and reloaded. It draws on first load and re-runs on every change (debounced); each
 // run carries a sequence number and an answer older than the newest request is dropped, so a
 // slow answer never overwrites a newer one.
 "use strict";
@@ -91,7 +91,9 @@ function clearErrors() {
 function showProblem(problem) {
   const errors = problem.errors ?? [];
   let unplaced = errors.length ? [] : [problem.detail ?? problem.title ?? "request failed"];
-  for (const e of errors) {
+  for (const raw of errors) {
+    // The platoon's leader is the form's vehicle.
+    const e = { ...raw, pointer: raw.pointer.replace(/^\/leader(?=\/vehicle)/, "") };
     let el = null;
     for (const cand of document.querySelectorAll("[data-pointer]")) {
       const p = cand.dataset.pointer;
@@ -227,6 +229,71 @@ function showComparison(c, lbl) {
     <h3>RMSE against the reference, in the paper's five domains</h3>${table(["model", "speed–distance (km/h)", "speed–time (km/h)", "accel–speed (m/s²)", "accel–time (m/s²)", "accel–distance (m/s²)"], fits)}`;
 }
 
+// The platoon: the form's vehicle stopped at the line until 1 s, then at its maximum up to
+// 50 km/h, five catalogue cars behind it at jam spacing; on the form's road.
+const PLATOON = ["geo-metro-1996", "honda-accord-1998", "ford-windstar-1998", "chevrolet-s10-1995", "bmw-740i-1995"];
+
+function platoonBody(sc) {
+  return {
+    leader: { kind: "stopped", until_s: 1, vehicle: sc.vehicle, desired_speed_kmh: 50 },
+    followers: PLATOON.map((id) => ({ vehicle: { id } })),
+    road: sc.road,
+    duration_s: 40,
+  };
+}
+
+// The queue: twelve of the form's vehicle, on the level, the form's grade and 6 %.
+function queueBody(sc) {
+  const g = sc.road.grade.kind === "constant" ? sc.road.grade.grade_percent : 3;
+  const grades = [...new Set([0, g, 6])].sort((a, b) => a - b);
+  const road = { ...sc.road };
+  delete road.grade;
+  const body = { vehicle: sc.vehicle, count: 12, grades_percent: grades, road };
+  if (sc.driver.acceleration_factor !== undefined) body.driver = { acceleration_factor: sc.driver.acceleration_factor };
+  return body;
+}
+
+function lineChart(id, xLabel, yLabel, xs, series) {
+  const el = $(id);
+  el.innerHTML = "";
+  const opts = {
+    width: Math.max(280, el.clientWidth),
+    height: 260,
+    scales: { x: { time: false } },
+    axes: [{ label: xLabel }, { label: yLabel }],
+    legend: { show: true },
+    series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.name, stroke: COLORS[i % COLORS.length], width: 2, points: s.points ? { show: true } : { show: false } }))],
+  };
+  return new uPlot(opts, [xs, ...series.map((s) => s.y)], el);
+}
+
+function showFollowing(kind, data, lbl) {
+  for (const u of window.__charts.following ?? []) u.destroy();
+  window.__charts.following = [];
+  $("summary").innerHTML = "";
+  if (kind === "platoon") {
+    $("view-title").textContent = `Platoon: ${lbl} leading five cars`;
+    const name = (v, i) => (i === 0 ? `leader (${v.vehicle?.id ?? "profile"})` : `${i}: ${v.vehicle.id}`);
+    const xs = data.t_s;
+    window.__charts.following.push(lineChart("chart-time-space", "Time (s)", "Position (m)", xs, data.vehicles.map((v, i) => ({ name: name(v, i), y: v.x_m }))));
+    window.__charts.following.push(lineChart("chart-platoon-speed", "Time (s)", "Speed (km/h)", xs, data.vehicles.map((v, i) => ({ name: name(v, i), y: v.speed_kmh }))));
+    $("chart-headways").innerHTML = "<p>Run the queue discharge for headways.</p>";
+    const rows = data.vehicles.slice(1).map((v, i) => [name(v, i + 1), fmt(v.min_spacing_m, 2), fmt(v.peak_decel_mps2, 2),
+      `${v.steps_by_constraint.car_following} / ${v.steps_by_constraint.dynamics} / ${v.steps_by_constraint.collision}`]);
+    $("tables").innerHTML = `<h3>Followers</h3>${table(["vehicle", "least spacing (m)", "peak deceleration (m/s²)", "steps: car following / dynamics / collision"], rows)}`;
+  } else {
+    $("view-title").textContent = `Queue discharge: twelve × ${lbl}`;
+    const xs = data.results[0].headways_s.map((_, i) => i + 1);
+    window.__charts.following.push(lineChart("chart-headways", "Queue position", "Headway (s)", xs, data.results.map((r) => ({ name: `${r.grade_percent} %`, y: r.headways_s, points: true }))));
+    for (const id of ["chart-time-space", "chart-platoon-speed"]) $(id).innerHTML = "<p>Run a platoon for these.</p>";
+    const rows = data.results.map((r) => [`${r.grade_percent} %`, fmt(r.saturation_headway_s, 3), fmt(r.saturation_flow_veh_per_h, 0),
+      fmt(r.start_up_lost_time_s, 2), fmt(r.flow_ratio, 3), fmt(r.hcm_grade_factor, 3)]);
+    $("tables").innerHTML = `<h3>Saturation flow by grade, next to the HCM's 1 − G/200</h3>${table(["grade", "saturation headway (s)", "saturation flow (veh/h)", "start-up lost time (s)", "flow / level", "HCM factor"], rows)}`;
+  }
+}
+
+const ENDPOINTS = { trajectory: "/v1/trajectories", comparison: "/v1/comparisons", platoon: "/v1/platoons", queue: "/v1/queue-discharge" };
+
 // Runs the current view for the current form. Only the newest run may draw: an older one is
 // aborted, and an answer that arrives after a newer request is dropped.
 async function run(which = view) {
@@ -239,10 +306,12 @@ async function run(which = view) {
   saveUrl(view);
   const sc = scenario();
   const lbl = label();
-  setStatus("loading", view === "comparison" ? "Computing the five models…" : "Computing the trajectory…");
+  const following = view === "platoon" || view === "queue";
+  setStatus("loading", { comparison: "Computing the five models…", platoon: "Computing the platoon…", queue: "Discharging the queue…" }[view] ?? "Computing the trajectory…");
+  const body = view === "platoon" ? platoonBody(sc) : view === "queue" ? queueBody(sc) : sc;
   let res;
   try {
-    res = await post(view === "comparison" ? "/v1/comparisons" : "/v1/trajectories", sc, inflight.signal);
+    res = await post(ENDPOINTS[view], body, inflight.signal);
   } catch (e) {
     if (my === seq) setStatus("error", e.name === "AbortError" ? "" : `The service did not answer: ${e.message}`);
     return;
@@ -253,7 +322,10 @@ async function run(which = view) {
     setStatus("error", "Not updated: the answer below is for the last valid input. " + ($("form-error").textContent ? "" : "See the highlighted fields."));
     return;
   }
+  $("charts").hidden = following;
+  $("following").hidden = !following;
   if (view === "comparison") showComparison(res.data, lbl);
+  else if (following) showFollowing(view, res.data, lbl);
   else showTrajectory(res.data, lbl);
   shown = { kind: view, label: lbl, data: res.data, scenario: sc };
   Object.assign(window.__charts, { view, scenario: sc, drawn: window.__charts.drawn + 1 });
@@ -347,6 +419,8 @@ async function init() {
   }
   $("scenario").addEventListener("submit", (e) => { e.preventDefault(); run("trajectory"); });
   $("compare").addEventListener("click", () => run("comparison"));
+  $("platoon").addEventListener("click", () => run("platoon"));
+  $("queue").addEventListener("click", () => run("queue"));
   $("pin").addEventListener("click", () => {
     if (shown?.kind === "trajectory") {
       pinned.push({ label: shown.label, traj: shown.data });
@@ -361,7 +435,7 @@ async function init() {
   }).observe($("charts"));
   window.__charts.ready = true;
   // First load: the URL's view, or the default scenario's trajectory, drawn without a click.
-  await run(q.get("view") === "comparison" ? "comparison" : "trajectory");
+  await run(ENDPOINTS[q.get("view")] ? q.get("view") : "trajectory");
 }
 
 init().catch((e) => setStatus("error", `The page could not start: ${e}`));

@@ -662,6 +662,46 @@ async fn every_error_class_is_problem_json() {
             "invalid-input",
             &["/attributes/note"],
         ),
+        post_case(
+            "platoon: a parameter of the other car-following rule",
+            "/v1/platoons",
+            json!({"leader": {"kind": "stopped"}, "followers": [{"vehicle": {"id": intrepid}, "car_following": {"capacity_veh_per_h": 2000}}], "duration_s": 10}),
+            422,
+            "invalid-input",
+            &["/followers/0/car_following/capacity_veh_per_h"],
+        ),
+        post_case(
+            "platoon: a follower's vehicle out of range",
+            "/v1/platoons",
+            json!({"leader": {"kind": "stopped"}, "followers": [{"vehicle": {"id": intrepid}}, {"vehicle": {"id": intrepid, "mass_kg": -1}}], "duration_s": 10}),
+            422,
+            "invalid-input",
+            &["/followers/1/vehicle/mass_kg"],
+        ),
+        post_case(
+            "platoon: vehicles × steps over the bound",
+            "/v1/platoons",
+            json!({"leader": {"kind": "stopped"}, "followers": [{"vehicle": {"id": intrepid}}, {"vehicle": {"id": intrepid}}], "duration_s": 3600, "dt_s": 0.01}),
+            422,
+            "too-many-steps",
+            &["/duration_s"],
+        ),
+        post_case(
+            "queue: too short to measure a saturation headway",
+            "/v1/queue-discharge",
+            json!({"vehicle": {"id": intrepid}, "count": 3, "grades_percent": [0]}),
+            422,
+            "invalid-input",
+            &["/count"],
+        ),
+        post_case(
+            "queue: a mixed queue's vehicle out of range",
+            "/v1/queue-discharge",
+            json!({"vehicles": [{"id": intrepid}, {"id": intrepid}, {"id": intrepid}, {"id": intrepid}, {"id": intrepid, "power_kw": 0}, {"id": intrepid}], "grades_percent": [0]}),
+            422,
+            "invalid-input",
+            &["/vehicles/4/power_kw"],
+        ),
         with(
             "oversized head",
             Request::get("/healthz")
@@ -982,40 +1022,67 @@ async fn client_request_ids_are_echoed_only_when_safe() {
     }
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_request_whose_client_went_away_stops_its_run() {
-    let state = AppState::new(
-        Catalogue::builtin(),
-        Settings {
-            max_steps: 2_000_000,
-            ..Settings::default()
-        },
-    );
-    // 1 000 000 steps: far longer than the 50 ms the client waits before it goes away.
-    let long = json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 1001},
-        "simulation": {"dt_s": 0.001, "until": {"time_s": 1000}}});
-    let req = Request::post("/v1/trajectories")
-        .header(header::CONTENT_TYPE, "application/json")
-        .body(Body::from(long.to_string()))
-        .unwrap();
-    let gone = tokio::time::timeout(
-        std::time::Duration::from_millis(50),
-        app(state.clone()).oneshot(req),
+#[tokio::test]
+async fn platoon_behind_a_far_leader_is_the_trajectory_and_queue_discharge_per_grade() {
+    // A follower 10 km behind a fast leader, with a desired speed above its top speed: its
+    // columns are /v1/trajectories' for the same vehicle and road (the cap binds throughout).
+    let p = post(
+        "/v1/platoons",
+        &json!({"leader": {"kind": "speed_profile", "t_s": [0], "speed_kmh": [400]},
+            "followers": [{"vehicle": {"id": "geo-metro-1996"}, "initial_spacing_m": 10000,
+                "car_following": {"desired_speed_kmh": 360}}],
+            "road": {"grade": {"kind": "constant", "grade_percent": 2}}, "duration_s": 40}),
     )
     .await;
-    assert!(gone.is_err(), "the run answered within 50 ms");
-    // The run notices at its next check and stops (counted); without cancellation it would
-    // run to its end and answer 200, never counted.
-    let stopped = |text: &str| text.contains("computations_stopped_total 1");
-    for _ in 0..200 {
-        if stopped(&state.metrics.render()) {
-            break;
-        }
-        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    assert_eq!(
+        p.status,
+        StatusCode::OK,
+        "{}",
+        String::from_utf8_lossy(&p.body)
+    );
+    let p = p.json();
+    let t = post(
+        "/v1/trajectories",
+        &json!({"vehicle": {"id": "geo-metro-1996"}, "road": {"grade": {"kind": "constant", "grade_percent": 2}},
+            "simulation": {"until": {"time_s": 40}}}),
+    )
+    .await
+    .json();
+    let me = &p["vehicles"][1];
+    assert_eq!(p["t_s"], t["t_s"]);
+    assert_eq!(me["speed_kmh"], t["speed_kmh"]);
+    assert_eq!(me["accel_mps2"], t["accel_mps2"]);
+    // x from the follower's start at −10 000 m.
+    let shifted: Vec<f64> = me["x_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap() + 10_000.0)
+        .collect();
+    for (a, b) in shifted.iter().zip(t["x_m"].as_array().unwrap()) {
+        assert!((a - b.as_f64().unwrap()).abs() < 1e-9);
     }
-    let text = state.metrics.render();
-    assert!(stopped(&text), "{text}");
-    assert!(text.contains("computations_cancelled_total 1"), "{text}");
+    assert_eq!(me["steps_by_constraint"]["dynamics"], 401);
+
+    let q = post(
+        "/v1/queue-discharge",
+        &json!({"vehicle": {"id": "honda-accord-1998"}, "count": 12, "grades_percent": [0, 6]}),
+    )
+    .await;
+    assert_eq!(
+        q.status,
+        StatusCode::OK,
+        "{}",
+        String::from_utf8_lossy(&q.body)
+    );
+    let q = q.json();
+    let r = q["results"].as_array().unwrap();
+    assert_eq!(r.len(), 2);
+    assert_eq!(r[0]["headways_s"].as_array().unwrap().len(), 12);
+    let h = r[0]["saturation_headway_s"].as_f64().unwrap();
+    assert!((3600.0 / h - r[0]["saturation_flow_veh_per_h"].as_f64().unwrap()).abs() < 1e-9);
+    assert_eq!(r[1]["hcm_grade_factor"], 0.97);
+    assert!(r[1]["flow_ratio"].as_f64().unwrap() < 1.0);
 }
 
 #[tokio::test]

@@ -15,10 +15,19 @@ fn vehicle(id: &str) -> accel_profiles::model::dynamics::vehicle::Vehicle {
 }
 
 fn road(grade_percent: f64) -> Road {
-    Road::new(RoadSpec::with_grade(GradeProfile::constant_percent(grade_percent).unwrap())).unwrap()
+    Road::new(RoadSpec::with_grade(
+        GradeProfile::constant_percent(grade_percent).unwrap(),
+    ))
+    .unwrap()
 }
 
-fn follower(id: &str, road: Road, rule: SteadyState, reaction_time_s: f64, spacing: f64) -> Follower {
+fn follower(
+    id: &str,
+    road: Road,
+    rule: SteadyState,
+    reaction_time_s: f64,
+    spacing: f64,
+) -> Follower {
     Follower {
         dynamics: Dynamics {
             vehicle: vehicle(id),
@@ -80,7 +89,11 @@ fn behind_a_slow_leader_the_spacing_settles_at_the_rules_steady_state() {
         assert_eq!(*me.constraint.last().unwrap(), Constraint::CarFollowing);
     }
     // Pipes by hand: 7 + 1.2 · 11.111 = 20.333 m.
-    assert_relative_eq!(pipes.spacing_at(u_lead), 7.0 + 1.2 * 40.0 / 3.6, epsilon = 1e-12);
+    assert_relative_eq!(
+        pipes.spacing_at(u_lead),
+        7.0 + 1.2 * 40.0 / 3.6,
+        epsilon = 1e-12
+    );
 }
 
 #[test]
@@ -92,7 +105,13 @@ fn when_the_leader_brakes_hard_collision_avoidance_binds() {
         speed_mps: vec![v, v, 0.0],
     };
     let rule = SteadyState::pipes(7.0, 1.2, 60.0 / 3.6).unwrap();
-    let mut f = follower("honda-accord-1998", road(0.0), rule, 1.0, rule.spacing_at(v));
+    let mut f = follower(
+        "honda-accord-1998",
+        road(0.0),
+        rule,
+        1.0,
+        rule.spacing_at(v),
+    );
     f.initial_speed_mps = v;
     f.seen_spacing_m = rule.spacing_at(v);
     let run = run_platoon(&leader, 0.0, &[f], 0.1, Until::Steps(700)).unwrap();
@@ -158,13 +177,32 @@ fn queue_discharge_on_a_flat_road_is_in_the_field_range() {
     // (HCM default 2 s).
     for id in ["honda-accord-1998", "geo-metro-1996", "ford-taurus-1998"] {
         let d = queue(id, 0.0, 20);
-        assert!((1.8..=2.2).contains(&d.saturation_headway_s), "{id}: {}", d.saturation_headway_s);
-        assert!((0.8..=3.0).contains(&d.start_up_lost_time_s), "{id}: {}", d.start_up_lost_time_s);
-        assert_relative_eq!(d.saturation_flow_veh_per_h, 3600.0 / d.saturation_headway_s, epsilon = 1e-9);
+        assert!(
+            (1.8..=2.2).contains(&d.saturation_headway_s),
+            "{id}: {}",
+            d.saturation_headway_s
+        );
+        assert!(
+            (0.8..=3.0).contains(&d.start_up_lost_time_s),
+            "{id}: {}",
+            d.start_up_lost_time_s
+        );
+        assert_relative_eq!(
+            d.saturation_flow_veh_per_h,
+            3600.0 / d.saturation_headway_s,
+            epsilon = 1e-9
+        );
         // The definitions, by hand: headways sum to the last crossing, and the lost time is
         // the first four headways' excess over h_s.
-        assert_relative_eq!(d.headways_s.iter().sum::<f64>(), *d.crossing_s.last().unwrap(), epsilon = 1e-9);
-        let excess: f64 = d.headways_s[..4].iter().map(|h| h - d.saturation_headway_s).sum();
+        assert_relative_eq!(
+            d.headways_s.iter().sum::<f64>(),
+            *d.crossing_s.last().unwrap(),
+            epsilon = 1e-9
+        );
+        let excess: f64 = d.headways_s[..4]
+            .iter()
+            .map(|h| h - d.saturation_headway_s)
+            .sum();
         assert_relative_eq!(d.start_up_lost_time_s, excess, epsilon = 1e-12);
     }
 }
@@ -173,11 +211,17 @@ fn queue_discharge_on_a_flat_road_is_in_the_field_range() {
 fn uphill_the_flow_falls_less_than_the_hcm_rule_and_more_for_weaker_cars() {
     // HCM: f_g = 1 − G/200, 3 % less flow at +6 %. The model reduces the flow only where a
     // vehicle's maximum acceleration binds (Eq 2); a strong car barely, a weak one more.
-    let reduction = |id: &str| 1.0 - queue(id, 6.0, 20).saturation_flow_veh_per_h / queue(id, 0.0, 20).saturation_flow_veh_per_h;
+    let reduction = |id: &str| {
+        1.0 - queue(id, 6.0, 20).saturation_flow_veh_per_h
+            / queue(id, 0.0, 20).saturation_flow_veh_per_h
+    };
     let (accord, metro) = (reduction("honda-accord-1998"), reduction("geo-metro-1996"));
     let hcm = 6.0 / 200.0;
     assert!(accord > 0.0 && accord < hcm, "{accord}");
     assert!(metro > accord && metro < hcm, "{metro} vs {accord}");
     // And more start-up lost time uphill: slower starts.
-    assert!(queue("geo-metro-1996", 6.0, 20).start_up_lost_time_s > queue("geo-metro-1996", 0.0, 20).start_up_lost_time_s);
+    assert!(
+        queue("geo-metro-1996", 6.0, 20).start_up_lost_time_s
+            > queue("geo-metro-1996", 0.0, 20).start_up_lost_time_s
+    );
 }

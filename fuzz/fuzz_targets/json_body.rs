@@ -10,12 +10,14 @@ use libfuzzer_sys::fuzz_target;
 #[path = "common.rs"]
 mod common;
 
-const ROUTES: [&str; 5] = [
+const ROUTES: [&str; 7] = [
     "/v1/trajectories",
     "/v1/equilibrium",
     "/v1/polynomial/calibration",
     "/v1/comparisons",
     "/v1/sumo/vtype",
+    "/v1/platoons",
+    "/v1/queue-discharge",
 ];
 
 fuzz_target!(|data: &[u8]| {

@@ -14,8 +14,8 @@
 pub mod cancel;
 pub mod comparison;
 pub mod dynamics;
-pub mod following;
 pub mod error;
+pub mod following;
 pub mod kinematics;
 pub mod numeric;
 pub mod units;

@@ -136,6 +136,25 @@ try:
     check("the polynomial's domain is reported", "not above −0.5" in d.find_element(By.ID, "tables").text)
     d.save_screenshot(os.path.join(OUT, "comparison.png"))
 
+    # Car following: the platoon's time-space diagram and speeds, the queue's headways.
+    Select(d.find_element(By.ID, "grade_kind")).select_by_value("constant")
+    d.find_element(By.ID, "platoon").click()
+    wait(d, "window.__charts.view === 'platoon' && (window.__charts.following ?? []).length === 2", 30)
+    following = d.execute_script(PANELS_JS.replace("window.__charts.panels", "window.__charts.following"))
+    check("platoon: six vehicles in the time-space diagram and the speeds", all(p["series"] == 6 for p in following), following)
+    check("platoon charts drew", all(p["painted"] > 2000 for p in following), following)
+    check("platoon table", len(d.find_elements(By.CSS_SELECTOR, "#tables tbody tr")) == 5)
+    d.save_screenshot(os.path.join(OUT, "platoon.png"))
+    d.find_element(By.ID, "queue").click()
+    wait(d, "window.__charts.view === 'queue' && (window.__charts.following ?? []).length === 1", 30)
+    q = d.execute_script(PANELS_JS.replace("window.__charts.panels", "window.__charts.following"))
+    check("queue: headways by position per grade", q[0]["series"] >= 2 and q[0]["points"] == 12 and q[0]["painted"] > 1000, q)
+    check("queue table next to the HCM factor", "HCM factor" in d.find_element(By.ID, "tables").text)
+    d.find_element(By.ID, "compare").click()
+    wait(d, "window.__charts.view === 'comparison' && !document.getElementById('charts').hidden", 30)
+    Select(d.find_element(By.ID, "grade_kind")).select_by_value("smart_road")
+    wait(d, "window.__charts.scenario.road.grade.kind === 'smart_road'", 30)
+
     # The URL keeps the scenario: reloading it shows the same comparison.
     url = d.current_url
     check("scenario in the URL", "view=comparison" in url and "grade_kind=smart_road" in url, url)

@@ -128,6 +128,17 @@ functional() {
   expect_problem cannot-climb 422 unreachable
   expect_jq cannot-climb '.errors[0].pointer == "/road/grade"'
 
+  # --- car following (docs/model.md §7)
+  post platoon /v1/platoons '{"leader":{"kind":"speed_profile","t_s":[0],"speed_kmh":[40]},"followers":[{"vehicle":{"id":"honda-accord-1998"},"initial_spacing_m":100}],"duration_s":300}'
+  expect_status platoon 200
+  # Behind a 40 km/h leader, Pipes' spacing h_j + c_3·u = 7 + 1.2·40/3.6 = 20.333 m.
+  expect_jq platoon '((.vehicles[0].x_m[-1] - .vehicles[1].x_m[-1]) - 20.3333333 | fabs) < 1e-6 and .vehicles[1].min_spacing_m >= 7'
+  post queue /v1/queue-discharge '{"vehicle":{"id":"honda-accord-1998"},"count":12,"grades_percent":[0,6]}'
+  expect_status queue 200
+  expect_jq queue '(.results | length) == 2 and (.results[0].headways_s | length) == 12 and .results[1].hcm_grade_factor == 0.97 and .results[1].flow_ratio < 1 and .results[1].flow_ratio > 0.97'
+  post queue-mixed-bad /v1/queue-discharge '{"vehicle":{"id":"honda-accord-1998"},"vehicles":[],"grades_percent":[0]}'
+  expect_problem queue-mixed-bad 422 invalid-input
+
   # --- polynomial
   post polynomial /v1/polynomial/calibration '{"uf_kmh":169,"xf_m":5994,"tf_s":152}'
   expect_status polynomial 200

@@ -13,7 +13,9 @@ use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
-use crate::http::scenario::following::{dynamics_of, follower, CarFollowingRequest, CarFollowingUsed};
+use crate::http::scenario::following::{
+    dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
+};
 use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
 use crate::model::following::{run_platoon, Constraint, Leader, Until};
@@ -156,7 +158,10 @@ fn check(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
     if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(bad(pointer, &format!("must be a finite number in [{lo}, {hi}] (got {v})")))
+        Err(bad(
+            pointer,
+            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
+        ))
     }
 }
 
@@ -164,7 +169,10 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
     let dt = check("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
     let duration = check("/duration_s", req.duration_s, 1e-9, 3600.0)?;
     if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
-        return Err(bad("/followers", &format!("must hold 1 to {MAX_FOLLOWERS} vehicles")));
+        return Err(bad(
+            "/followers",
+            &format!("must hold 1 to {MAX_FOLLOWERS} vehicles"),
+        ));
     }
     let steps = (duration / dt).round() as usize;
     let vehicles = req.followers.len() + 1;
@@ -172,42 +180,88 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
     let bound = state.settings.max_steps.saturating_mul(10);
     if steps.saturating_mul(vehicles) > bound {
         return Err(ApiError::TooManySteps {
-            detail: format!("{vehicles} vehicles × {steps} steps exceed the bound of {bound} vehicle-steps"),
+            detail: format!(
+                "{vehicles} vehicles × {steps} steps exceed the bound of {bound} vehicle-steps"
+            ),
             pointer: "/duration_s".into(),
         });
     }
     let (catalogue, limits) = (&state.catalogue, state.limits());
     let desired = |p: &str, v: Option<f64>| -> Result<f64, ApiError> {
-        v.map_or(Ok(f64::INFINITY), |v| check(p, v, 1.0, 400.0).map(kmh_to_mps))
+        v.map_or(Ok(f64::INFINITY), |v| {
+            check(p, v, 1.0, 400.0).map(kmh_to_mps)
+        })
     };
     let (leader, leader_ref) = match &req.leader {
-        LeaderRequest::MaxAcceleration { vehicle, driver, desired_speed_kmh } => {
-            let (d, r) = dynamics_of(catalogue, limits, vehicle, &req.road, None, driver, "/leader")?;
+        LeaderRequest::MaxAcceleration {
+            vehicle,
+            driver,
+            desired_speed_kmh,
+        } => {
+            let (d, r) = dynamics_of(
+                catalogue, limits, vehicle, &req.road, None, driver, "/leader",
+            )?;
             let u = desired("/leader/desired_speed_kmh", *desired_speed_kmh)?;
-            (Leader::MaxAcceleration { dynamics: d, desired_speed_mps: u }, Some(VehicleRef::from(&r)))
+            (
+                Leader::MaxAcceleration {
+                    dynamics: d,
+                    desired_speed_mps: u,
+                },
+                Some(VehicleRef::from(&r)),
+            )
         }
-        LeaderRequest::Stopped { until_s, vehicle, desired_speed_kmh } => match (until_s, vehicle) {
+        LeaderRequest::Stopped {
+            until_s,
+            vehicle,
+            desired_speed_kmh,
+        } => match (until_s, vehicle) {
             (Some(t), Some(v)) => {
                 let t = check("/leader/until_s", *t, 0.0, 3600.0)?;
-                let (d, r) = dynamics_of(catalogue, limits, v, &req.road, None, &DriverRequest::default(), "/leader")?;
+                let (d, r) = dynamics_of(
+                    catalogue,
+                    limits,
+                    v,
+                    &req.road,
+                    None,
+                    &DriverRequest::default(),
+                    "/leader",
+                )?;
                 let u = desired("/leader/desired_speed_kmh", *desired_speed_kmh)?;
-                (Leader::Stopped { release: Some((d, u)), until_s: t }, Some(VehicleRef::from(&r)))
+                (
+                    Leader::Stopped {
+                        release: Some((d, u)),
+                        until_s: t,
+                    },
+                    Some(VehicleRef::from(&r)),
+                )
             }
             (Some(_), None) => return Err(bad("/leader/vehicle", "is needed to start at until_s")),
-            (None, _) => (Leader::Stopped { release: None, until_s: f64::INFINITY }, None),
+            (None, _) => (
+                Leader::Stopped {
+                    release: None,
+                    until_s: f64::INFINITY,
+                },
+                None,
+            ),
         },
         LeaderRequest::SpeedProfile { t_s, speed_kmh } => {
             if t_s.is_empty() || t_s.len() > 10_000 || t_s.len() != speed_kmh.len() {
-                return Err(bad("/leader", "t_s and speed_kmh must hold the same number of points, 1 to 10 000"));
+                return Err(bad(
+                    "/leader",
+                    "t_s and speed_kmh must hold the same number of points, 1 to 10 000",
+                ));
             }
-            if t_s[0] != 0.0 || t_s.windows(2).any(|w| !(w[1] > w[0]) || !w[1].is_finite()) {
+            if t_s[0] != 0.0 || t_s.windows(2).any(|w| w[1] <= w[0] || !w[1].is_finite()) {
                 return Err(bad("/leader/t_s", "must start at 0 and increase strictly"));
             }
             for (i, &v) in speed_kmh.iter().enumerate() {
                 check(&format!("/leader/speed_kmh/{i}"), v, 0.0, 400.0)?;
             }
             (
-                Leader::Profile { t_s: t_s.clone(), speed_mps: speed_kmh.iter().map(|&v| kmh_to_mps(v)).collect() },
+                Leader::Profile {
+                    t_s: t_s.clone(),
+                    speed_mps: speed_kmh.iter().map(|&v| kmh_to_mps(v)).collect(),
+                },
                 None,
             )
         }
@@ -216,12 +270,32 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
     let mut refs = Vec::with_capacity(req.followers.len());
     for (i, f) in req.followers.iter().enumerate() {
         let base = format!("/followers/{i}");
-        let (d, r) = dynamics_of(catalogue, limits, &f.vehicle, &req.road, None, &f.driver, &base)?;
-        let (rule, reaction, braking, used) = f.car_following.to_model(&format!("{base}/car_following"))?;
+        let (d, r) = dynamics_of(
+            catalogue, limits, &f.vehicle, &req.road, None, &f.driver, &base,
+        )?;
+        let (rule, reaction, braking, used) =
+            f.car_following.to_model(&format!("{base}/car_following"))?;
         let spacing = f.initial_spacing_m.unwrap_or(rule.jam_spacing_m());
-        check(&format!("{base}/initial_spacing_m"), spacing, rule.jam_spacing_m(), 1e7)?;
-        let speed = check(&format!("{base}/initial_speed_kmh"), f.initial_speed_kmh.unwrap_or(0.0), 0.0, 400.0)?;
-        followers.push(follower(d, rule, reaction, braking, spacing, kmh_to_mps(speed)));
+        check(
+            &format!("{base}/initial_spacing_m"),
+            spacing,
+            rule.jam_spacing_m(),
+            1e7,
+        )?;
+        let speed = check(
+            &format!("{base}/initial_speed_kmh"),
+            f.initial_speed_kmh.unwrap_or(0.0),
+            0.0,
+            400.0,
+        )?;
+        followers.push(follower(
+            d,
+            rule,
+            reaction,
+            braking,
+            spacing,
+            kmh_to_mps(speed),
+        ));
         refs.push((VehicleRef::from(&r), used));
     }
     let run = run_platoon(&leader, 0.0, &followers, dt, Until::Steps(steps))?;
@@ -232,7 +306,12 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
             (leader_ref.clone(), None, None, None)
         } else {
             let ahead = &run.tracks[j - 1];
-            let min = ahead.x_m.iter().zip(&track.x_m).map(|(a, b)| a - b).fold(f64::INFINITY, f64::min);
+            let min = ahead
+                .x_m
+                .iter()
+                .zip(&track.x_m)
+                .map(|(a, b)| a - b)
+                .fold(f64::INFINITY, f64::min);
             let mut by = ConstraintSteps::default();
             for c in &track.constraint {
                 match c {
@@ -252,13 +331,20 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
             x_m: track.x_m.clone(),
             speed_kmh: track.speed_mps.iter().map(|&v| mps_to_kmh(v)).collect(),
             accel_mps2: track.accel_mps2.clone(),
-            constraint: track.constraint.iter().map(|c| c.name().to_owned()).collect(),
+            constraint: track
+                .constraint
+                .iter()
+                .map(|c| c.name().to_owned())
+                .collect(),
             min_spacing_m: min_spacing,
             peak_decel_mps2: peak_decel,
             steps_by_constraint: by,
         });
     }
-    to_json(&PlatoonResponse { t_s: run.t_s, vehicles: out })
+    to_json(&PlatoonResponse {
+        t_s: run.t_s,
+        vehicles: out,
+    })
 }
 
 /// A platoon on one lane: the leader moves as given (its maximum acceleration, stopped
@@ -277,7 +363,10 @@ async fn post_platoon(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "platoon", req, &headers, |state, req| platoon(state, req)).await
+    cached_request(&state, "platoon", req, &headers, |state, req| {
+        platoon(state, req)
+    })
+    .await
 }
 
 /// The router of this resource.

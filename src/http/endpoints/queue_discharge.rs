@@ -14,7 +14,9 @@ use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
-use crate::http::scenario::following::{dynamics_of, follower, CarFollowingRequest, CarFollowingUsed};
+use crate::http::scenario::following::{
+    dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
+};
 use crate::http::scenario::{DriverRequest, GradeRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
 use crate::model::following::discharge;
@@ -97,32 +99,48 @@ fn check(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
     if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(bad(pointer, &format!("must be a finite number in [{lo}, {hi}] (got {v})")))
+        Err(bad(
+            pointer,
+            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
+        ))
     }
 }
 
-fn queue(state: &AppState, req: &QueueDischargeRequest) -> Result<(Vec<u8>, &'static str), ApiError> {
-    let (list, list_base): (Vec<VehicleRequest>, Vec<String>) = match (&req.vehicle, req.count, &req.vehicles) {
-        (Some(v), Some(n), None) => {
-            if !(6..=200).contains(&n) {
-                return Err(bad("/count", "must be 6 to 200: the saturation headway is measured from position 5 on"));
+fn queue(
+    state: &AppState,
+    req: &QueueDischargeRequest,
+) -> Result<(Vec<u8>, &'static str), ApiError> {
+    let (list, list_base): (Vec<VehicleRequest>, Vec<String>) =
+        match (&req.vehicle, req.count, &req.vehicles) {
+            (Some(v), Some(n), None) => {
+                if !(6..=200).contains(&n) {
+                    return Err(bad(
+                        "/count",
+                        "must be 6 to 200: the saturation headway is measured from position 5 on",
+                    ));
+                }
+                (vec![v.clone(); n], vec![String::new(); n])
             }
-            (vec![v.clone(); n], vec![String::new(); n])
-        }
-        (None, None, Some(vs)) => {
-            if !(6..=200).contains(&vs.len()) {
-                return Err(bad("/vehicles", "must hold 6 to 200 vehicles"));
+            (None, None, Some(vs)) => {
+                if !(6..=200).contains(&vs.len()) {
+                    return Err(bad("/vehicles", "must hold 6 to 200 vehicles"));
+                }
+                (
+                    vs.clone(),
+                    (0..vs.len()).map(|i| format!("/vehicles/{i}")).collect(),
+                )
             }
-            (vs.clone(), (0..vs.len()).map(|i| format!("/vehicles/{i}")).collect())
-        }
-        (Some(_), None, None) => return Err(bad("/count", "is needed with vehicle")),
-        _ => return Err(bad("/vehicle", "give vehicle and count, or vehicles")),
-    };
+            (Some(_), None, None) => return Err(bad("/count", "is needed with vehicle")),
+            _ => return Err(bad("/vehicle", "give vehicle and count, or vehicles")),
+        };
     if req.grades_percent.is_empty() || req.grades_percent.len() > 20 {
         return Err(bad("/grades_percent", "must hold 1 to 20 grades"));
     }
     if req.road.grade != GradeRequest::default() {
-        return Err(bad("/road/grade", "the grades are grades_percent; one result each"));
+        return Err(bad(
+            "/road/grade",
+            "the grades are grades_percent; one result each",
+        ));
     }
     let dt = check("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
     let setback = check("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
@@ -137,17 +155,32 @@ fn queue(state: &AppState, req: &QueueDischargeRequest) -> Result<(Vec<u8>, &'st
         let mut queue = Vec::with_capacity(list.len());
         for (i, v) in list.iter().enumerate() {
             // A vehicle's pointer: /vehicle for the identical queue, /vehicles/i for a mixed one.
-            let (d, r) = dynamics_of(&state.catalogue, state.limits(), v, &req.road, Some(grade.clone()), &req.driver, "")
-                .map_err(|e| {
-                    e.map_pointers(|p| match p.strip_prefix("/vehicle") {
-                        Some(rest) if !list_base[i].is_empty() => format!("{}{rest}", list_base[i]),
-                        _ => p.to_owned(),
-                    })
-                })?;
+            let (d, r) = dynamics_of(
+                &state.catalogue,
+                state.limits(),
+                v,
+                &req.road,
+                Some(grade.clone()),
+                &req.driver,
+                "",
+            )
+            .map_err(|e| {
+                e.map_pointers(|p| match p.strip_prefix("/vehicle") {
+                    Some(rest) if !list_base[i].is_empty() => format!("{}{rest}", list_base[i]),
+                    _ => p.to_owned(),
+                })
+            })?;
             if gi == 0 {
                 refs.push(VehicleRef::from(&r));
             }
-            queue.push(follower(d, rule, reaction, braking, rule.jam_spacing_m(), 0.0));
+            queue.push(follower(
+                d,
+                rule,
+                reaction,
+                braking,
+                rule.jam_spacing_m(),
+                0.0,
+            ));
         }
         let d = discharge(&queue, setback, dt, max_steps).map_err(|e| match e {
             crate::model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
@@ -158,7 +191,11 @@ fn queue(state: &AppState, req: &QueueDischargeRequest) -> Result<(Vec<u8>, &'st
         })?;
         results.push(QueueResult {
             grade_percent: g,
-            crossing_speeds_kmh: d.crossing_speed_mps.iter().map(|&v| mps_to_kmh(v)).collect(),
+            crossing_speeds_kmh: d
+                .crossing_speed_mps
+                .iter()
+                .map(|&v| mps_to_kmh(v))
+                .collect(),
             headways_s: d.headways_s,
             crossing_times_s: d.crossing_s,
             saturation_headway_s: d.saturation_headway_s,
@@ -176,7 +213,11 @@ fn queue(state: &AppState, req: &QueueDischargeRequest) -> Result<(Vec<u8>, &'st
     for r in &mut results {
         r.flow_ratio = r.saturation_flow_veh_per_h / level;
     }
-    to_json(&QueueDischargeResponse { vehicles: refs, car_following: used, results })
+    to_json(&QueueDischargeResponse {
+        vehicles: refs,
+        car_following: used,
+        results,
+    })
 }
 
 /// A queue stopped at a signal at jam spacing (position 1 `setback_m` behind the line),
@@ -193,7 +234,10 @@ async fn post_queue_discharge(
     headers: HeaderMap,
     ApiJson(req): ApiJson<QueueDischargeRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "queue", req, &headers, |state, req| queue(state, req)).await
+    cached_request(&state, "queue", req, &headers, |state, req| {
+        queue(state, req)
+    })
+    .await
 }
 
 /// The router of this resource.

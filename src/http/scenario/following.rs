@@ -78,10 +78,12 @@ fn in_range(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
     if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(v)
     } else {
-        Err(ApiError::Invalid(vec![crate::http::error::FieldError::new(
-            pointer,
-            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
-        )]))
+        Err(ApiError::Invalid(vec![
+            crate::http::error::FieldError::new(
+                pointer,
+                &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
+            ),
+        ]))
     }
 }
 
@@ -90,7 +92,10 @@ impl CarFollowingRequest {
     ///
     /// # Errors
     /// 422 naming the parameter; parameters of the other rule are refused.
-    pub fn to_model(&self, base: &str) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
+    pub fn to_model(
+        &self,
+        base: &str,
+    ) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
         let rule = self.rule.unwrap_or(RuleName::Pipes);
         let p = |name: &str| format!("{base}/{name}");
         let uf_kmh = self.desired_speed_kmh.unwrap_or(50.0);
@@ -135,8 +140,18 @@ impl CarFollowingRequest {
             }
         }
         .map_err(|e| ApiError::from_model_at(base, e))?;
-        let reaction = in_range(&p("reaction_time_s"), self.reaction_time_s.unwrap_or(1.0), 0.0, 3.0)?;
-        let braking = in_range(&p("braking_mps2"), self.braking_mps2.unwrap_or(3.0), 0.5, 10.0)?;
+        let reaction = in_range(
+            &p("reaction_time_s"),
+            self.reaction_time_s.unwrap_or(1.0),
+            0.0,
+            3.0,
+        )?;
+        let braking = in_range(
+            &p("braking_mps2"),
+            self.braking_mps2.unwrap_or(3.0),
+            0.5,
+            10.0,
+        )?;
         let used = CarFollowingUsed {
             rule,
             desired_speed_kmh: uf_kmh,

@@ -29,11 +29,11 @@
 //! the leader far ahead and faster, only the cap binds and a follower's run is the dynamics
 //! model's run exactly.
 
+use crate::model::cancel;
 use crate::model::dynamics::forces::forces;
-use crate::model::dynamics::{Driver, Scenario};
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
-use crate::model::cancel;
+use crate::model::dynamics::{Driver, Scenario};
 use crate::model::error::ModelError;
 
 use super::rule::SteadyState;
@@ -179,10 +179,11 @@ pub enum Until {
 }
 
 fn profile_speed(t_s: &[f64], v: &[f64], t: f64) -> f64 {
-    match t_s.iter().position(|&ti| ti > t) {
-        None => *v.last().unwrap_or(&0.0),
-        Some(0) => v[0],
-        Some(i) => {
+    // The first point after t, by bisection (a profile may hold 10 000 points).
+    match t_s.partition_point(|&ti| ti <= t) {
+        i if i >= t_s.len() => *v.last().unwrap_or(&0.0),
+        0 => v[0],
+        i => {
             let w = (t - t_s[i - 1]) / (t_s[i] - t_s[i - 1]);
             v[i - 1] + w * (v[i] - v[i - 1])
         }
@@ -263,7 +264,9 @@ pub fn run_platoon(
                 desired_speed_mps,
             } => under_dynamics(dynamics, *desired_speed_mps),
             Leader::Stopped { release, until_s } => match release {
-                Some((dynamics, desired)) if t_next > *until_s => under_dynamics(dynamics, *desired),
+                Some((dynamics, desired)) if t_next > *until_s => {
+                    under_dynamics(dynamics, *desired)
+                }
                 _ => (0.0, 0.0),
             },
             Leader::Profile { t_s, speed_mps } => {
@@ -279,7 +282,7 @@ pub fn run_platoon(
             let me = i + 1;
             let (u_prev, x_prev) = (v[me], x[me]);
             let h = next_x[i] - x_prev; // x_n(t) − x_{n+1}(t − Δt)
-            // Eq 1's predicted headway at t: the follower's position predicted from its speed.
+                                        // Eq 1's predicted headway at t: the follower's position predicted from its speed.
             let predicted = h - u_prev * dt;
             let hist = &mut spacing_history[i];
             hist.rotate_left(1);

@@ -36,7 +36,12 @@ pub struct Discharge {
 /// # Errors
 /// [`ModelError::StepLimit`] when some vehicle has not crossed within `max_steps`;
 /// [`ModelError::Invalid`] for fewer than six vehicles (no saturation headway).
-pub fn discharge(queue: &[Follower], setback_m: f64, dt: f64, max_steps: usize) -> Result<Discharge, ModelError> {
+pub fn discharge(
+    queue: &[Follower],
+    setback_m: f64,
+    dt: f64,
+    max_steps: usize,
+) -> Result<Discharge, ModelError> {
     if queue.len() <= START_UP_POSITIONS + 1 {
         return Err(ModelError::invalid(
             "count",
@@ -54,7 +59,16 @@ pub fn discharge(queue: &[Follower], setback_m: f64, dt: f64, max_steps: usize) 
     let mut vehicles = queue.to_vec();
     vehicles[0].initial_spacing_m = FAR_M + setback_m;
     vehicles[0].seen_spacing_m = vehicles[0].rule.jam_spacing_m();
-    let run = run_platoon(&ghost, FAR_M, &vehicles, dt, Until::AllPast { x_m: 0.0, max_steps })?;
+    let run = run_platoon(
+        &ghost,
+        FAR_M,
+        &vehicles,
+        dt,
+        Until::AllPast {
+            x_m: 0.0,
+            max_steps,
+        },
+    )?;
     let mut crossing_s = Vec::with_capacity(queue.len());
     let mut crossing_speed_mps = Vec::with_capacity(queue.len());
     for track in &run.tracks[1..] {
@@ -67,7 +81,8 @@ pub fn discharge(queue: &[Follower], setback_m: f64, dt: f64, max_steps: usize) 
         let (x0, x1) = (track.x_m[k - 1], track.x_m[k]);
         let w = (0.0 - x0) / (x1 - x0);
         crossing_s.push(run.t_s[k - 1] + w * (run.t_s[k] - run.t_s[k - 1]));
-        crossing_speed_mps.push(track.speed_mps[k - 1] + w * (track.speed_mps[k] - track.speed_mps[k - 1]));
+        crossing_speed_mps
+            .push(track.speed_mps[k - 1] + w * (track.speed_mps[k] - track.speed_mps[k - 1]));
     }
     let headways_s: Vec<f64> = crossing_s
         .iter()

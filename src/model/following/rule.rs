@@ -43,10 +43,21 @@ impl SteadyState {
     ///
     /// # Errors
     /// [`ModelError::Invalid`] naming the parameter.
-    pub fn pipes(jam_spacing_m: f64, time_gap_s: f64, desired_speed_mps: f64) -> Result<Self, ModelError> {
+    pub fn pipes(
+        jam_spacing_m: f64,
+        time_gap_s: f64,
+        desired_speed_mps: f64,
+    ) -> Result<Self, ModelError> {
         check_range("jam_spacing_m", jam_spacing_m, 2.0, false, 50.0, false)?;
         check_range("time_gap_s", time_gap_s, 0.1, false, 10.0, false)?;
-        check_range("desired_speed_kmh", desired_speed_mps * 3.6, 1.0, false, 360.0, false)?;
+        check_range(
+            "desired_speed_kmh",
+            desired_speed_mps * 3.6,
+            1.0,
+            false,
+            360.0,
+            false,
+        )?;
         Ok(Self::Pipes {
             jam_spacing_m,
             time_gap_s,
@@ -65,14 +76,39 @@ impl SteadyState {
         capacity_veh_per_h: f64,
         jam_density_veh_per_km: f64,
     ) -> Result<Self, ModelError> {
-        check_range("desired_speed_kmh", desired_speed_mps * 3.6, 1.0, false, 360.0, false)?;
-        check_range("jam_density_veh_per_km", jam_density_veh_per_km, 20.0, false, 500.0, false)?;
-        check_range("capacity_veh_per_h", capacity_veh_per_h, 100.0, false, 5000.0, false)?;
+        check_range(
+            "desired_speed_kmh",
+            desired_speed_mps * 3.6,
+            1.0,
+            false,
+            360.0,
+            false,
+        )?;
+        check_range(
+            "jam_density_veh_per_km",
+            jam_density_veh_per_km,
+            20.0,
+            false,
+            500.0,
+            false,
+        )?;
+        check_range(
+            "capacity_veh_per_h",
+            capacity_veh_per_h,
+            100.0,
+            false,
+            5000.0,
+            false,
+        )?;
         let (uf, uc) = (desired_speed_mps, speed_at_capacity_mps);
         if !(uc.is_finite() && uc >= uf / 2.0 && uc < uf) {
             return Err(ModelError::invalid(
                 "speed_at_capacity_kmh",
-                format!("must be at least half the desired speed and below it ({:.1} to {:.1} km/h)", uf * 1.8, uf * 3.6),
+                format!(
+                    "must be at least half the desired speed and below it ({:.1} to {:.1} km/h)",
+                    uf * 1.8,
+                    uf * 3.6
+                ),
             ));
         }
         let kj = jam_density_veh_per_km / 1000.0; // veh/m
@@ -81,7 +117,10 @@ impl SteadyState {
         if c3 < 0.0 {
             return Err(ModelError::invalid(
                 "capacity_veh_per_h",
-                format!("must not exceed k_j·u_c²/u_f = {:.0} veh/h for these speeds and jam density", kj * uc * uc / uf * 3600.0),
+                format!(
+                    "must not exceed k_j·u_c²/u_f = {:.0} veh/h for these speeds and jam density",
+                    kj * uc * uc / uf * 3600.0
+                ),
             ));
         }
         Ok(Self::VanAerde {
@@ -213,7 +252,10 @@ mod tests {
 
     #[test]
     fn parameters_out_of_range_name_themselves() {
-        assert_eq!(SteadyState::pipes(1.0, 1.4, 25.0).unwrap_err().field(), "jam_spacing_m");
+        assert_eq!(
+            SteadyState::pipes(1.0, 1.4, 25.0).unwrap_err().field(),
+            "jam_spacing_m"
+        );
         let e = SteadyState::van_aerde(27.8, 10.0, 2000.0, 140.0).unwrap_err();
         assert_eq!(e.field(), "speed_at_capacity_kmh");
         let e = SteadyState::van_aerde(27.8, 22.2, 4000.0, 140.0).unwrap_err();

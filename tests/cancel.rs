@@ -1,0 +1,45 @@
+//! A request whose client went away stops its run (model/cancel.rs), in a test binary of
+//! its own: the metrics recorder is global, and no other test may count in it.
+
+use accel_profiles::catalogue::Catalogue;
+use accel_profiles::http::{app, AppState, Settings};
+use axum::body::Body;
+use axum::http::{header, Request};
+use serde_json::json;
+use tower::ServiceExt;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_request_whose_client_went_away_stops_its_run() {
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            max_steps: 2_000_000,
+            ..Settings::default()
+        },
+    );
+    // 1 000 000 steps: far longer than the 50 ms the client waits before it goes away.
+    let long = json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 1001},
+        "simulation": {"dt_s": 0.001, "until": {"time_s": 1000}}});
+    let req = Request::post("/v1/trajectories")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(long.to_string()))
+        .unwrap();
+    let gone = tokio::time::timeout(
+        std::time::Duration::from_millis(50),
+        app(state.clone()).oneshot(req),
+    )
+    .await;
+    assert!(gone.is_err(), "the run answered within 50 ms");
+    // The run notices at its next check and stops (counted); without cancellation it would
+    // run to its end and answer 200, never counted.
+    let stopped = |text: &str| text.contains("computations_stopped_total 1");
+    for _ in 0..200 {
+        if stopped(&state.metrics.render()) {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    }
+    let text = state.metrics.render();
+    assert!(stopped(&text), "{text}");
+    assert!(text.contains("computations_cancelled_total 1"), "{text}");
+}
