@@ -258,7 +258,8 @@ mod tests {
         );
         let e = SteadyState::van_aerde(27.8, 10.0, 2000.0, 140.0).unwrap_err();
         assert_eq!(e.field(), "speed_at_capacity_kmh");
-        let e = SteadyState::van_aerde(27.8, 22.2, 4000.0, 140.0).unwrap_err();
+        // k_j·u_c²/u_f = 0.04 · 22.2² / 27.8 veh/s = 2553 veh/h: 3000 is beyond it.
+        let e = SteadyState::van_aerde(27.8, 22.2, 3000.0, 40.0).unwrap_err();
         assert_eq!(e.field(), "capacity_veh_per_h");
     }
 }
