@@ -1086,6 +1086,30 @@ async fn platoon_behind_a_far_leader_is_the_trajectory_and_queue_discharge_per_g
 }
 
 #[tokio::test]
+async fn a_summary_view_is_the_full_runs_summary_without_columns() {
+    let body = json!({"vehicle": {"id": "honda-accord-1998"}});
+    let full = post("/v1/trajectories", &body).await.json();
+    let s = post("/v1/trajectories?view=summary&speeds_kmh=100,60,300", &body).await;
+    assert!(s.body.len() < 1000, "{} bytes", s.body.len());
+    let s = s.json();
+    assert_eq!(s["summary"], full["summary"]);
+    assert!(s.get("t_s").is_none());
+    // The first time at 100 and 60 km/h are the summary's 0–100 and 0–60 (one definition).
+    assert_eq!(
+        s["to_speeds"][0]["time_s"],
+        full["summary"]["time_to_100_kmh_s"]
+    );
+    assert_eq!(
+        s["to_speeds"][1]["distance_m"],
+        full["summary"]["distance_to_60_kmh_m"]
+    );
+    assert!(
+        s["to_speeds"][2]["time_s"].is_null(),
+        "300 km/h is beyond its top speed"
+    );
+}
+
+#[tokio::test]
 async fn operations_endpoints() {
     assert_eq!(get("/healthz").await.json()["status"], "ok");
     assert_eq!(get("/readyz").await.json()["vehicles"], 13);

@@ -11,7 +11,7 @@ use bytes::Bytes;
 use serde::Serialize;
 
 use super::error::ApiError;
-use super::state::{AppState, Cached};
+use super::state::{AppState, Cached, ADMIT_AT_ONCE_BYTES};
 use crate::model::cancel;
 
 /// Entity tag of the answer to a canonical request: a body is a pure function of the
@@ -60,37 +60,36 @@ where
         hit
     } else {
         metrics::counter!("cache_misses_total").increment(1);
-        let permit = state
-            .compute
-            .clone()
-            .acquire_owned()
+        // Single flight: the first miss of a key computes; the others that arrive meanwhile
+        // wait for its answer (if the first goes away, the next waiter computes).
+        let cell = state
+            .in_flight
+            .lock()
+            .map_err(|e| ApiError::Internal(e.to_string()))?
+            .entry(key.clone())
+            .or_default()
+            .clone();
+        let ran = AtomicBool::new(false);
+        let result = cell
+            .get_or_try_init(|| {
+                ran.store(true, Ordering::Relaxed);
+                compute(state, &key, make)
+            })
             .await
-            .map_err(|e| ApiError::Internal(e.to_string()))?;
-        let worker = state.clone();
-        // If this future is dropped (the client went away), the run stops at its next
-        // check; the permit goes with the computation, so the bound holds until it has.
-        let gone = CancelOnDrop::default();
-        let flag = gone.0.clone();
-        let (mut body, content_type) = tokio::task::spawn_blocking(move || {
-            let _permit = permit;
-            let made = cancel::with_flag(flag, || make(&worker));
-            if matches!(made, Err(ApiError::Cancelled)) {
-                metrics::counter!("computations_stopped_total").increment(1);
+            .cloned();
+        if let Ok(mut map) = state.in_flight.lock() {
+            if map.get(&key).is_some_and(|c| Arc::ptr_eq(c, &cell)) {
+                map.remove(&key);
             }
-            made
-        })
-        .await
-        .map_err(|e| ApiError::Internal(e.to_string()))??;
-        gone.disarm();
-        // A grown Vec may hold up to twice its length: the cache must weigh what it holds.
-        body.shrink_to_fit();
-        let etag = etag_of(&key, body.len());
-        let entry = Arc::new(Cached {
-            body: Bytes::from(body),
-            content_type,
-            etag,
-        });
-        state.cache.insert(key, entry.clone());
+        }
+        let entry = result?;
+        if ran.load(Ordering::Relaxed) {
+            if admit(state, &key, &entry) {
+                state.cache.insert(key, entry.clone());
+            }
+        } else {
+            metrics::counter!("single_flight_joins_total").increment(1);
+        }
         entry
     };
     let mut res = if not_modified(headers, &entry.etag) {
@@ -107,6 +106,63 @@ where
     };
     res.headers_mut().insert(header::ETAG, entry.etag.clone());
     Ok(res)
+}
+
+/// Whether a freshly computed entry goes into the cache: a small one always, a large one
+/// only when its key was seen before, so that one-off 200 kB bodies do not push out the
+/// ones that are asked for again.
+fn admit(state: &AppState, key: &str, entry: &Cached) -> bool {
+    if entry.held <= ADMIT_AT_ONCE_BYTES {
+        return true;
+    }
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    key.hash(&mut h);
+    let hash = h.finish();
+    if state.seen.contains_key(&hash) {
+        true
+    } else {
+        state.seen.insert(hash, ());
+        metrics::counter!("cache_admissions_deferred_total").increment(1);
+        false
+    }
+}
+
+/// The computation of a miss on the blocking pool, at most [`AppState::compute`]'s permits at
+/// a time; the body is kept as it was encoded (no copy to trim its buffer).
+async fn compute<F>(state: &AppState, key: &str, make: F) -> Result<Arc<Cached>, ApiError>
+where
+    F: FnOnce(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+{
+    let permit = state
+        .compute
+        .clone()
+        .acquire_owned()
+        .await
+        .map_err(|e| ApiError::Internal(e.to_string()))?;
+    let worker = state.clone();
+    // If this future is dropped (the client went away), the run stops at its next check;
+    // the permit goes with the computation, so the bound holds until it has.
+    let gone = CancelOnDrop::default();
+    let flag = gone.0.clone();
+    let (body, content_type) = tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let made = cancel::with_flag(flag, || make(&worker));
+        if matches!(made, Err(ApiError::Cancelled)) {
+            metrics::counter!("computations_stopped_total").increment(1);
+        }
+        made
+    })
+    .await
+    .map_err(|e| ApiError::Internal(e.to_string()))??;
+    gone.disarm();
+    let etag = etag_of(key, body.len());
+    let held = body.capacity();
+    Ok(Arc::new(Cached {
+        body: Bytes::from(body),
+        content_type,
+        etag,
+        held,
+    }))
 }
 
 /// Sets its flag when dropped before [`CancelOnDrop::disarm`]: the request's future was

@@ -17,7 +17,7 @@ pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
 pub const APPLICATION_JSON: &str = "application/json";
 
 /// Output options of the POST endpoints, given in the query string.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, IntoParams)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct OutputQuery {
@@ -25,6 +25,23 @@ pub struct OutputQuery {
     /// the body for clients that need fewer digits.
     #[param(maximum = 12)]
     pub decimals: Option<u8>,
+    /// `full` (default: every column) or `summary` (the summary alone, as JSON: for fleets of
+    /// 0–100 times, a few hundred bytes instead of hundreds of kB).
+    pub view: Option<View>,
+    /// With `view=summary`: speeds, km/h, comma-separated (at most 20), whose first time and
+    /// distance the summary lists in `to_speeds`.
+    pub speeds_kmh: Option<String>,
+}
+
+/// How much of a trajectory to answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum View {
+    /// Every column and the summary.
+    #[default]
+    Full,
+    /// The summary alone.
+    Summary,
 }
 
 /// Checks `decimals`.

@@ -57,7 +57,17 @@ pub struct Cached {
     pub content_type: &'static str,
     /// Its entity tag (quoted).
     pub etag: HeaderValue,
+    /// Bytes it holds: its buffer's capacity (the body is not copied to trim it).
+    pub held: usize,
 }
+
+/// Bodies up to this size are cached at their first computation; larger ones at their
+/// second (the cache admits them once the same request was seen before).
+pub const ADMIT_AT_ONCE_BYTES: usize = 16 * 1024;
+
+/// Computations in progress by key: concurrent misses of one key wait for one computation.
+pub type InFlight =
+    std::sync::Mutex<std::collections::HashMap<String, Arc<tokio::sync::OnceCell<Arc<Cached>>>>>;
 
 /// What every handler shares: the catalogue, the response cache, the settings.
 #[derive(Clone)]
@@ -74,6 +84,10 @@ pub struct AppState {
     pub metrics: metrics_exporter_prometheus::PrometheusHandle,
     /// Permits for computations running at once (twice the cores).
     pub compute: Arc<tokio::sync::Semaphore>,
+    /// Computations in progress (single flight).
+    pub in_flight: Arc<InFlight>,
+    /// Hashes of keys seen recently, for admitting large bodies on their second request.
+    pub seen: moka::sync::Cache<u64, ()>,
 }
 
 impl AppState {
@@ -81,7 +95,7 @@ impl AppState {
     pub fn new(catalogue: Catalogue, settings: Settings) -> Self {
         let cache = moka::sync::Cache::builder()
             .weigher(|k: &String, v: &Arc<Cached>| {
-                u32::try_from(k.len() + v.body.len() + 64).unwrap_or(u32::MAX)
+                u32::try_from(k.len() + v.held + 64).unwrap_or(u32::MAX)
             })
             .max_capacity(settings.cache_bytes)
             .build();
@@ -94,6 +108,8 @@ impl AppState {
             compute: Arc::new(tokio::sync::Semaphore::new(
                 2 * std::thread::available_parallelism().map_or(2, std::num::NonZeroUsize::get),
             )),
+            in_flight: Arc::default(),
+            seen: moka::sync::Cache::new(16_384),
         }
     }
 

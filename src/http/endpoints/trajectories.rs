@@ -7,17 +7,22 @@ use axum::response::Response;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::cached_request;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
 use crate::http::common::{
-    check_decimals, Format, OutputQuery, VehicleRef, APPLICATION_JSON, TEXT_CSV,
+    check_decimals, round, to_json, Format, OutputQuery, VehicleRef, View, APPLICATION_JSON,
+    TEXT_CSV,
 };
-use crate::http::encode::trajectory::TrajectoryResponse;
+use crate::http::encode::trajectory::{summary, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{csv, json};
-use crate::http::error::ApiError;
+use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
 use crate::model::dynamics::simulate;
+use crate::model::units::kmh_to_mps;
 
 /// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
 /// named by the query parameters (`pointers`).
@@ -27,14 +32,33 @@ async fn answer(
     decimals: Option<u8>,
     headers: &HeaderMap,
     pointers: Option<QueryPointers>,
+    summary_of: Option<Vec<f64>>,
 ) -> Result<Response, ApiError> {
     let decimals = check_decimals(decimals)?;
     let format = Format::negotiate(headers);
-    let kind = format!("trajectory|{format:?}|{decimals:?}");
+    let kind = format!("trajectory|{format:?}|{decimals:?}|{summary_of:?}");
     cached_request(state, &kind, req, headers, move |state, req| {
         let body = (|| {
             let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
             let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
+            if let Some(speeds) = &summary_of {
+                let to_speeds = speeds
+                    .iter()
+                    .map(|&v| {
+                        let at = run.trajectory.first_reaching(kmh_to_mps(v));
+                        SpeedReached {
+                            speed_kmh: v,
+                            time_s: at.map(|a| round(a.0, decimals)),
+                            distance_m: at.map(|a| round(a.1, decimals)),
+                        }
+                    })
+                    .collect();
+                return to_json(&SummaryView {
+                    vehicle: VehicleRef::from(&resolved),
+                    summary: summary(&run, decimals),
+                    to_speeds,
+                });
+            }
             Ok(match format {
                 Format::Json => (
                     json::json_body(&VehicleRef::from(&resolved), &run, decimals)?,
@@ -62,7 +86,7 @@ async fn answer(
     params(OutputQuery),
     request_body(content = ScenarioRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The run", body = TrajectoryResponse,
+        (status = 200, description = "The run (with `view=summary`, a `SummaryView`)", body = TrajectoryResponse,
             content(
                 (TrajectoryResponse = "application/json"),
                 (String = "text/csv", example = json!(csv::example()))
@@ -76,7 +100,68 @@ async fn post_trajectory(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ScenarioRequest>,
 ) -> Result<Response, ApiError> {
-    answer(&state, req, q.decimals, &headers, None).await
+    let summary_of = match q.view.unwrap_or_default() {
+        View::Full => {
+            if q.speeds_kmh.is_some() {
+                return Err(bad("/speeds_kmh", "goes with view=summary"));
+            }
+            None
+        }
+        View::Summary => Some(speeds_of(q.speeds_kmh.as_deref())?),
+    };
+    answer(&state, req, q.decimals, &headers, None, summary_of).await
+}
+
+/// A speed's first time and distance in a run.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct SpeedReached {
+    /// The speed, km/h.
+    pub speed_kmh: f64,
+    /// First time at it, s (none if never reached).
+    pub time_s: Option<f64>,
+    /// Distance then, m.
+    pub distance_m: Option<f64>,
+}
+
+/// A trajectory's summary without its columns (`view=summary`).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct SummaryView {
+    /// The vehicle.
+    pub vehicle: VehicleRef,
+    /// The run's summary.
+    pub summary: TrajectorySummary,
+    /// The speeds of `speeds_kmh`, in order.
+    pub to_speeds: Vec<SpeedReached>,
+}
+
+fn bad(pointer: &str, detail: &str) -> ApiError {
+    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
+}
+
+/// `speeds_kmh`: at most 20 finite speeds in (0, 400].
+fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
+    let Some(q) = q.filter(|q| !q.is_empty()) else {
+        return Ok(Vec::new());
+    };
+    let speeds: Vec<f64> = q
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0 && *v <= 400.0)
+        })
+        .collect::<Option<_>>()
+        .ok_or_else(|| {
+            bad(
+                "/speeds_kmh",
+                "must be comma-separated speeds in (0, 400] km/h",
+            )
+        })?;
+    if speeds.len() > 20 {
+        return Err(bad("/speeds_kmh", "at most 20 speeds"));
+    }
+    Ok(speeds)
 }
 
 /// The same run for a catalogue vehicle, the scenario flat in the query string
@@ -108,6 +193,7 @@ async fn get_trajectory(
         q.decimals,
         &headers,
         Some(ScenarioQuery::POINTERS),
+        None,
     )
     .await
 }
