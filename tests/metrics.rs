@@ -1,0 +1,90 @@
+//! Checks that read the metrics, in a test binary of their own (the recorder is global: no
+//! other test may count in it; each test here reads counters the other does not touch): a
+//! request whose client went away stops its run (model/cancel.rs); identical misses at once
+//! compute once (single flight, http/cache.rs).
+
+use accel_profiles::catalogue::Catalogue;
+use accel_profiles::http::{app, AppState, Settings};
+use axum::body::Body;
+use axum::http::{header, Request};
+use serde_json::json;
+use tower::ServiceExt;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_request_whose_client_went_away_stops_its_run() {
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            max_steps: 2_000_000,
+            ..Settings::default()
+        },
+    );
+    // 1 000 000 steps: far longer than the 50 ms the client waits before it goes away.
+    let long = json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 1001},
+        "simulation": {"dt_s": 0.001, "until": {"time_s": 1000}}});
+    let req = Request::post("/v1/trajectories")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(long.to_string()))
+        .unwrap();
+    let gone = tokio::time::timeout(
+        std::time::Duration::from_millis(50),
+        app(state.clone()).oneshot(req),
+    )
+    .await;
+    assert!(gone.is_err(), "the run answered within 50 ms");
+    // The run notices at its next check and stops (counted); without cancellation it would
+    // run to its end and answer 200, never counted.
+    let stopped = |text: &str| text.contains("computations_stopped_total 1");
+    for _ in 0..200 {
+        if stopped(&state.metrics.render()) {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+    }
+    let text = state.metrics.render();
+    assert!(stopped(&text), "{text}");
+    assert!(text.contains("computations_cancelled_total 1"), "{text}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn identical_misses_at_once_compute_once() {
+    let state = AppState::new(Catalogue::builtin(), Settings::default());
+    let router = app(state.clone());
+    // 99 000 steps: long enough that the eight requests arrive while the first computes.
+    let body = json!({"vehicle": {"id": "dodge-intrepid-1995", "mass_kg": 1999},
+        "simulation": {"dt_s": 0.001, "until": {"time_s": 99}}})
+    .to_string();
+    let calls: Vec<_> = (0..8)
+        .map(|_| {
+            let r = router.clone();
+            let b = body.clone();
+            tokio::spawn(async move {
+                let res = r
+                    .oneshot(
+                        Request::post("/v1/trajectories")
+                            .header(header::CONTENT_TYPE, "application/json")
+                            .body(Body::from(b))
+                            .unwrap(),
+                    )
+                    .await
+                    .unwrap();
+                let status = res.status();
+                let bytes = http_body_util::BodyExt::collect(res.into_body()).await.unwrap().to_bytes();
+                (status, bytes)
+            })
+        })
+        .collect();
+    let mut bodies = Vec::new();
+    for c in calls {
+        let (status, bytes) = c.await.unwrap();
+        assert_eq!(status, 200);
+        bodies.push(bytes);
+    }
+    assert!(bodies.windows(2).all(|w| w[0] == w[1]), "every waiter gets the same answer");
+    let text = state.metrics.render();
+    let joins: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("single_flight_joins_total "))
+        .map_or(0, |v| v.parse().unwrap());
+    assert!(joins >= 1, "{text}");
+}
