@@ -89,6 +89,18 @@ request = function()
   return wrk.format("POST", "/v1/trajectories", {["Content-Type"] = "application/json"}, body)
 end
 LUA
+# Equilibrium of varied mass: no cache hit, the single-request baseline for /v1/batch.
+cat > "$WORK/post_eq_vary.lua" <<'LUA'
+local counter = 0
+local tid = 0
+setup = function(thread) thread:set("tid", tid); tid = tid + 1 end
+request = function()
+  counter = counter + 1
+  local mass = 1500 + (tid * 1000003 + counter) % 900000 / 1000
+  local body = string.format('{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.3f}}', mass)
+  return wrk.format("POST", "/v1/equilibrium", {["Content-Type"] = "application/json"}, body)
+end
+LUA
 printf 'wrk.headers["If-None-Match"] = %s\n' "$(printf '%s' "$ETAG" | jq -Rs .)" > "$WORK/get_inm.lua"
 
 # The non-2xx check: a 304 is the expected answer to If-None-Match.
@@ -115,7 +127,29 @@ for c in 16 64; do
   run "GET trajectory, if-none-match (304)" "$c" "$BASE/v1/vehicles/dodge-intrepid-1995/trajectory" "$WORK/get_inm.lua"
   run "static equilibrium ($EQ_BYTES B)" "$c" "http://127.0.0.1:$NGINX_PORT/equilibrium.json"
   run "POST equilibrium" "$c" "$BASE/v1/equilibrium" "$WORK/post_eq.lua"
+  run "POST equilibrium, varied (uncached)" "$c" "$BASE/v1/equilibrium" "$WORK/post_eq_vary.lua"
 done
+
+# /v1/batch (when the build has it): N equilibrium items of varied mass as NDJSON, one
+# request; items/s against the single requests of varied mass above (64 connections).
+batch() { # N
+  python3 - "$1" > "$WORK/batch-$1.ndjson" <<'PY'
+import sys
+n = int(sys.argv[1])
+for i in range(n):
+    print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.3f}}}' % (i, 2500 + i / 1000))
+PY
+  local t0 t1 lines
+  t0=$(date +%s.%N)
+  lines=$(curl -fs "$BASE/v1/batch" -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson" | grep -c '"status":200')
+  t1=$(date +%s.%N)
+  awk -v n="$1" -v ok="$lines" -v a="$t0" -v b="$t1" 'BEGIN { printf "%d|%d|%.0f\n", n, ok, n / (b - a) }' >> "$WORK/batch"
+}
+: > "$WORK/batch"
+if [ "$(curl -s -o /dev/null -w '%{http_code}' "$BASE/v1/batch" -H 'content-type: application/json' -d '{"requests":[]}')" = 200 ]; then
+  batch 10000
+  batch 100000
+fi
 
 served=$(curl -fs "$BASE/metrics" | awk '/^http_requests_total/ {s += $2} END {printf "%d", s}')
 peak=$(awk '/VmHWM/ {printf "%.1f MB", $2 / 1024}' "/proc/$svc/status")
@@ -132,5 +166,14 @@ while IFS='|' read -r name c rps p50 p99 err; do
   esac
   printf '| %-40s | %5s | %10s | %9s | %9s | %6s | %14s |\n' "$name" "$c" "$rps" "$p50" "$p99" "$err" "$ratio"
 done < "$WORK/results"
+if [ -s "$WORK/batch" ]; then
+  single=$(awk -F'|' '$1 ~ /POST equilibrium, varied/ && $2 == 64 {print $3}' "$WORK/results")
+  echo
+  echo "| batch (NDJSON, equilibrium, varied mass) | items | answered 200 | items/s | ratio to single requests at 64 |"
+  echo "|---|---|---|---|---|"
+  while IFS='|' read -r n ok ips; do
+    echo "| /v1/batch | $n | $ok | $ips | $(awk -v a="$ips" -v b="$single" 'BEGIN { printf "%.1f×", a / b }') |"
+  done < "$WORK/batch"
+fi
 echo
 echo "requests served by the service: $served; its peak memory (VmHWM): $peak"

@@ -66,6 +66,9 @@ pub struct Config {
     /// below the process's file descriptor limit (`ulimit -n`).
     #[arg(long, env = "ACCEL_MAX_CONNECTIONS", default_value_t = 10_000)]
     pub max_connections: usize,
+    /// Most items in one `/v1/batch` (beyond: an error line, the rest not read).
+    #[arg(long, env = "ACCEL_BATCH_MAX_ITEMS", default_value_t = 100_000)]
+    pub batch_max_items: usize,
     /// Log format.
     #[arg(long, env = "ACCEL_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -114,6 +117,7 @@ impl Config {
             max_steps: self.max_steps.clamp(1, 10_000_000),
             body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
             max_header_bytes: self.max_header_bytes.max(1024),
+            batch_max_items: self.batch_max_items.clamp(1, 10_000_000),
         }
     }
 

@@ -69,7 +69,10 @@ async fn identical_misses_at_once_compute_once() {
                     .await
                     .unwrap();
                 let status = res.status();
-                let bytes = http_body_util::BodyExt::collect(res.into_body()).await.unwrap().to_bytes();
+                let bytes = http_body_util::BodyExt::collect(res.into_body())
+                    .await
+                    .unwrap()
+                    .to_bytes();
                 (status, bytes)
             })
         })
@@ -80,7 +83,10 @@ async fn identical_misses_at_once_compute_once() {
         assert_eq!(status, 200);
         bodies.push(bytes);
     }
-    assert!(bodies.windows(2).all(|w| w[0] == w[1]), "every waiter gets the same answer");
+    assert!(
+        bodies.windows(2).all(|w| w[0] == w[1]),
+        "every waiter gets the same answer"
+    );
     let text = state.metrics.render();
     let joins: u64 = text
         .lines()

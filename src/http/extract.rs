@@ -59,7 +59,7 @@ const NUMBER_ARRAYS: [&str; 5] = [
 ];
 
 /// The request fields that hold arrays of objects.
-const OBJECT_ARRAYS: [&str; 3] = ["stations", "followers", "vehicles"];
+const OBJECT_ARRAYS: [&str; 4] = ["stations", "followers", "vehicles", "requests"];
 
 /// serde lets a struct be written as a JSON array of its fields in order (`"driver": [1,
 /// null]`); the API's objects are objects. Finds the first array where the document has an

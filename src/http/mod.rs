@@ -39,7 +39,7 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
 use endpoints::{
-    comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
+    batch, comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
     trajectories, vehicles,
 };
 use error::ApiError;
@@ -62,7 +62,8 @@ pub use state::{AppState, Cached, Settings};
 )]
 struct ApiDoc;
 
-fn routes() -> OpenApiRouter<AppState> {
+/// Every endpoint but `/v1/batch`, which sends its items to these.
+fn item_routes() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .merge(vehicles::router())
         .merge(trajectories::router())
@@ -74,6 +75,10 @@ fn routes() -> OpenApiRouter<AppState> {
         .merge(queue_discharge::router())
         .merge(ops::router())
         .merge(dashboard::router())
+}
+
+fn routes() -> OpenApiRouter<AppState> {
+    item_routes().merge(batch::router())
 }
 
 /// The OpenAPI 3.1 document of the service.
@@ -122,10 +127,23 @@ pub fn app(state: AppState) -> Router {
         timeout: settings.body_timeout,
     };
     let max_head = settings.max_header_bytes;
+    // The items of /v1/batch go through the same endpoints, without the outer layers (the
+    // batch request itself was counted, timed and logged once).
+    let items = item_routes()
+        .split_for_parts()
+        .0
+        .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
+        .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
+        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+            req.extensions_mut().insert(body);
+            next.run(req)
+        }))
+        .with_state(state.clone());
     router
         .merge(ops::docs_router())
         .merge(dashboard::assets_router())
         .layer(Extension(ops::OpenApiJson(document)))
+        .layer(Extension(batch::Inner(items)))
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
         .layer(axum::extract::DefaultBodyLimit::max(body.limit))

@@ -31,6 +31,8 @@ pub struct Settings {
     pub body_timeout: Duration,
     /// Largest request head the router accepts, bytes (then 431).
     pub max_header_bytes: usize,
+    /// Most items of one `/v1/batch`.
+    pub batch_max_items: usize,
 }
 
 impl Default for Settings {
@@ -44,6 +46,7 @@ impl Default for Settings {
             max_steps: 100_000,
             body_timeout: Duration::from_secs(5),
             max_header_bytes: 16 * 1024,
+            batch_max_items: 100_000,
         }
     }
 }

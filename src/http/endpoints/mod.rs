@@ -1,6 +1,7 @@
 //! The endpoints, one file per group; each only translates: parse, resolve the scenario,
 //! call the model, encode the answer.
 
+pub mod batch;
 pub mod comparisons;
 pub mod dashboard;
 pub mod equilibrium;

@@ -1,0 +1,314 @@
+//! `POST /v1/batch`: many calls of the other endpoints in one request, in the shape JSON
+//! batch APIs use (Microsoft Graph's `$batch`), answered as NDJSON in input order.
+//!
+//! The body is `{"requests": [item, …]}` (`application/json`, within the body limit) or one
+//! item per line (`application/x-ndjson`, streamed: any number of lines up to the item
+//! limit). An item is `{"id": "1", "method": "POST", "url": "/v1/equilibrium", "body": {…}}`;
+//! its answer line `{"id": "1", "status": 200, "body": {…}}` carries the endpoint's own
+//! answer, a failing item its own problem+json: one bad item never spoils the others. Items
+//! run through the same router as single requests (same validation, cache and ETags), a few
+//! at a time; the answer streams with backpressure, so memory stays bounded however many
+//! items come, and a client that goes away stops the work (its computations are cancelled).
+
+use std::sync::Arc;
+
+use axum::body::Body;
+use axum::extract::{Request, State};
+use axum::http::{header, HeaderValue, Method, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::{Extension, Router};
+use bytes::{Bytes, BytesMut};
+use futures_util::stream::{self, Stream, StreamExt};
+use http_body_util::BodyExt;
+use serde::{Deserialize, Serialize};
+use tower::ServiceExt;
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use crate::http::error::{ApiError, FieldError};
+use crate::http::extract::parse_json;
+use crate::http::state::AppState;
+
+/// The router items are sent to: every endpoint but this one.
+#[derive(Clone)]
+pub struct Inner(pub Router);
+
+/// One call.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BatchItem {
+    /// Echoed on the answer line (default: the item's position from 1).
+    #[serde(default)]
+    pub id: Option<String>,
+    /// `GET` or `POST` (default `POST`).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// The path, with its query string (`/v1/trajectories?view=summary`).
+    pub url: String,
+    /// The JSON body of a POST.
+    #[serde(default)]
+    pub body: Option<serde_json::Value>,
+}
+
+/// Many calls.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"requests": [
+    {"id": "light", "method": "POST", "url": "/v1/equilibrium", "body": {"vehicle": {"id": "geo-metro-1996", "mass_kg": 900}}},
+    {"id": "heavy", "method": "POST", "url": "/v1/trajectories?view=summary", "body": {"vehicle": {"id": "geo-metro-1996", "mass_kg": 1400}}}
+]}))]
+pub struct BatchRequest {
+    /// The calls, answered in this order.
+    pub requests: Vec<BatchItem>,
+}
+
+/// Items answered at once (each item's computation also waits for the compute permits).
+const IN_FLIGHT: usize = 8;
+
+/// Longest NDJSON line, bytes.
+const MAX_LINE: usize = 1 << 20;
+
+/// The line for an item that never reached an endpoint.
+fn problem_line(id: &str, e: &ApiError) -> Bytes {
+    let p = e.problem();
+    let body = serde_json::to_string(&p).unwrap_or_default();
+    line(id, p.status, "application/problem+json", body.as_bytes())
+}
+
+/// `{"id":…,"status":…,"body":…}\n`: a JSON body as it is (no parse), any other as a string.
+fn line(id: &str, status: u16, content_type: &str, body: &[u8]) -> Bytes {
+    let mut out = BytesMut::with_capacity(body.len() + id.len() + 48);
+    out.extend_from_slice(b"{\"id\":");
+    out.extend_from_slice(serde_json::to_string(id).unwrap_or_default().as_bytes());
+    out.extend_from_slice(format!(",\"status\":{status},\"body\":").as_bytes());
+    if content_type.contains("json") && !body.is_empty() {
+        out.extend_from_slice(body);
+    } else if body.is_empty() {
+        out.extend_from_slice(b"null");
+    } else {
+        let text = String::from_utf8_lossy(body);
+        out.extend_from_slice(serde_json::to_string(&text).unwrap_or_default().as_bytes());
+    }
+    out.extend_from_slice(b"}\n");
+    out.freeze()
+}
+
+/// One item through the router.
+async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> Bytes {
+    let default_id = n.to_string();
+    let item = match item {
+        Ok(i) => i,
+        Err(e) => return problem_line(&default_id, &e),
+    };
+    let id = item.id.clone().unwrap_or(default_id);
+    let method = match item.method.as_deref().unwrap_or("POST") {
+        "POST" => Method::POST,
+        "GET" => Method::GET,
+        other => {
+            return problem_line(
+                &id,
+                &ApiError::Invalid(vec![FieldError::new(
+                    "/method",
+                    &format!("must be GET or POST (got {other:?})"),
+                )]),
+            )
+        }
+    };
+    if !item.url.starts_with('/') || item.url.starts_with("/v1/batch") {
+        return problem_line(
+            &id,
+            &ApiError::Invalid(vec![FieldError::new(
+                "/url",
+                "must be a path of this service other than /v1/batch",
+            )]),
+        );
+    }
+    let mut req = Request::builder().method(method).uri(item.url.as_str());
+    let body = match item.body {
+        Some(v) => {
+            req = req.header(header::CONTENT_TYPE, "application/json");
+            Body::from(serde_json::to_vec(&v).unwrap_or_default())
+        }
+        None => Body::empty(),
+    };
+    let Ok(req) = req.body(body) else {
+        return problem_line(
+            &id,
+            &ApiError::Invalid(vec![FieldError::new(
+                "/url",
+                "is not a valid path and query",
+            )]),
+        );
+    };
+    let res = match router.oneshot(req).await {
+        Ok(r) => r,
+        Err(e) => match e {},
+    };
+    let status = res.status().as_u16();
+    let ctype = res
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("")
+        .to_owned();
+    match res.into_body().collect().await {
+        Ok(b) => line(&id, status, &ctype, &b.to_bytes()),
+        Err(e) => problem_line(&id, &ApiError::Internal(e.to_string())),
+    }
+}
+
+/// The NDJSON lines of a streamed body, each parsed as an item; a line over [`MAX_LINE`] or
+/// past the item limit is an error item (and the last).
+fn ndjson_items(
+    body: Body,
+    max_items: usize,
+) -> impl Stream<Item = Result<BatchItem, ApiError>> + Send {
+    struct Lines {
+        body: axum::body::BodyDataStream,
+        buf: BytesMut,
+        done: bool,
+        seen: usize,
+    }
+    let state = Lines {
+        body: body.into_data_stream(),
+        buf: BytesMut::new(),
+        done: false,
+        seen: 0,
+    };
+    stream::unfold(state, move |mut s| async move {
+        loop {
+            if s.seen > max_items {
+                return None;
+            }
+            if let Some(pos) = s.buf.iter().position(|&b| b == b'\n') {
+                let raw = s.buf.split_to(pos + 1);
+                let text = raw[..pos].trim_ascii();
+                if text.is_empty() {
+                    continue;
+                }
+                s.seen += 1;
+                if s.seen > max_items {
+                    return Some((Err(limit_error(max_items)), s));
+                }
+                return Some((parse_json::<BatchItem>(text), s));
+            }
+            if s.buf.len() > MAX_LINE {
+                s.seen = max_items + 1; // the rest of an endless line is not read
+                let e = ApiError::Invalid(vec![FieldError::new(
+                    "",
+                    &format!("a line is longer than {MAX_LINE} bytes"),
+                )]);
+                return Some((Err(e), s));
+            }
+            if s.done {
+                let text = s.buf.split().freeze();
+                let text = text.trim_ascii();
+                if text.is_empty() {
+                    return None;
+                }
+                s.seen += 1;
+                return Some((parse_json::<BatchItem>(text), s));
+            }
+            match s.body.next().await {
+                Some(Ok(chunk)) => s.buf.extend_from_slice(&chunk),
+                Some(Err(e)) => {
+                    s.done = true;
+                    s.seen = max_items + 1;
+                    return Some((
+                        Err(ApiError::MalformedJson(format!(
+                            "the body could not be read: {e}"
+                        ))),
+                        s,
+                    ));
+                }
+                None => s.done = true,
+            }
+        }
+    })
+}
+
+fn limit_error(max_items: usize) -> ApiError {
+    ApiError::Invalid(vec![FieldError::new(
+        "",
+        &format!("more than {max_items} items: the batch limit (ACCEL_BATCH_MAX_ITEMS); the rest was not read"),
+    )])
+}
+
+/// Many calls of the other endpoints in one request; answered as NDJSON
+/// (`application/x-ndjson`), one line per item in input order, `{"id", "status", "body"}`,
+/// each body the endpoint's own answer (a problem+json for a failing item). The body is
+/// `{"requests": [...]}` as JSON (within the body limit), or one item per line as NDJSON
+/// (streamed, up to the item limit, 100 000 by default). Items run through the same router
+/// (validation, cache, ETags), eight at a time; the answer streams with backpressure.
+#[utoipa::path(post, path = "/v1/batch", tag = "models",
+    request_body(content(
+        (BatchRequest = "application/json"),
+        (String = "application/x-ndjson", example = json!("{\"id\":\"1\",\"url\":\"/v1/equilibrium\",\"body\":{\"vehicle\":{\"id\":\"geo-metro-1996\"}}}\n"))
+    )),
+    responses(
+        (status = 200, description = "One NDJSON line per item, in order", content_type = "application/x-ndjson", body = String),
+        crate::http::responses::BodyErrors,
+    ))]
+async fn post_batch(
+    State(state): State<AppState>,
+    Extension(Inner(router)): Extension<Inner>,
+    req: Request,
+) -> Result<Response, ApiError> {
+    let ctype = req
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("")
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    let max_items = state.settings.batch_max_items;
+    let items: std::pin::Pin<Box<dyn Stream<Item = Result<BatchItem, ApiError>> + Send>> =
+        match ctype.as_str() {
+            "application/x-ndjson" | "application/jsonl" => {
+                Box::pin(ndjson_items(req.into_body(), max_items))
+            }
+            "application/json" => {
+                let policy = req
+                    .extensions()
+                    .get::<crate::http::extract::BodyPolicy>()
+                    .copied()
+                    .ok_or_else(|| ApiError::Internal("no body policy".into()))?;
+                let bytes = crate::http::extract::read_body(req, policy).await?;
+                let batch: BatchRequest = parse_json(&bytes)?;
+                if batch.requests.len() > max_items {
+                    return Err(ApiError::Invalid(vec![FieldError::new(
+                        "/requests",
+                        &format!(
+                            "more than {max_items} items: the batch limit (ACCEL_BATCH_MAX_ITEMS)"
+                        ),
+                    )]));
+                }
+                Box::pin(stream::iter(batch.requests.into_iter().map(Ok)))
+            }
+            other => return Err(ApiError::UnsupportedMediaType(other.to_owned())),
+        };
+    let router = Arc::new(router);
+    let lines = items
+        .enumerate()
+        .map(move |(i, item)| {
+            let r = Router::clone(&router);
+            answer(r, i + 1, item)
+        })
+        .buffered(IN_FLIGHT)
+        .map(Ok::<_, std::convert::Infallible>);
+    metrics::counter!("batch_requests_total").increment(1);
+    let mut res = (StatusCode::OK, Body::from_stream(lines)).into_response();
+    res.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/x-ndjson"),
+    );
+    Ok(res)
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(post_batch))
+}
