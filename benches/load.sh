@@ -137,7 +137,8 @@ batch() { # N
 import sys
 n = int(sys.argv[1])
 for i in range(n):
-    print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.3f}}}' % (i, 2500 + i / 1000))
+    # The masses of post_eq_vary.lua's range (1500–2400 kg), each once.
+    print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
 PY
   local t0 t1 lines
   t0=$(date +%s.%N)

@@ -1109,6 +1109,100 @@ async fn a_summary_view_is_the_full_runs_summary_without_columns() {
     );
 }
 
+async fn batch(content_type: &str, body: String) -> Vec<Value> {
+    let r = send(body_request("/v1/batch", content_type, body)).await;
+    assert_eq!(
+        r.status,
+        StatusCode::OK,
+        "{}",
+        String::from_utf8_lossy(&r.body)
+    );
+    assert_eq!(r.content_type, "application/x-ndjson");
+    String::from_utf8(r.body)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[tokio::test]
+async fn a_batch_answers_each_item_as_its_endpoint_does_in_order() {
+    let eq = json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 900}});
+    let single = post("/v1/equilibrium", &eq).await.json();
+    let items = json!({"requests": [
+        {"id": "a", "method": "POST", "url": "/v1/equilibrium", "body": eq},
+        {"id": "b", "url": "/v1/equilibrium", "body": {"vehicle": {"id": "geo-metro-1996", "mass_kg": -1}}},
+        {"url": "/v1/vehicles/geo-metro-1996", "method": "GET"},
+        {"id": "d", "url": "/v1/batch", "body": {}},
+        {"id": "e", "method": "DELETE", "url": "/v1/vehicles"},
+    ]});
+    let lines = batch("application/json", items.to_string()).await;
+    assert_eq!(lines.len(), 5);
+    assert_eq!(lines[0]["id"], "a");
+    assert_eq!(lines[0]["body"], single, "the endpoint's own answer");
+    assert_eq!(lines[1]["status"], 422);
+    assert_eq!(lines[1]["body"]["errors"][0]["pointer"], "/vehicle/mass_kg");
+    assert_eq!(lines[2]["id"], "3", "the position when no id is given");
+    assert_eq!(lines[2]["body"]["id"], "geo-metro-1996");
+    assert_eq!(lines[3]["status"], 422, "no batch in a batch");
+    assert_eq!(lines[4]["body"]["errors"][0]["pointer"], "/method");
+
+    // NDJSON: a bad line is its own error, the others answered, in order.
+    let ndjson = format!(
+        "{}\nnot json\n\n{}\n",
+        json!({"id": "x", "url": "/v1/equilibrium", "body": eq}),
+        json!({"id": "z", "url": "/nope"})
+    );
+    let lines = batch("application/x-ndjson", ndjson).await;
+    let got: Vec<(&str, i64)> = lines
+        .iter()
+        .map(|l| (l["id"].as_str().unwrap(), l["status"].as_i64().unwrap()))
+        .collect();
+    assert_eq!(got, [("x", 200), ("2", 400), ("z", 404)]);
+}
+
+#[tokio::test]
+async fn a_batch_over_its_item_limit_says_so_and_reads_no_further() {
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            batch_max_items: 3,
+            ..Settings::default()
+        },
+    );
+    let line = json!({"url": "/v1/vehicles"}).to_string();
+    let body = format!("{line}\n").repeat(5);
+    let res = app(state)
+        .oneshot(body_request("/v1/batch", "application/x-ndjson", body))
+        .await
+        .unwrap();
+    let text =
+        String::from_utf8(res.into_body().collect().await.unwrap().to_bytes().to_vec()).unwrap();
+    let lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4, "three answers and the limit");
+    assert_eq!(lines[3]["status"], 422);
+    assert!(lines[3]["body"]["detail"]
+        .as_str()
+        .unwrap()
+        .contains("ACCEL_BATCH_MAX_ITEMS"));
+    let json_form = json!({"requests": vec![json!({"url": "/v1/vehicles"}); 4]}).to_string();
+    let state = AppState::new(
+        Catalogue::builtin(),
+        Settings {
+            batch_max_items: 3,
+            ..Settings::default()
+        },
+    );
+    let res = app(state)
+        .oneshot(body_request("/v1/batch", "application/json", json_form))
+        .await
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::UNPROCESSABLE_ENTITY);
+}
+
 #[tokio::test]
 async fn operations_endpoints() {
     assert_eq!(get("/healthz").await.json()["status"], "ok");

@@ -21,10 +21,11 @@ rm -rf "$out"
 PATH="$PWD/$venv/bin:$PATH" "$venv/bin/openapi-python-client" generate --path openapi/openapi.json \
   --config clients/python/generator.yaml --output-path "$out/accel_profiles_client" --meta none \
   > target/python-client.log 2>&1 || { cat target/python-client.log; exit 1; }
-# Its only warnings may be the application/xml answers of the SUMO operations (it has no
-# model for XML): one "Unsupported content_type application/xml" per warning.
+# Its only warnings may be the media types it has no model for: the SUMO operations'
+# application/xml answers and /v1/batch's NDJSON (answer and alternative body), one
+# "Unsupported content[_ ]type ..." line per warning.
 warnings=$(grep -c '^WARNING' target/python-client.log || true)
-xml=$(grep -c 'Unsupported content_type application/xml' target/python-client.log || true)
+xml=$(grep -cE 'Unsupported content[_ ]type application/(xml|x-ndjson)' target/python-client.log || true)
 if [ "$warnings" != "$xml" ]; then
   echo "openapi-python-client warned about more than the XML answers:"; cat target/python-client.log; exit 1
 fi

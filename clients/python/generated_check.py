@@ -18,15 +18,18 @@ sys.path.insert(0, GENERATED)
 
 from accel_profiles_client import Client  # noqa: E402
 from accel_profiles_client.api.models import (  # noqa: E402
-    get_trajectory, get_vtype, post_calibration, post_comparison, post_equilibrium, post_trajectory, post_vtype)
+    get_trajectory, get_vtype, post_batch, post_calibration, post_comparison, post_equilibrium, post_platoon,
+    post_queue_discharge, post_trajectory, post_vtype)
 from accel_profiles_client.api.operations import healthz, index, metrics_text, openapi_json, readyz  # noqa: E402
 from accel_profiles_client.api.vehicles import detail, list_  # noqa: E402
 from accel_profiles_client.models import (  # noqa: E402
-    ComparisonRequest, PolynomialRequest, Problem, ScenarioRequest, SumoRequest)
+    BatchRequest, ComparisonRequest, PlatoonRequest, PolynomialRequest, Problem, QueueDischargeRequest, ScenarioRequest,
+    SumoRequest)
 
 client = Client(base_url=BASE, timeout=30.0, raise_on_unexpected_status=True)
-# openapi-python-client 0.29 has no model for application/xml answers and treats their 200 as
-# undocumented; the SUMO operations are called with a client that keeps the raw bytes instead.
+# openapi-python-client 0.29 has no model for application/xml or NDJSON answers and treats
+# their 200 as undocumented; the SUMO operations and the batch are called with a client that
+# keeps the raw bytes instead.
 xml_client = Client(base_url=BASE, timeout=30.0)
 called: set[str] = set()
 ACCORD = {"vehicle": {"id": "honda-accord-1998"}}
@@ -74,6 +77,23 @@ x = call(post_vtype, body=SumoRequest.from_dict(ACCORD), via=xml_client)
 assert x.status_code == 200 and b'<vType id="honda-accord-1998"' in x.content
 y = call(get_vtype, "honda-accord-1998", grades_percent="0,4", via=xml_client)
 assert y.status_code == 200 and y.content.count(b"<vType ") == 2
+
+# Car following: Pipes' steady spacing behind a 40 km/h leader, h_j + c_3·u = 7 + 1.2·40/3.6.
+pl = call(post_platoon, body=PlatoonRequest.from_dict({
+    "leader": {"kind": "speed_profile", "t_s": [0], "speed_kmh": [40]},
+    "followers": [{"vehicle": {"id": "honda-accord-1998"}, "initial_spacing_m": 100}], "duration_s": 300})).parsed
+assert abs((pl.vehicles[0].x_m[-1] - pl.vehicles[1].x_m[-1]) - (7 + 1.2 * 40 / 3.6)) < 1e-6
+qd = call(post_queue_discharge, body=QueueDischargeRequest.from_dict(
+    {"vehicle": {"id": "honda-accord-1998"}, "count": 12, "grades_percent": [0, 6]})).parsed
+assert [r.grade_percent for r in qd.results] == [0, 6] and qd.results[1].hcm_grade_factor == 0.97
+# The batch answers NDJSON, which the generator has no model for: the raw lines.
+bt = call(post_batch, body=BatchRequest.from_dict({"requests": [
+    {"id": "a", "url": "/v1/equilibrium", "body": {"vehicle": {"id": "honda-accord-1998"}}},
+    {"id": "b", "url": "/v1/equilibrium", "body": {"vehicle": {"id": "honda-accord-1998", "mass_kg": -1}}}]}), via=xml_client)
+lines = [json.loads(line) for line in bt.content.decode().splitlines()]
+assert [(x["id"], x["status"]) for x in lines] == [("a", 200), ("b", 422)]
+# The item's answer is the endpoint's: the Accord's flat-road u_f, as in its trajectory's summary.
+assert lines[0]["body"]["equilibrium_speed_kmh"] == t.summary.equilibrium_speed_kmh
 
 # Every operation of the document was called.
 spec = json.loads(pathlib.Path(__file__).resolve().parents[2].joinpath("openapi/openapi.json").read_text())

@@ -27,6 +27,7 @@ pub struct OutputQuery {
     pub decimals: Option<u8>,
     /// `full` (default: every column) or `summary` (the summary alone, as JSON: for fleets of
     /// 0–100 times, a few hundred bytes instead of hundreds of kB).
+    #[param(inline)]
     pub view: Option<View>,
     /// With `view=summary`: speeds, km/h, comma-separated (at most 20), whose first time and
     /// distance the summary lists in `to_speeds`.

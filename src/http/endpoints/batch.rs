@@ -63,10 +63,32 @@ pub struct BatchRequest {
 }
 
 /// Items answered at once (each item's computation also waits for the compute permits).
-const IN_FLIGHT: usize = 8;
+const IN_FLIGHT: usize = 16;
 
 /// Longest NDJSON line, bytes.
 const MAX_LINE: usize = 1 << 20;
+
+/// A spawned item, aborted when dropped unfinished.
+struct AbortOnDrop(tokio::task::JoinHandle<Bytes>);
+
+impl std::future::Future for AbortOnDrop {
+    type Output = Bytes;
+
+    fn poll(
+        mut self: std::pin::Pin<&mut Self>,
+        cx: &mut std::task::Context<'_>,
+    ) -> std::task::Poll<Bytes> {
+        std::pin::Pin::new(&mut self.0)
+            .poll(cx)
+            .map(|r| r.unwrap_or_else(|e| problem_line("", &ApiError::Internal(e.to_string()))))
+    }
+}
+
+impl Drop for AbortOnDrop {
+    fn drop(&mut self) {
+        self.0.abort();
+    }
+}
 
 /// The line for an item that never reached an endpoint.
 fn problem_line(id: &str, e: &ApiError) -> Bytes {
@@ -160,7 +182,8 @@ async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> 
 /// The NDJSON lines of a streamed body, each parsed as an item; a line over [`MAX_LINE`] or
 /// past the item limit is an error item (and the last).
 fn ndjson_items(
-    body: Body,
+    first: BytesMut,
+    body: axum::body::BodyDataStream,
     max_items: usize,
 ) -> impl Stream<Item = Result<BatchItem, ApiError>> + Send {
     struct Lines {
@@ -170,8 +193,8 @@ fn ndjson_items(
         seen: usize,
     }
     let state = Lines {
-        body: body.into_data_stream(),
-        buf: BytesMut::new(),
+        body,
+        buf: first,
         done: false,
         seen: 0,
     };
@@ -239,7 +262,7 @@ fn limit_error(max_items: usize) -> ApiError {
 /// each body the endpoint's own answer (a problem+json for a failing item). The body is
 /// `{"requests": [...]}` as JSON (within the body limit), or one item per line as NDJSON
 /// (streamed, up to the item limit, 100 000 by default). Items run through the same router
-/// (validation, cache, ETags), eight at a time; the answer streams with backpressure.
+/// (validation, cache, ETags), sixteen at a time; the answer streams with backpressure.
 #[utoipa::path(post, path = "/v1/batch", tag = "models",
     request_body(content(
         (BatchRequest = "application/json"),
@@ -268,7 +291,21 @@ async fn post_batch(
     let items: std::pin::Pin<Box<dyn Stream<Item = Result<BatchItem, ApiError>> + Send>> =
         match ctype.as_str() {
             "application/x-ndjson" | "application/jsonl" => {
-                Box::pin(ndjson_items(req.into_body(), max_items))
+                // Read the first chunk before answering: a client that sent `Expect:
+                // 100-continue` (curl does above 1 MB) gets its 100 now, not after its 1 s
+                // wait (measured: 10 000 cached items took 1.15 s, 0.1 s of it work).
+                let mut data = req.into_body().into_data_stream();
+                let mut first = BytesMut::new();
+                match data.next().await {
+                    Some(Ok(chunk)) => first.extend_from_slice(&chunk),
+                    Some(Err(e)) => {
+                        return Err(ApiError::MalformedJson(format!(
+                            "the body could not be read: {e}"
+                        )))
+                    }
+                    None => {}
+                }
+                Box::pin(ndjson_items(first, data, max_items))
             }
             "application/json" => {
                 let policy = req
@@ -294,8 +331,10 @@ async fn post_batch(
     let lines = items
         .enumerate()
         .map(move |(i, item)| {
+            // Each item on a task of its own, so that both workers share the parsing and
+            // routing; aborted if the batch is dropped (the client went away).
             let r = Router::clone(&router);
-            answer(r, i + 1, item)
+            AbortOnDrop(tokio::spawn(answer(r, i + 1, item)))
         })
         .buffered(IN_FLIGHT)
         .map(Ok::<_, std::convert::Infallible>);
