@@ -48,8 +48,14 @@ EQ='{"vehicle":{"id":"dodge-intrepid-1995"}}'
 mkdir -p "$WORK/www"
 curl -fs "$BASE/v1/trajectories" -H 'content-type: application/json' -d "$TRAJ" -o "$WORK/www/trajectory.json"
 curl -fs "$BASE/v1/equilibrium" -H 'content-type: application/json' -d "$EQ" -o "$WORK/www/equilibrium.json"
+ARROW=0
+if curl -fs "$BASE/v1/trajectories" -H 'content-type: application/json' -H 'accept: application/vnd.apache.arrow.stream' -d "$TRAJ" -o "$WORK/www/trajectory.arrow" &&
+  [ "$(head -c 4 "$WORK/www/trajectory.arrow" | od -An -tx1 | tr -d ' ')" = ffffffff ]; then
+  ARROW=1
+fi
 ETAG=$(curl -fs -D - -o /dev/null "$BASE/v1/vehicles/dodge-intrepid-1995/trajectory" | grep -i '^etag' | cut -d' ' -f2 | tr -d '\r')
 TRAJ_BYTES=$(wc -c < "$WORK/www/trajectory.json")
+ARROW_BYTES=$( [ "$ARROW" = 1 ] && wc -c < "$WORK/www/trajectory.arrow" || echo 0)
 EQ_BYTES=$(wc -c < "$WORK/www/equilibrium.json")
 
 cat > "$WORK/nginx.conf" <<NGINX
@@ -101,6 +107,8 @@ request = function()
   return wrk.format("POST", "/v1/equilibrium", {["Content-Type"] = "application/json"}, body)
 end
 LUA
+# The same varied runs answered as Arrow IPC.
+sed 's|{\["Content-Type"\] = "application/json"}|{["Content-Type"] = "application/json", ["Accept"] = "application/vnd.apache.arrow.stream"}|' "$WORK/post_vary.lua" > "$WORK/post_vary_arrow.lua"
 printf 'wrk.headers["If-None-Match"] = %s\n' "$(printf '%s' "$ETAG" | jq -Rs .)" > "$WORK/get_inm.lua"
 
 # The non-2xx check: a 304 is the expected answer to If-None-Match.
@@ -123,6 +131,12 @@ for c in 16 64; do
   run "static trajectory ($TRAJ_BYTES B)" "$c" "http://127.0.0.1:$NGINX_PORT/trajectory.json"
   run "POST trajectory, same (cached)" "$c" "$BASE/v1/trajectories" "$WORK/post_same.lua"
   run "POST trajectory, varied (uncached)" "$c" "$BASE/v1/trajectories" "$WORK/post_vary.lua"
+  if [ "$ARROW" = 1 ]; then
+    run "static trajectory, Arrow ($ARROW_BYTES B)" "$c" "http://127.0.0.1:$NGINX_PORT/trajectory.arrow"
+    run "POST trajectory, varied, Arrow (uncached)" "$c" "$BASE/v1/trajectories" "$WORK/post_vary_arrow.lua"
+    # The next runs' bound is the JSON trajectory's again.
+    run "static trajectory ($TRAJ_BYTES B)" "$c" "http://127.0.0.1:$NGINX_PORT/trajectory.json"
+  fi
   run "GET trajectory" "$c" "$BASE/v1/vehicles/dodge-intrepid-1995/trajectory"
   run "GET trajectory, if-none-match (304)" "$c" "$BASE/v1/vehicles/dodge-intrepid-1995/trajectory" "$WORK/get_inm.lua"
   run "static equilibrium ($EQ_BYTES B)" "$c" "http://127.0.0.1:$NGINX_PORT/equilibrium.json"

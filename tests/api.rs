@@ -1204,6 +1204,53 @@ async fn a_batch_over_its_item_limit_says_so_and_reads_no_further() {
 }
 
 #[tokio::test]
+async fn an_arrow_answer_holds_the_json_answers_numbers_bit_for_bit() {
+    use arrow_array::{Array, Float64Array, StringArray};
+    for q in ["", "?decimals=3"] {
+        let body = json!({"vehicle": {"id": "honda-accord-1998"}, "road": {"grade": {"kind": "smart_road"}}});
+        let j = post(&format!("/v1/trajectories{q}"), &body).await.json();
+        let r = send(
+            Request::post(format!("/v1/trajectories{q}"))
+                .header(header::CONTENT_TYPE, "application/json")
+                .header(header::ACCEPT, "application/vnd.apache.arrow.stream")
+                .body(Body::from(body.to_string()))
+                .unwrap(),
+        )
+        .await;
+        assert_eq!(r.content_type, "application/vnd.apache.arrow.stream");
+        let mut reader =
+            arrow_ipc::reader::StreamReader::try_new(std::io::Cursor::new(r.body), None).unwrap();
+        let meta = reader.schema().metadata().clone();
+        let batch = reader.next().unwrap().unwrap();
+        assert!(reader.next().is_none(), "one record batch");
+        let summary: Value = serde_json::from_str(&meta["summary"]).unwrap();
+        assert_eq!(summary, j["summary"]);
+        let units: Value = serde_json::from_str(&meta["units"]).unwrap();
+        assert_eq!(units["speed_kmh"], "km/h");
+        assert_eq!(batch.num_columns(), 10);
+        for (i, field) in batch.schema().fields().iter().enumerate() {
+            let name = field.name();
+            let expected = j[name].as_array().unwrap();
+            let col = batch.column(i);
+            assert_eq!(col.len(), expected.len(), "{name}");
+            if name == "limit" {
+                let s = col.as_any().downcast_ref::<StringArray>().unwrap();
+                assert!((0..s.len()).all(|k| expected[k] == s.value(k)), "{name}");
+            } else {
+                let f = col.as_any().downcast_ref::<Float64Array>().unwrap();
+                for k in 0..f.len() {
+                    assert_eq!(
+                        f.value(k).to_bits(),
+                        expected[k].as_f64().unwrap().to_bits(),
+                        "{name}[{k}] {q}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[tokio::test]
 async fn operations_endpoints() {
     assert_eq!(get("/healthz").await.json()["status"], "ok");
     assert_eq!(get("/readyz").await.json()["vehicles"], 13);

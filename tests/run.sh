@@ -27,8 +27,10 @@ cargo run --release --locked > target/server.log 2>&1 &
 server=$!
 cleanup() { kill -TERM "$server" 2> /dev/null || true; }
 trap cleanup EXIT
-for _ in $(seq 1 100); do
+# Built above, so `cargo run` only starts it; up to 2 min in case it must build again.
+for _ in $(seq 1 600); do
   curl -fs "$BASE/readyz" > /dev/null 2>&1 && break
+  kill -0 "$server" 2> /dev/null || break
   sleep 0.2
 done
 curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat target/server.log; exit 1; }

@@ -1,5 +1,5 @@
-"""accel-profiles from Python: a trajectory, a grade sweep and the five-model comparison as
-pandas DataFrames, with requests.
+"""accel-profiles from Python: a trajectory (JSON, CSV and Arrow), a grade sweep and the
+five-model comparison as pandas DataFrames, with requests and pyarrow.
 
     pip install -r clients/python/requirements.txt
     python clients/python/example.py [BASE_URL]        # default http://127.0.0.1:8080
@@ -11,9 +11,11 @@ the real service), so the script doubles as a test of the API from Python.
 from __future__ import annotations
 
 import io
+import json
 import sys
 
 import pandas as pd
+import pyarrow as pa
 import requests
 
 BASE = (sys.argv[1] if len(sys.argv) > 1 else "http://127.0.0.1:8080").rstrip("/")
@@ -52,6 +54,14 @@ def trajectory_csv(scenario: dict) -> pd.DataFrame:
     return frame.astype({c: "float64" for c in frame.columns if c != "limit"})
 
 
+def trajectory_arrow(scenario: dict) -> tuple[pd.DataFrame, dict]:
+    """The same run as an Arrow IPC stream: one record batch, the summary in its metadata."""
+    r = post("/v1/trajectories", scenario, headers={"accept": "application/vnd.apache.arrow.stream"})
+    table = pa.ipc.open_stream(r.content).read_all()
+    meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
+    return table.to_pandas(), json.loads(meta["summary"])
+
+
 def equilibrium_by_grade(vehicle: dict, grades_percent: list[float]) -> pd.DataFrame:
     """Top (or crawl) speed and the time and distance to reach it, one row per grade."""
     rows = []
@@ -83,6 +93,10 @@ def main() -> None:
     assert run.limit.iloc[0] == "friction" and run.limit.iloc[-1] == "power"
     # CSV and JSON carry the same numbers (both shortest round-trip decimals).
     pd.testing.assert_frame_equal(trajectory_csv(accord), run, check_exact=True)
+    # Arrow: the very same f64s, and the summary in the schema's metadata.
+    arrow_run, arrow_summary = trajectory_arrow(accord)
+    pd.testing.assert_frame_equal(arrow_run, run, check_exact=True)
+    assert arrow_summary == summary
 
     sweep = equilibrium_by_grade(accord["vehicle"], [0, 2, 4, 6])
     print("\nEquilibrium speed by grade:\n" + sweep.round(2).to_string())

@@ -16,6 +16,9 @@ pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
 /// The media type of JSON answers.
 pub const APPLICATION_JSON: &str = "application/json";
 
+/// The media type of an Apache Arrow IPC stream.
+pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
+
 /// Output options of the POST endpoints, given in the query string.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
@@ -83,10 +86,13 @@ pub enum Format {
     Json,
     /// `text/csv`.
     Csv,
+    /// `application/vnd.apache.arrow.stream`.
+    Arrow,
 }
 
 impl Format {
-    /// CSV when `Accept` prefers `text/csv`, else JSON.
+    /// CSV or Arrow when `Accept` prefers `text/csv` or
+    /// `application/vnd.apache.arrow.stream`, else JSON.
     pub fn negotiate(headers: &HeaderMap) -> Self {
         let accept = headers
             .get(header::ACCEPT)
@@ -105,6 +111,7 @@ impl Format {
                 .unwrap_or(1.0);
             let f = match media.as_str() {
                 "text/csv" => Self::Csv,
+                ARROW_STREAM => Self::Arrow,
                 "application/json" | "*/*" | "application/*" => Self::Json,
                 _ => continue,
             };

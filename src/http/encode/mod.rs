@@ -1,7 +1,9 @@
 //! The trajectory's columns, named once: the table [`TRAJECTORY_COLUMNS`] drives the JSON
-//! writer ([`json`]), the CSV writer ([`csv`]) and the CSV example of the OpenAPI document;
+//! writer ([`json`]), the CSV writer ([`csv`]), the Arrow IPC writer ([`arrow`]) and the CSV
+//! example of the OpenAPI document;
 //! [`trajectory`] holds the typed document whose schema the JSON body follows.
 
+pub mod arrow;
 pub mod csv;
 pub mod json;
 pub mod trajectory;

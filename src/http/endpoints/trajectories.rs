@@ -12,10 +12,10 @@ use utoipa::ToSchema;
 
 use crate::http::common::{
     check_decimals, round, to_json, Format, OutputQuery, VehicleRef, View, APPLICATION_JSON,
-    TEXT_CSV,
+    ARROW_STREAM, TEXT_CSV,
 };
 use crate::http::encode::trajectory::{summary, TrajectoryResponse, TrajectorySummary};
-use crate::http::encode::{csv, json};
+use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
@@ -65,6 +65,10 @@ async fn answer(
                     APPLICATION_JSON,
                 ),
                 Format::Csv => (csv::to_csv(&run.trajectory, decimals), TEXT_CSV),
+                Format::Arrow => (
+                    arrow::arrow_body(&VehicleRef::from(&resolved), &run, decimals)?,
+                    ARROW_STREAM,
+                ),
             })
         })();
         body.map_err(|e| match pointers {
@@ -76,7 +80,9 @@ async fn answer(
 }
 
 /// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a
-/// scenario. Columnar JSON, or CSV with `Accept: text/csv` (a header row of the same names).
+/// scenario. Columnar JSON, or CSV with `Accept: text/csv` (a header row of the same names),
+/// or an Apache Arrow IPC stream with `Accept: application/vnd.apache.arrow.stream` (one
+/// record batch, the same values, the summary and units as schema metadata).
 ///
 /// The integration is the paper's: forces at the previous speed and position,
 /// `v_n = v_{n−1} + a_n·Δt`, `x_n = x_{n−1} + v_n·Δt`. A run takes at most the server's step
@@ -89,7 +95,8 @@ async fn answer(
         (status = 200, description = "The run (with `view=summary`, a `SummaryView`)", body = TrajectoryResponse,
             content(
                 (TrajectoryResponse = "application/json"),
-                (String = "text/csv", example = json!(csv::example()))
+                (String = "text/csv", example = json!(csv::example())),
+                (String = "application/vnd.apache.arrow.stream")
             ),
             headers(("ETag" = String, description = "Entity tag of the body"))),
         BodyErrors,
@@ -174,7 +181,8 @@ fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
         (status = 200, description = "The run",
             content(
                 (TrajectoryResponse = "application/json"),
-                (String = "text/csv")
+                (String = "text/csv"),
+                (String = "application/vnd.apache.arrow.stream")
             ),
             headers(("ETag" = String, description = "Entity tag of the body"))),
         (status = 304, description = "Not modified (the `If-None-Match` tag matches)"),
