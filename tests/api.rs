@@ -1238,10 +1238,10 @@ async fn an_arrow_answer_holds_the_json_answers_numbers_bit_for_bit() {
                 assert!((0..s.len()).all(|k| expected[k] == s.value(k)), "{name}");
             } else {
                 let f = col.as_any().downcast_ref::<Float64Array>().unwrap();
-                for k in 0..f.len() {
+                for (k, e) in expected.iter().enumerate() {
                     assert_eq!(
                         f.value(k).to_bits(),
-                        expected[k].as_f64().unwrap().to_bits(),
+                        e.as_f64().unwrap().to_bits(),
                         "{name}[{k}] {q}"
                     );
                 }
