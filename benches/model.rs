@@ -1,5 +1,6 @@
 //! In-process cost of the model: the default trajectory (Intrepid, flat, Δt = 0.1 s, to the
-//! equilibrium criterion, about 1500 steps) and the equilibrium speed alone.
+//! equilibrium criterion, about 1500 steps), the equilibrium speed alone, the served answer,
+//! and car following (a 20-vehicle platoon for 60 s, a 20-vehicle queue discharge).
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::model::dynamics::road::Road;
@@ -62,5 +63,56 @@ fn served(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, model, served);
+/// Car following (Eq 1–4): a 20-vehicle platoon (a leader released at 1 s, nineteen
+/// catalogue cars behind it) for 60 s at Δt = 0.1 s, and a 20-vehicle queue discharge.
+fn following(c: &mut Criterion) {
+    use accel_profiles::model::following::{
+        discharge, run_platoon, Dynamics, Follower, Leader, SteadyState, Until,
+    };
+    let catalogue = Catalogue::builtin();
+    let ids: Vec<&str> = catalogue
+        .entries()
+        .iter()
+        .map(|e| e.file.id.as_str())
+        .collect();
+    let dynamics = |id: &str| Dynamics {
+        vehicle: catalogue.vehicle(id).unwrap().vehicle.clone(),
+        road: Road::flat(),
+        driver: Driver::default(),
+    };
+    let rule = SteadyState::pipes(7.0, 1.2, 50.0 / 3.6).unwrap();
+    let followers: Vec<Follower> = (0..19)
+        .map(|i| Follower {
+            dynamics: dynamics(ids[i % ids.len()]),
+            rule,
+            reaction_time_s: 1.0,
+            braking_mps2: 3.0,
+            initial_spacing_m: 7.0,
+            seen_spacing_m: 7.0,
+            initial_speed_mps: 0.0,
+        })
+        .collect();
+    let leader = Leader::Stopped {
+        release: Some((dynamics("dodge-intrepid-1995"), 50.0 / 3.6)),
+        until_s: 1.0,
+    };
+    c.bench_function("platoon/20_vehicles_60s", |b| {
+        b.iter(|| {
+            run_platoon(
+                black_box(&leader),
+                0.0,
+                black_box(&followers),
+                0.1,
+                Until::Steps(600),
+            )
+            .unwrap()
+        })
+    });
+    let queue: Vec<Follower> = (0..20).map(|_| followers[0].clone()).collect();
+    c.bench_function("queue_discharge/20_vehicles", |b| {
+        b.iter(|| discharge(black_box(&queue), 1.0, 0.1, 1_000_000).unwrap())
+    });
+}
+
+criterion_group!(benches, model, served, following);
 criterion_main!(benches);
