@@ -150,6 +150,26 @@ impl From<ModelError> for ApiError {
     }
 }
 
+/// 422 for one field breaking one rule.
+pub fn invalid(pointer: &str, rule: &str) -> ApiError {
+    ApiError::Invalid(vec![FieldError::new(pointer, rule)])
+}
+
+/// `v` when it is finite and in `[lo, hi]`.
+///
+/// # Errors
+/// 422 naming `pointer` with the range and the value.
+pub fn check_in(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(invalid(
+            pointer,
+            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
+        ))
+    }
+}
+
 impl ApiError {
     /// The same error with every field pointer passed through `f`.
     #[must_use]

@@ -10,7 +10,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::cached_request;
 use crate::http::common::{to_json, VehicleRef};
-use crate::http::error::{ApiError, FieldError};
+use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::following::{
@@ -150,26 +150,11 @@ pub struct PlatoonResponse {
     pub vehicles: Vec<PlatoonVehicle>,
 }
 
-fn bad(pointer: &str, detail: &str) -> ApiError {
-    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
-}
-
-fn check(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(bad(
-            pointer,
-            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
-        ))
-    }
-}
-
 fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static str), ApiError> {
-    let dt = check("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
-    let duration = check("/duration_s", req.duration_s, 1e-9, 3600.0)?;
+    let dt = check_in("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
+    let duration = check_in("/duration_s", req.duration_s, 1e-9, 3600.0)?;
     if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
-        return Err(bad(
+        return Err(invalid(
             "/followers",
             &format!("must hold 1 to {MAX_FOLLOWERS} vehicles"),
         ));
@@ -189,7 +174,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
     let (catalogue, limits) = (&state.catalogue, state.limits());
     let desired = |p: &str, v: Option<f64>| -> Result<f64, ApiError> {
         v.map_or(Ok(f64::INFINITY), |v| {
-            check(p, v, 1.0, 400.0).map(kmh_to_mps)
+            check_in(p, v, 1.0, 400.0).map(kmh_to_mps)
         })
     };
     let (leader, leader_ref) = match &req.leader {
@@ -216,7 +201,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
             desired_speed_kmh,
         } => match (until_s, vehicle) {
             (Some(t), Some(v)) => {
-                let t = check("/leader/until_s", *t, 0.0, 3600.0)?;
+                let t = check_in("/leader/until_s", *t, 0.0, 3600.0)?;
                 let (d, r) = dynamics_of(
                     catalogue,
                     limits,
@@ -235,7 +220,9 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
                     Some(VehicleRef::from(&r)),
                 )
             }
-            (Some(_), None) => return Err(bad("/leader/vehicle", "is needed to start at until_s")),
+            (Some(_), None) => {
+                return Err(invalid("/leader/vehicle", "is needed to start at until_s"))
+            }
             (None, _) => (
                 Leader::Stopped {
                     release: None,
@@ -246,16 +233,19 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
         },
         LeaderRequest::SpeedProfile { t_s, speed_kmh } => {
             if t_s.is_empty() || t_s.len() > 10_000 || t_s.len() != speed_kmh.len() {
-                return Err(bad(
+                return Err(invalid(
                     "/leader",
                     "t_s and speed_kmh must hold the same number of points, 1 to 10 000",
                 ));
             }
             if t_s[0] != 0.0 || t_s.windows(2).any(|w| w[1] <= w[0] || !w[1].is_finite()) {
-                return Err(bad("/leader/t_s", "must start at 0 and increase strictly"));
+                return Err(invalid(
+                    "/leader/t_s",
+                    "must start at 0 and increase strictly",
+                ));
             }
             for (i, &v) in speed_kmh.iter().enumerate() {
-                check(&format!("/leader/speed_kmh/{i}"), v, 0.0, 400.0)?;
+                check_in(&format!("/leader/speed_kmh/{i}"), v, 0.0, 400.0)?;
             }
             (
                 Leader::Profile {
@@ -276,13 +266,13 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
         let (rule, reaction, braking, used) =
             f.car_following.to_model(&format!("{base}/car_following"))?;
         let spacing = f.initial_spacing_m.unwrap_or(rule.jam_spacing_m());
-        check(
+        check_in(
             &format!("{base}/initial_spacing_m"),
             spacing,
             rule.jam_spacing_m(),
             1e7,
         )?;
-        let speed = check(
+        let speed = check_in(
             &format!("{base}/initial_speed_kmh"),
             f.initial_speed_kmh.unwrap_or(0.0),
             0.0,

@@ -11,7 +11,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::cached_request;
 use crate::http::common::{to_json, VehicleRef};
-use crate::http::error::{ApiError, FieldError};
+use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::following::{
@@ -91,21 +91,6 @@ pub struct QueueDischargeResponse {
     pub results: Vec<QueueResult>,
 }
 
-fn bad(pointer: &str, detail: &str) -> ApiError {
-    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
-}
-
-fn check(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(bad(
-            pointer,
-            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
-        ))
-    }
-}
-
 fn queue(
     state: &AppState,
     req: &QueueDischargeRequest,
@@ -114,7 +99,7 @@ fn queue(
         match (&req.vehicle, req.count, &req.vehicles) {
             (Some(v), Some(n), None) => {
                 if !(6..=200).contains(&n) {
-                    return Err(bad(
+                    return Err(invalid(
                         "/count",
                         "must be 6 to 200: the saturation headway is measured from position 5 on",
                     ));
@@ -123,34 +108,34 @@ fn queue(
             }
             (None, None, Some(vs)) => {
                 if !(6..=200).contains(&vs.len()) {
-                    return Err(bad("/vehicles", "must hold 6 to 200 vehicles"));
+                    return Err(invalid("/vehicles", "must hold 6 to 200 vehicles"));
                 }
                 (
                     vs.clone(),
                     (0..vs.len()).map(|i| format!("/vehicles/{i}")).collect(),
                 )
             }
-            (Some(_), None, None) => return Err(bad("/count", "is needed with vehicle")),
-            _ => return Err(bad("/vehicle", "give vehicle and count, or vehicles")),
+            (Some(_), None, None) => return Err(invalid("/count", "is needed with vehicle")),
+            _ => return Err(invalid("/vehicle", "give vehicle and count, or vehicles")),
         };
     if req.grades_percent.is_empty() || req.grades_percent.len() > 20 {
-        return Err(bad("/grades_percent", "must hold 1 to 20 grades"));
+        return Err(invalid("/grades_percent", "must hold 1 to 20 grades"));
     }
     if req.road.grade != GradeRequest::default() {
-        return Err(bad(
+        return Err(invalid(
             "/road/grade",
             "the grades are grades_percent; one result each",
         ));
     }
-    let dt = check("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
-    let setback = check("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
+    let dt = check_in("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
+    let setback = check_in("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
     let (rule, reaction, braking, used) = req.car_following.to_model("/car_following")?;
     let bound = state.settings.max_steps.saturating_mul(10);
     let max_steps = bound / list.len();
     let mut results = Vec::with_capacity(req.grades_percent.len());
     let mut refs = Vec::new();
     for (gi, &g) in req.grades_percent.iter().enumerate() {
-        check(&format!("/grades_percent/{gi}"), g, -20.0, 20.0)?;
+        check_in(&format!("/grades_percent/{gi}"), g, -20.0, 20.0)?;
         let grade = GradeRequest::Constant { grade_percent: g };
         let mut queue = Vec::with_capacity(list.len());
         for (i, v) in list.iter().enumerate() {

@@ -17,7 +17,7 @@ use crate::export::sumo::{
     CAR_FOLLOW_MODELS, RESERVED,
 };
 use crate::http::cache::cached_request;
-use crate::http::error::{ApiError, FieldError};
+use crate::http::error::{invalid, ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{
@@ -128,31 +128,27 @@ impl SumoQuery {
     ]);
 }
 
-fn bad(pointer: &str, detail: &str) -> ApiError {
-    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
-}
-
 /// The XML for a request.
 fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
     if req.driver.smoothing_alpha.is_some() {
-        return Err(bad(
+        return Err(invalid(
             "/driver/smoothing_alpha",
             "a speed-dependent profile cannot carry time smoothing; leave it out",
         ));
     }
     let grades: Vec<f64> = match (&req.grades_percent, &req.road.grade) {
         (Some(_), GradeRequest::Constant { grade_percent }) if *grade_percent != 0.0 => {
-            return Err(bad("/grades_percent", "give grades_percent or road.grade, not both"))
+            return Err(invalid("/grades_percent", "give grades_percent or road.grade, not both"))
         }
         (Some(g), _) => {
             if g.is_empty() || g.len() > 20 {
-                return Err(bad("/grades_percent", "needs between 1 and 20 grades"));
+                return Err(invalid("/grades_percent", "needs between 1 and 20 grades"));
             }
             g.clone()
         }
         (None, GradeRequest::Constant { grade_percent }) => vec![*grade_percent],
         (None, _) => {
-            return Err(bad(
+            return Err(invalid(
                 "/road/grade",
                 "must be a constant grade: SUMO applies a speed profile on any slope, so a profile is computed per grade (use grades_percent for several)",
             ))
@@ -163,35 +159,35 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
         .clone()
         .unwrap_or_else(|| "Krauss".into());
     if !CAR_FOLLOW_MODELS.contains(&model.as_str()) {
-        return Err(bad(
+        return Err(invalid(
             "/car_follow_model",
             &format!("must be one of {}", CAR_FOLLOW_MODELS.join(", ")),
         ));
     }
     let attributes = req.attributes.clone().unwrap_or_default();
     if attributes.len() > 50 {
-        return Err(bad("/attributes", "at most 50 attributes"));
+        return Err(invalid("/attributes", "at most 50 attributes"));
     }
     for (name, value) in &attributes {
         let pointer = format!("/attributes/{name}");
         if !is_attribute_name(name) {
-            return Err(bad(
+            return Err(invalid(
                 "/attributes",
                 &format!("{name:?} is not an XML attribute name"),
             ));
         }
         if RESERVED.contains(&name.as_str()) {
-            return Err(bad(&pointer, "is set by the service from the model"));
+            return Err(invalid(&pointer, "is set by the service from the model"));
         }
         match value {
             AttributeValue::Number(v) if !v.is_finite() => {
-                return Err(bad(&pointer, "must be finite"))
+                return Err(invalid(&pointer, "must be finite"))
             }
             AttributeValue::Text(t) if t.chars().count() > 200 => {
-                return Err(bad(&pointer, "at most 200 characters"))
+                return Err(invalid(&pointer, "at most 200 characters"))
             }
             AttributeValue::Text(t) if !t.chars().all(is_xml_char) => {
-                return Err(bad(
+                return Err(invalid(
                     &pointer,
                     "must not contain control characters other than tab, line feed and carriage return (XML cannot carry them)",
                 ))
@@ -245,7 +241,7 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
         .or_else(|| req.vehicle.id.clone())
         .unwrap_or_else(|| "vehicle".into());
     if !is_vtype_id(&base_id) {
-        return Err(bad(
+        return Err(invalid(
             "/vtype_id",
             "must be 1–64 characters without spaces or XML markup",
         ));
@@ -339,7 +335,7 @@ async fn get_vtype(
                 .enumerate()
                 .map(|(i, g)| {
                     g.trim().parse::<f64>().map_err(|_| {
-                        bad(
+                        invalid(
                             "/grades_percent",
                             &format!("item {i} ({g:?}) is not a number"),
                         )
@@ -349,7 +345,7 @@ async fn get_vtype(
         ),
     };
     if grades.is_some() && q.grade_percent.is_some() {
-        return Err(bad(
+        return Err(invalid(
             "/grades_percent",
             "give grades_percent or grade_percent, not both",
         ));

@@ -16,7 +16,7 @@ use crate::http::common::{
 };
 use crate::http::encode::trajectory::{summary, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
-use crate::http::error::{ApiError, FieldError};
+use crate::http::error::{invalid, ApiError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
@@ -110,7 +110,7 @@ async fn post_trajectory(
     let summary_of = match q.view.unwrap_or_default() {
         View::Full => {
             if q.speeds_kmh.is_some() {
-                return Err(bad("/speeds_kmh", "goes with view=summary"));
+                return Err(invalid("/speeds_kmh", "goes with view=summary"));
             }
             None
         }
@@ -141,10 +141,6 @@ pub struct SummaryView {
     pub to_speeds: Vec<SpeedReached>,
 }
 
-fn bad(pointer: &str, detail: &str) -> ApiError {
-    ApiError::Invalid(vec![FieldError::new(pointer, detail)])
-}
-
 /// `speeds_kmh`: at most 20 finite speeds in (0, 400].
 fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
     let Some(q) = q.filter(|q| !q.is_empty()) else {
@@ -160,13 +156,13 @@ fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
         })
         .collect::<Option<_>>()
         .ok_or_else(|| {
-            bad(
+            invalid(
                 "/speeds_kmh",
                 "must be comma-separated speeds in (0, 400] km/h",
             )
         })?;
     if speeds.len() > 20 {
-        return Err(bad("/speeds_kmh", "at most 20 speeds"));
+        return Err(invalid("/speeds_kmh", "at most 20 speeds"));
     }
     Ok(speeds)
 }

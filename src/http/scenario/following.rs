@@ -6,7 +6,7 @@ use utoipa::ToSchema;
 
 use super::{DriverRequest, GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest};
 use crate::catalogue::Catalogue;
-use crate::http::error::ApiError;
+use crate::http::error::{check_in, invalid, ApiError};
 use crate::model::following::{Dynamics, Follower, SteadyState};
 use crate::model::units::kmh_to_mps;
 
@@ -74,19 +74,6 @@ pub struct CarFollowingUsed {
     pub braking_mps2: f64,
 }
 
-fn in_range(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(ApiError::Invalid(vec![
-            crate::http::error::FieldError::new(
-                pointer,
-                &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
-            ),
-        ]))
-    }
-}
-
 impl CarFollowingRequest {
     /// The rule, reaction time and braking threshold, errors below `base`.
     ///
@@ -107,10 +94,7 @@ impl CarFollowingRequest {
                     ("jam_density_veh_per_km", self.jam_density_veh_per_km.is_some()),
                 ] {
                     if given {
-                        return Err(ApiError::Invalid(vec![crate::http::error::FieldError::new(
-                            &p(name),
-                            "is a van_aerde parameter; give rule \"van_aerde\" or leave it out",
-                        )]));
+                        return Err(invalid(&p(name), "is a van_aerde parameter; give rule \"van_aerde\" or leave it out"));
                     }
                 }
                 SteadyState::pipes(
@@ -125,10 +109,7 @@ impl CarFollowingRequest {
                     ("time_gap_s", self.time_gap_s.is_some()),
                 ] {
                     if given {
-                        return Err(ApiError::Invalid(vec![crate::http::error::FieldError::new(
-                            &p(name),
-                            "is a pipes parameter; van_aerde takes speed_at_capacity_kmh, capacity_veh_per_h and jam_density_veh_per_km",
-                        )]));
+                        return Err(invalid(&p(name), "is a pipes parameter; van_aerde takes speed_at_capacity_kmh, capacity_veh_per_h and jam_density_veh_per_km"));
                     }
                 }
                 SteadyState::van_aerde(
@@ -140,13 +121,13 @@ impl CarFollowingRequest {
             }
         }
         .map_err(|e| ApiError::from_model_at(base, e))?;
-        let reaction = in_range(
+        let reaction = check_in(
             &p("reaction_time_s"),
             self.reaction_time_s.unwrap_or(1.0),
             0.0,
             3.0,
         )?;
-        let braking = in_range(
+        let braking = check_in(
             &p("braking_mps2"),
             self.braking_mps2.unwrap_or(3.0),
             0.5,
@@ -179,10 +160,10 @@ pub fn dynamics_of(
     base: &str,
 ) -> Result<(Dynamics, super::Resolved), ApiError> {
     if driver.smoothing_alpha.is_some() {
-        return Err(ApiError::Invalid(vec![crate::http::error::FieldError::new(
+        return Err(invalid(
             &format!("{base}/driver/smoothing_alpha"),
             "smoothing (Eq 35) is for a single run; a follower's speed is set by Eq 1–4 each step",
-        )]));
+        ));
     }
     let scenario = ScenarioRequest {
         vehicle: vehicle.clone(),
