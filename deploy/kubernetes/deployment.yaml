@@ -50,7 +50,8 @@ spec:
               value: "50331648" # 48 MiB, the default; counted in the memory request below
             - name: ACCEL_REQUEST_TIMEOUT_MS
               value: "10000"
-          # Measured (benches/load.sh 5, 64 connections, full cache): peak RSS 87 MB.
+          # Measured (benches/load.sh 5 on 2026-12-16, 64 connections, full cache, then a
+          # 100 000-item batch): peak RSS 130.5 MB; 101 MB without the batch.
           resources:
             requests:
               cpu: 500m

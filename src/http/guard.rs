@@ -38,7 +38,12 @@ pub async fn sanitize_request_id(mut req: Request, next: Next) -> Response {
 
 /// The bytes of a request head as sent: start line and each header line.
 pub fn head_bytes(req: &Request) -> usize {
-    let start = req.method().as_str().len() + req.uri().to_string().len() + 11;
+    // The request target as sent: origin form, or absolute form with scheme and authority.
+    let uri = req.uri();
+    let target = uri.path_and_query().map_or(1, |p| p.as_str().len())
+        + uri.scheme_str().map_or(0, |s| s.len() + 3)
+        + uri.authority().map_or(0, |a| a.as_str().len());
+    let start = req.method().as_str().len() + target + 11;
     req.headers()
         .iter()
         .map(|(k, v)| k.as_str().len() + v.len() + 4)

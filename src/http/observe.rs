@@ -48,27 +48,45 @@ pub async fn observe(req: Request, next: Next) -> Response {
         .to_owned();
     // A request whose client goes away is dropped mid-way; it is still logged (status 499,
     // nginx's "client closed request") and counted.
-    let mut pending = Pending(Some((start, method.clone(), route.clone(), id.clone())));
+    let mut pending = Pending {
+        start,
+        method,
+        route,
+        id,
+        answered: false,
+    };
     let res = next.run(req).await;
-    pending.0 = None;
-    let latency = start.elapsed();
-    let status = res.status().as_u16();
-    metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
-    metrics::histogram!("http_request_duration_seconds", "route" => route.clone())
-        .record(latency.as_secs_f64());
-    tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "request");
+    pending.answered = true;
+    pending.record(res.status().as_u16(), "request");
     res
 }
 
-/// The request in flight, logged on drop if no answer was produced.
-struct Pending(Option<(Instant, axum::http::Method, String, String)>);
+/// The request in flight: logged and counted once, when answered or, if never, when dropped.
+struct Pending {
+    start: Instant,
+    method: axum::http::Method,
+    route: String,
+    id: String,
+    answered: bool,
+}
+
+impl Pending {
+    fn record(&self, status: u16, message: &'static str) {
+        let latency = self.start.elapsed();
+        let (method, route, id) = (&self.method, &self.route, &self.id);
+        metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
+        if status != 499 {
+            metrics::histogram!("http_request_duration_seconds", "route" => route.clone())
+                .record(latency.as_secs_f64());
+        }
+        tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "{message}");
+    }
+}
 
 impl Drop for Pending {
     fn drop(&mut self) {
-        if let Some((start, method, route, id)) = self.0.take() {
-            let latency = start.elapsed();
-            metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => "499").increment(1);
-            tracing::info!(request_id = %id, method = %method, route = %route, status = 499u16, latency_us = latency.as_micros() as u64, "request: the client went away");
+        if !self.answered {
+            self.record(499, "request: the client went away");
         }
     }
 }

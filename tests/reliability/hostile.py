@@ -79,6 +79,10 @@ def healthz_ms() -> float:
 # 1. Slow-header clients: held only until the header timeout, /healthz unaffected.
 soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
 resource.setrlimit(resource.RLIMIT_NOFILE, (min(hard, max(soft, N_SLOW + 512)), hard))
+if hard != resource.RLIM_INFINITY and hard < N_SLOW + 512:
+    # A machine whose hard limit is lower: as many as it allows, and say so.
+    N_SLOW = max(100, hard - 512)
+    print(f"note: the open-file limit is {hard}: {N_SLOW} slow clients")
 socks = []
 t0 = time.time()
 for _ in range(N_SLOW):

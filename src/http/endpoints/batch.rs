@@ -10,8 +10,6 @@
 //! at a time; the answer streams with backpressure, so memory stays bounded however many
 //! items come, and a client that goes away stops the work (its computations are cancelled).
 
-use std::sync::Arc;
-
 use axum::body::Body;
 use axum::extract::{Request, State};
 use axum::http::{header, HeaderValue, Method, StatusCode};
@@ -327,13 +325,12 @@ async fn post_batch(
             }
             other => return Err(ApiError::UnsupportedMediaType(other.to_owned())),
         };
-    let router = Arc::new(router);
     let lines = items
         .enumerate()
         .map(move |(i, item)| {
             // Each item on a task of its own, so that both workers share the parsing and
             // routing; aborted if the batch is dropped (the client went away).
-            let r = Router::clone(&router);
+            let r = router.clone();
             AbortOnDrop(tokio::spawn(answer(r, i + 1, item)))
         })
         .buffered(IN_FLIGHT)
