@@ -4,7 +4,8 @@
 
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
-use crate::model::dynamics::{equilibrium_speed_mps, forces, CannotClimb};
+use crate::model::dynamics::extended::steady_traction;
+use crate::model::dynamics::{equilibrium_speed_mps, forces, CannotClimb, Limit};
 use crate::model::error::{check_range, ModelError};
 
 /// Most samples in one profile.
@@ -61,9 +62,19 @@ pub fn accel_profile(
             format!("{step_mps} m/s up to {uf:.2} m/s would be {n} points, more than {MAX_POINTS}"),
         ));
     }
-    let crossover = vehicle
-        .crossover_speed_mps(road.spec().friction_coefficient)
-        .filter(|&c| c < uf);
+    let ext = vehicle.extension();
+    let crossover = match ext {
+        None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
+        // Extended physics: the first listed speed that is engine-limited after friction.
+        Some(e) => {
+            let limit = |v: f64| steady_traction(vehicle, road, e, v, grade).forces.limit;
+            (1..n)
+                .map(|i| i as f64 * step_mps)
+                .take_while(|&v| v < uf)
+                .find(|&v| limit(v) == Limit::Power && limit(v - step_mps) == Limit::Friction)
+        }
+    }
+    .filter(|&c| c < uf);
     let mut speeds: Vec<f64> = (0..n)
         .map(|i| i as f64 * step_mps)
         .take_while(|&v| v < uf)
@@ -78,7 +89,13 @@ pub fn accel_profile(
     let mass = vehicle.spec().mass_kg;
     let mut accel: Vec<f64> = speeds
         .iter()
-        .map(|&v| (forces(vehicle, road, v, grade).net_n() / mass).max(0.0))
+        .map(|&v| {
+            match ext {
+                None => forces(vehicle, road, v, grade).net_n() / mass,
+                Some(e) => steady_traction(vehicle, road, e, v, grade).accel_mps2,
+            }
+            .max(0.0)
+        })
         .collect();
     // At u_f itself F = R to rounding: exactly 0.
     if let Some(last) = accel.last_mut() {

@@ -141,6 +141,8 @@ pub enum LimitName {
     Power,
     /// Tyre–pavement friction.
     Friction,
+    /// No traction while the gear changes (extended physics).
+    Shift,
 }
 
 impl From<Limit> for LimitName {
@@ -148,6 +150,7 @@ impl From<Limit> for LimitName {
         match l {
             Limit::Power => Self::Power,
             Limit::Friction => Self::Friction,
+            Limit::Shift => Self::Shift,
         }
     }
 }

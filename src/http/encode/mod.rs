@@ -97,5 +97,6 @@ pub fn limit_name(l: Limit) -> &'static str {
     match l {
         Limit::Power => "power",
         Limit::Friction => "friction",
+        Limit::Shift => "shift",
     }
 }

@@ -44,6 +44,9 @@ pub fn equilibrium_speed_mps(
     road: &Road,
     grade: f64,
 ) -> Result<f64, CannotClimb> {
+    if let Some(ext) = vehicle.extension() {
+        return super::extended::extended_equilibrium_speed_mps(vehicle, road, ext, grade);
+    }
     let net = |v: f64| forces(vehicle, road, v, grade).net_n();
     let at_rest = forces(vehicle, road, 0.0, grade);
     if at_rest.net_n() <= 0.0 {

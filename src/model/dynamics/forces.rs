@@ -12,6 +12,8 @@ pub enum Limit {
     Power,
     /// `9.8066·M_ta·μ`: tyre–pavement friction.
     Friction,
+    /// No traction while the gear changes (extended physics only, docs/model.md §10.5).
+    Shift,
 }
 
 /// The forces on the vehicle at one speed and grade, N.
@@ -56,9 +58,7 @@ impl Forces {
 /// ```
 #[inline]
 pub fn forces(vehicle: &Vehicle, road: &Road, speed_mps: f64, grade: f64) -> Forces {
-    let v = vehicle.spec();
     let r = road.spec();
-    let u = mps_to_kmh(speed_mps);
     let friction = vehicle.friction_limit_n(r.friction_coefficient);
     let (tractive_n, limit) = if speed_mps > 0.0 {
         let power = vehicle.power_limit_n(speed_mps);
@@ -70,11 +70,26 @@ pub fn forces(vehicle: &Vehicle, road: &Road, speed_mps: f64, grade: f64) -> For
     } else {
         (friction, Limit::Friction)
     };
+    let (aero_n, rolling_n, grade_n) = resistances(vehicle, road, speed_mps, grade);
     Forces {
         tractive_n,
         limit,
-        aero_n: C1 * v.drag_coefficient * r.altitude_coefficient * v.frontal_area_m2 * u * u,
-        rolling_n: G_MPS2 * v.mass_kg * (r.rolling_cr / 1000.0) * (r.rolling_c2 * u + r.rolling_c3),
-        grade_n: G_MPS2 * v.mass_kg * grade,
+        aero_n,
+        rolling_n,
+        grade_n,
     }
+}
+
+/// The three resistance parts at `speed_mps` on `grade` (Eq 29), N: aerodynamic
+/// `c1·C_d·C_h·A_f·u²`, rolling `9.8066·M·(C_r/1000)·(c2·u + c3)`, grade `9.8066·M·G`.
+#[inline]
+pub fn resistances(vehicle: &Vehicle, road: &Road, speed_mps: f64, grade: f64) -> (f64, f64, f64) {
+    let v = vehicle.spec();
+    let r = road.spec();
+    let u = mps_to_kmh(speed_mps);
+    (
+        C1 * v.drag_coefficient * r.altitude_coefficient * v.frontal_area_m2 * u * u,
+        G_MPS2 * v.mass_kg * (r.rolling_cr / 1000.0) * (r.rolling_c2 * u + r.rolling_c3),
+        G_MPS2 * v.mass_kg * grade,
+    )
 }

@@ -1,6 +1,8 @@
 //! The integrator (Eq 24–25, 33, 35): the paper's explicit step, from a scenario to a run.
 
 use super::driver::{alpha_for_step, Driver};
+use super::extended::{traction, ShiftState};
+use super::forces::Limit;
 use super::equilibrium::equilibrium_speed_mps;
 use super::forces::forces;
 use super::road::Road;
@@ -52,7 +54,10 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
     let (vehicle, road, sim) = (&s.vehicle, &s.road, &s.simulation);
     let grade_profile = road.grade();
     let dt = sim.dt_s();
-    let gamma_over_m = s.driver.acceleration_factor() / vehicle.spec().mass_kg;
+    let gamma = s.driver.acceleration_factor();
+    let gamma_over_m = gamma / vehicle.spec().mass_kg;
+    let extension = vehicle.extension();
+    let mut shift = ShiftState::default();
     let alpha = s.driver.smoothing_alpha().map(|a| alpha_for_step(a, dt));
     // u_f where the profile ends (§3): the summary reports it, and the speed-based criteria
     // and targets need it.
@@ -103,11 +108,17 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
     .min(sim.max_steps() + 1);
     let mut out = Trajectory::with_capacity(capacity);
     let finish = |out: Trajectory, stop: StopReason| {
-        let summary = out.summarise(
-            stop,
-            vehicle.crossover_speed_mps(road.spec().friction_coefficient),
-            end_equilibrium.ok(),
-        );
+        let crossover = match extension {
+            None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
+            // Extended physics (docs/model.md §10): where the run first turns from the
+            // friction limit to the engine's.
+            Some(_) => out
+                .limit
+                .windows(2)
+                .position(|w| w[0] == Limit::Friction && w[1] == Limit::Power)
+                .map(|i| out.speed_mps[i + 1]),
+        };
+        let summary = out.summarise(stop, crossover, end_equilibrium.ok());
         Ok(Run {
             trajectory: out,
             summary,
@@ -122,8 +133,18 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
             return Err(ModelError::Cancelled);
         }
         let grade = grade_profile.grade_at(x);
-        let f = forces(vehicle, road, v, grade);
-        let raw = gamma_over_m * f.net_n();
+        let (f, raw, shifting) = match extension {
+            None => {
+                let f = forces(vehicle, road, v, grade);
+                (f, gamma_over_m * f.net_n(), false)
+            }
+            Some(e) => {
+                shift.select(e, vehicle.spec().power_kw, v, t);
+                let shifting = shift.is_shifting(t);
+                let step = traction::traction(vehicle, road, e, &shift, shifting, v, grade);
+                (step.forces, gamma * step.accel_mps2, shifting)
+            }
+        };
         let a = match alpha {
             Some(alpha) => {
                 smoothed = alpha * raw + (1.0 - alpha) * smoothed;
@@ -140,9 +161,10 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
                 StopCondition::Time { .. } => (k >= time_steps).then_some(StopReason::Time),
                 StopCondition::Distance { .. } => (x >= target).then_some(StopReason::Distance),
                 StopCondition::Speed { .. } => (v >= target).then_some(StopReason::Speed),
-                StopCondition::Equilibrium(c) => c
-                    .is_met(a, v, criterion_equilibrium_mps)
-                    .then_some(StopReason::Equilibrium),
+                // Not during a shift: the engine is off, not in balance.
+                StopCondition::Equilibrium(c) => (!shifting
+                    && c.is_met(a, v, criterion_equilibrium_mps))
+                .then_some(StopReason::Equilibrium),
             }
         };
         if let Some(reason) = stop {

@@ -10,10 +10,12 @@
 //! - [`simulation`]: how a run is integrated and when it stops;
 //! - [`integrate`]: the paper's explicit step (Eq 24–25) from a scenario to a [`Run`];
 //! - [`run`]: what a run holds: its columns and its summary;
+//! - [`extended`]: physics beyond the paper, opt-in (docs/model.md §10);
 //! - [`time_to_equilibrium`]: `t_f` and `x_f`, the run until the criterion is met.
 
 pub mod driver;
 pub mod equilibrium;
+pub mod extended;
 pub mod forces;
 pub mod grade;
 pub mod integrate;

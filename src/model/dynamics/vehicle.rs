@@ -1,8 +1,10 @@
 //! The vehicle: engine power, efficiency, mass, tractive axle, aerodynamics, power factor
 //! (Eq 26–28).
 
+use super::extended::Extension;
 use crate::model::error::{check_range, ModelError};
 use crate::model::units::{kmh_to_mps, mps_to_kmh, G_MPS2};
+use std::sync::Arc;
 
 /// The power factor β of Eq 26.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,10 +78,12 @@ pub struct VehicleSpec {
     pub power_factor: PowerFactor,
 }
 
-/// A valid vehicle: every field finite and within its physical range.
+/// A valid vehicle: every field finite and within its physical range; with an
+/// [`Extension`], it runs the extended physics (docs/model.md §10), else the paper's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     spec: VehicleSpec,
+    extension: Option<Arc<Extension>>,
 }
 
 impl Vehicle {
@@ -145,12 +149,27 @@ impl Vehicle {
                 )?;
             }
         }
-        Ok(Self { spec })
+        Ok(Self {
+            spec,
+            extension: None,
+        })
+    }
+
+    /// The same vehicle under the extended physics.
+    #[must_use]
+    pub fn with_extension(mut self, extension: Extension) -> Self {
+        self.extension = Some(Arc::new(extension));
+        self
     }
 
     /// The checked parameters.
     pub fn spec(&self) -> &VehicleSpec {
         &self.spec
+    }
+
+    /// The extended physics, if any (none: the paper's model).
+    pub fn extension(&self) -> Option<&Extension> {
+        self.extension.as_deref()
     }
 
     /// Mass on the tractive axle `M_ta = f_ta·M`, kg.

@@ -31,6 +31,7 @@
 
 use crate::model::cancel;
 use crate::model::dynamics::forces::forces;
+use crate::model::dynamics::extended::steady_traction;
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
 use crate::model::dynamics::{Driver, Scenario};
@@ -89,6 +90,11 @@ impl Dynamics {
     #[inline]
     pub fn max_accel_mps2(&self, v: f64, x: f64) -> f64 {
         let grade = self.road.grade().grade_at(x);
+        if let Some(ext) = self.vehicle.extension() {
+            // Extended physics (docs/model.md §10): the best gear at v, shifts not modelled.
+            return self.driver.acceleration_factor()
+                * steady_traction(&self.vehicle, &self.road, ext, v, grade).accel_mps2;
+        }
         let f = forces(&self.vehicle, &self.road, v, grade);
         self.driver.acceleration_factor() / self.vehicle.spec().mass_kg * f.net_n()
     }
