@@ -69,6 +69,13 @@ pub struct Config {
     /// Most items in one `/v1/batch` (beyond: an error line, the rest not read).
     #[arg(long, env = "ACCEL_BATCH_MAX_ITEMS", default_value_t = 100_000)]
     pub batch_max_items: usize,
+    /// Largest `text/csv` body of `/v1/fleet/predictions`, bytes (100 000 rows of the
+    /// development table's columns are about 25 MB).
+    #[arg(long, env = "ACCEL_FLEET_MAX_BYTES", default_value_t = 64 * 1024 * 1024)]
+    pub fleet_max_bytes: usize,
+    /// Most rows of one `/v1/fleet/predictions`.
+    #[arg(long, env = "ACCEL_FLEET_MAX_ROWS", default_value_t = 200_000)]
+    pub fleet_max_rows: usize,
     /// Log format.
     #[arg(long, env = "ACCEL_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -118,6 +125,8 @@ impl Config {
             body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
             max_header_bytes: self.max_header_bytes.max(1024),
             batch_max_items: self.batch_max_items.clamp(1, 10_000_000),
+            fleet_max_bytes: self.fleet_max_bytes.max(1024),
+            fleet_max_rows: self.fleet_max_rows.clamp(1, 10_000_000),
         }
     }
 

@@ -32,6 +32,22 @@ impl FieldError {
         }
     }
 
+    /// A bad cell of a CSV table: `/lines/<line>/<column>` (line 1 is the header), and the
+    /// rule prefixed with `line <line>, column <column>: `. An empty column names the row.
+    pub fn at_cell(line: u64, column: &str, detail: &str) -> Self {
+        if column.is_empty() {
+            Self {
+                pointer: format!("/lines/{line}"),
+                detail: format!("line {line}: {detail}"),
+            }
+        } else {
+            Self {
+                pointer: format!("/lines/{line}/{column}"),
+                detail: format!("line {line}, column {column}: {detail}"),
+            }
+        }
+    }
+
     /// A model error, its field path put below `base`.
     pub fn from_model(base: &str, e: &ModelError) -> Self {
         let field = e.field();

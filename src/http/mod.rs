@@ -39,7 +39,7 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
 use endpoints::{
-    batch, comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
+    batch, fleet, comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
     trajectories, vehicles,
 };
 use error::ApiError;
@@ -68,6 +68,7 @@ fn item_routes() -> OpenApiRouter<AppState> {
         .merge(vehicles::router())
         .merge(trajectories::router())
         .merge(equilibrium::router())
+        .merge(fleet::router())
         .merge(polynomial::router())
         .merge(comparisons::router())
         .merge(sumo::router())

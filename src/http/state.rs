@@ -33,6 +33,10 @@ pub struct Settings {
     pub max_header_bytes: usize,
     /// Most items of one `/v1/batch`.
     pub batch_max_items: usize,
+    /// Largest CSV body of `/v1/fleet/predictions`, bytes.
+    pub fleet_max_bytes: usize,
+    /// Most rows of one `/v1/fleet/predictions`.
+    pub fleet_max_rows: usize,
 }
 
 impl Default for Settings {
@@ -47,6 +51,8 @@ impl Default for Settings {
             body_timeout: Duration::from_secs(5),
             max_header_bytes: 16 * 1024,
             batch_max_items: 100_000,
+            fleet_max_bytes: 64 * 1024 * 1024,
+            fleet_max_rows: 200_000,
         }
     }
 }

@@ -8,6 +8,7 @@
 //! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
 //!   the five-domain goodness of fit (its Figure 3);
 //! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
+//! - [`specs`]: vehicles from published specifications, by documented rules;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
@@ -15,9 +16,11 @@ pub mod cancel;
 pub mod comparison;
 pub mod dynamics;
 pub mod error;
+pub mod fleet;
 pub mod following;
 pub mod kinematics;
 pub mod numeric;
+pub mod specs;
 pub mod units;
 
 pub use error::ModelError;

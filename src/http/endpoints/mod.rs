@@ -5,6 +5,8 @@ pub mod batch;
 pub mod comparisons;
 pub mod dashboard;
 pub mod equilibrium;
+pub mod fleet;
+mod fleet_rows;
 pub mod ops;
 pub mod platoons;
 pub mod polynomial;

@@ -57,7 +57,7 @@ pub struct Gearing {
 /// The unchecked parts of a [`Gearing`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearingSpec {
-    /// Gear ratios, first gear first, each in (0, 10], strictly decreasing, 1–12 of them.
+    /// Gear ratios, first gear first, each in (0, 10], 1–12 of them.
     pub gear_ratios: Vec<f64>,
     /// Final drive (axle) ratio, in (0, 10].
     pub final_drive: f64,
@@ -91,13 +91,9 @@ impl Gearing {
         }
         for (i, &g) in spec.gear_ratios.iter().enumerate() {
             let field = format!("gear_ratios/{i}");
+            // Not necessarily falling: gearboxes with two output shafts and two final drives
+            // list ratios against one of them (the development data has ten such cars).
             check_range(&field, g, 0.0, true, 10.0, false)?;
-            if i > 0 && g >= spec.gear_ratios[i - 1] {
-                return Err(ModelError::invalid(
-                    field,
-                    "must be below the ratio before it (first gear first)",
-                ));
-            }
         }
         check_range("final_drive", spec.final_drive, 0.0, true, 10.0, false)?;
         check_range("wheel_radius_m", spec.wheel_radius_m, 0.15, false, 0.8, false)?;
@@ -118,6 +114,46 @@ impl Gearing {
             curve: spec.curve,
             max_torque_nm: spec.max_torque_nm,
         })
+    }
+
+    /// Highest engine speed, rpm.
+    pub fn max_rpm(&self) -> f64 {
+        self.max_rpm
+    }
+
+    /// Launch engine speed, rpm.
+    pub fn launch_rpm(&self) -> f64 {
+        self.launch_rpm
+    }
+
+    /// Engine speed at rated power, rpm.
+    pub fn rated_rpm(&self) -> f64 {
+        self.rated_rpm
+    }
+
+    /// The gear ratios, first gear first.
+    pub fn gear_ratios(&self) -> &[f64] {
+        &self.gear_ratios
+    }
+
+    /// The final drive ratio.
+    pub fn final_drive(&self) -> f64 {
+        self.final_drive
+    }
+
+    /// The dynamic wheel radius, m.
+    pub fn wheel_radius_m(&self) -> f64 {
+        self.wheel_radius_m
+    }
+
+    /// The full-load curve.
+    pub fn curve(&self) -> EngineCurve {
+        self.curve
+    }
+
+    /// The torque ceiling, N·m.
+    pub fn max_torque_nm(&self) -> Option<f64> {
+        self.max_torque_nm
     }
 
     /// The number of gears.
@@ -277,9 +313,9 @@ mod tests {
     }
 
     #[test]
-    fn ratios_must_fall() {
+    fn ratios_and_speeds_are_checked() {
         let err = Gearing::new(GearingSpec {
-            gear_ratios: vec![3.0, 3.0],
+            gear_ratios: vec![3.0, 0.0],
             ..five_speed_spec()
         })
         .unwrap_err();

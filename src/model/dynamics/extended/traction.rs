@@ -8,6 +8,10 @@ use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
 use crate::model::units::G_MPS2;
 
+/// A lower gear is selected only when the gear engaged gives less than this share of the
+/// lower gear's force (a kick-down).
+pub const KICK_DOWN: f64 = 0.9;
+
 /// The gear engaged and the shift in progress, carried from step to step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ShiftState {
@@ -28,23 +32,42 @@ impl ShiftState {
     }
 
     /// Selects the gear for `speed_mps` at `t_s`: the first step engages the best gear at
-    /// once; later, a different best gear starts a shift of `shift_time_s` (none while one is
-    /// in progress).
+    /// once; later, a higher best gear starts a shift of `shift_time_s`, a lower one only
+    /// when the engine would lug below `launch_rpm` in the gear engaged, or when that gear
+    /// gives less than [`KICK_DOWN`] of the lower gear's force and the lower gear runs below
+    /// [`KICK_DOWN`] of `max_rpm` (hysteresis: the speed lost during an upshift at the
+    /// limiter must not shift straight back and hunt). Nothing changes during a shift.
     #[inline]
     pub fn select(&mut self, ext: &Extension, power_kw: f64, speed_mps: f64, t_s: f64) {
         let Some(g) = ext.gearing() else { return };
         if self.is_shifting(t_s) {
             return;
         }
-        let (best, _) = g.best_gear(speed_mps, power_kw);
+        let (best, best_force) = g.best_gear(speed_mps, power_kw);
         match self.gear {
             None => self.gear = Some(best),
-            Some(current) if current != best => {
-                self.gear = Some(best);
-                self.shifting_until_s = t_s + ext.shift_time_s();
+            Some(current) if best > current => self.shift_to(best, t_s, ext),
+            Some(current) if best < current => {
+                // The lower gear must leave room below max_rpm, or the speed lost in an
+                // upshift at the limiter would shift straight back.
+                let room = g.engine_rpm(best, speed_mps) <= KICK_DOWN * g.max_rpm();
+                let lugging = g.engine_rpm(current, speed_mps) < g.launch_rpm();
+                let keep = match (g.wheel_force_n(current, speed_mps, power_kw), best_force) {
+                    (Some(f), Some(b)) => !lugging && (f >= KICK_DOWN * b || !room),
+                    (Some(_), None) => true,
+                    (None, _) => false,
+                };
+                if !keep {
+                    self.shift_to(best, t_s, ext);
+                }
             }
             Some(_) => {}
         }
+    }
+
+    fn shift_to(&mut self, gear: usize, t_s: f64, ext: &Extension) {
+        self.gear = Some(gear);
+        self.shifting_until_s = t_s + ext.shift_time_s();
     }
 }
 

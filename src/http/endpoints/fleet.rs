@@ -1,0 +1,279 @@
+//! `POST /v1/fleet/predictions`: a table of vehicles by their published specifications in,
+//! one prediction per row out, both `text/csv` (docs/api.md, "Fleet predictions").
+//!
+//! The whole table is checked before the answer starts: a bad cell refuses the request with
+//! every bad cell listed (line and column). A good table is answered as a stream, computed a
+//! chunk of rows at a time off the async workers, so 100 000 rows neither time out nor hold
+//! more than the body and one chunk; a client that goes away stops the work.
+
+use axum::body::Body;
+use axum::extract::{Query, Request, State};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use bytes::{Buf, Bytes};
+use futures_util::stream;
+use serde::Deserialize;
+use std::time::Duration;
+use utoipa::IntoParams;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use super::fleet_rows::{columns, parse_row, OUTPUT_HEADER};
+use crate::http::error::{ApiError, FieldError};
+use crate::http::extract::{read_body, BodyPolicy};
+use crate::http::state::AppState;
+use crate::model::dynamics::road::{Road, RoadSpec, Surface};
+use crate::model::dynamics::grade::GradeProfile;
+use crate::model::specs::Physics;
+
+/// Rows computed per chunk of the answer.
+const CHUNK_ROWS: usize = 256;
+/// Most bad cells listed in a refusal.
+const MAX_LISTED: usize = 1000;
+
+/// The physics of a fleet table.
+#[derive(Debug, Clone, Copy, Default, Deserialize, utoipa::ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FleetPhysics {
+    /// The extended physics with the rules of docs/model.md §11 (default).
+    #[default]
+    Extended,
+    /// The paper's model with the baseline mapping (η 0.70, static axle shares, μ 0.6).
+    Paper,
+}
+
+/// The surface of a fleet table's runs.
+#[derive(Debug, Clone, Copy, Deserialize, utoipa::ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceName {
+    /// The paper's μ = 0.6.
+    Paper,
+    /// Dry asphalt, modern tyres, μ = 1.1.
+    Dry,
+    /// Wet asphalt, μ = 0.6.
+    Wet,
+    /// Packed snow, μ = 0.2.
+    Snow,
+    /// Ice, μ = 0.1.
+    Ice,
+}
+
+impl From<SurfaceName> for Surface {
+    fn from(s: SurfaceName) -> Self {
+        match s {
+            SurfaceName::Paper => Self::Paper,
+            SurfaceName::Dry => Self::Dry,
+            SurfaceName::Wet => Self::Wet,
+            SurfaceName::Snow => Self::Snow,
+            SurfaceName::Ice => Self::Ice,
+        }
+    }
+}
+
+/// The query of `POST /v1/fleet/predictions`.
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct FleetQuery {
+    /// `extended` (default) or `paper` (the paper's model with the baseline mapping).
+    pub physics: Option<FleetPhysics>,
+    /// Road surface (default: `dry` with the extended physics, `paper` with the paper's).
+    pub surface: Option<SurfaceName>,
+}
+
+/// Predicts every row of a CSV table of published specifications. Columns by header name
+/// (other columns are ignored and named in `X-Ignored-Columns`): the first column is an id,
+/// echoed; required `power_kw`, `empty_mass_kg`, `wheel_drive` (`front`, `rear`,
+/// `front+rear`/`all`), `carbody`, `width_m`, `height_m`; optional `fuel`, `transmission`,
+/// `gear_ratios` (`[4.1- 2.16- …]` or space-separated), `final_drive` (or `rpm_at_120kmh`
+/// to derive it), `r_dyn_mm`, `rpm_at_pmax`, `max_torque_nm`. The answer has one row per
+/// input row, in order: `id,t0_100_s,vmax_kmh` and the time to 60 mph, the distance to
+/// 100 km/h, the speed where the engine takes over from friction, and every estimated input.
+#[utoipa::path(post, path = "/v1/fleet/predictions", tag = "models",
+    params(FleetQuery),
+    request_body(content = String, content_type = "text/csv",
+        example = json!("db_id,fuel,power_kw,rpm_at_pmax,wheel_drive,transmission,carbody,width_m,height_m,empty_mass_kg,final_drive,gear_ratios,r_dyn_mm\n1,petrol,74,6000,front,manual,hatchback,1.76,1.51,1225,4.06,[3.55- 1.9- 1.31- 0.97- 0.82],306.7\n")),
+    responses(
+        (status = 200, description = "One row per input row, in order", content_type = "text/csv", body = String),
+        crate::http::responses::BodyErrors,
+    ))]
+async fn post_fleet_predictions(
+    State(state): State<AppState>,
+    Query(query): Query<FleetQuery>,
+    req: Request,
+) -> Result<Response, ApiError> {
+    let ctype = req
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("")
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    if ctype != "text/csv" {
+        return Err(ApiError::UnsupportedMediaType(format!(
+            "{ctype} (this endpoint takes text/csv)"
+        )));
+    }
+    let settings = state.settings.clone();
+    let policy = BodyPolicy {
+        limit: settings.fleet_max_bytes,
+        timeout: settings.body_timeout.max(Duration::from_secs(30)),
+    };
+    let body = read_body(req, policy).await?;
+    let physics = match query.physics.unwrap_or_default() {
+        FleetPhysics::Extended => Physics::Extended,
+        FleetPhysics::Paper => Physics::Paper,
+    };
+    let surface: Surface = query
+        .surface
+        .map(Surface::from)
+        .unwrap_or(match physics {
+            Physics::Extended => Surface::Dry,
+            Physics::Paper => Surface::Paper,
+        });
+    let road = Road::new(RoadSpec {
+        friction_coefficient: surface.friction_coefficient(),
+        ..RoadSpec::with_grade(GradeProfile::flat())
+    })
+    .map_err(|e| ApiError::Internal(e.to_string()))?;
+    // Pass 1, off the async workers: check every row, keep nothing but the verdict.
+    let max_rows = settings.fleet_max_rows;
+    let checked = {
+        let body = body.clone();
+        tokio::task::spawn_blocking(move || check_table(&body, physics, max_rows))
+            .await
+            .map_err(|e| ApiError::Internal(e.to_string()))??
+    };
+    // Pass 2: read the rows again and answer them a chunk at a time.
+    let max_steps = settings.max_steps;
+    let reader = csv_reader(body);
+    let head = Bytes::from(format!("{OUTPUT_HEADER}\n"));
+    let state0 = Some((reader, checked.columns.clone(), Some(head)));
+    let chunks = stream::unfold(state0, move |st| {
+        let road = road.clone();
+        async move {
+            let (mut reader, cols, head) = st?;
+            if let Some(h) = head {
+                return Some((Ok::<_, std::io::Error>(h), Some((reader, cols, None))));
+            }
+            let job = tokio::task::spawn_blocking(move || {
+                let mut out = String::new();
+                let mut record = csv::StringRecord::new();
+                let mut n = 0;
+                while n < CHUNK_ROWS && reader.read_record(&mut record).unwrap_or(false) {
+                    let line = record.position().map_or(0, csv::Position::line);
+                    if let Ok(row) = parse_row(&record, &cols, line, physics) {
+                        row.predict(&road, max_steps).write_csv(&mut out);
+                    }
+                    n += 1;
+                }
+                (reader, cols, out, n)
+            });
+            let (reader, cols, out, n) = job.await.ok()?;
+            if n == 0 {
+                return None;
+            }
+            metrics::counter!("fleet_rows_total").increment(n as u64);
+            Some((Ok(Bytes::from(out)), Some((reader, cols, None))))
+        }
+    });
+    let mut res = (StatusCode::OK, Body::from_stream(chunks)).into_response();
+    let h = res.headers_mut();
+    h.insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("text/csv; charset=utf-8; header=present"),
+    );
+    if !checked.ignored.is_empty() {
+        if let Ok(v) = HeaderValue::from_str(&checked.ignored.join(",")) {
+            h.insert("x-ignored-columns", v);
+        }
+    }
+    if let Ok(v) = HeaderValue::from_str(&checked.rows.to_string()) {
+        h.insert("x-fleet-rows", v);
+    }
+    Ok(res)
+}
+
+type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
+
+fn csv_reader(body: Bytes) -> CsvReader {
+    csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .flexible(false)
+        .from_reader(body.reader())
+}
+
+/// What the first pass learnt of a good table.
+struct Checked {
+    columns: std::sync::Arc<super::fleet_rows::Columns>,
+    ignored: Vec<String>,
+    rows: usize,
+}
+
+/// Checks every row: the table's header, each cell's rule, the row limit.
+fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checked, ApiError> {
+    let mut reader = csv_reader(body.clone());
+    let header = reader
+        .headers()
+        .map_err(|e| ApiError::Invalid(vec![FieldError::at_cell(1, "", &format!("the header row: {e}"))]))?
+        .clone();
+    let (cols, ignored) = columns(&header)?;
+    let cols = std::sync::Arc::new(cols);
+    let mut errors: Vec<FieldError> = Vec::new();
+    let mut more = 0usize;
+    let mut rows = 0usize;
+    let mut record = csv::StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => {
+                let line = e.position().map_or(0, csv::Position::line);
+                errors.push(FieldError::at_cell(line, "", &format!("not a CSV row: {e}")));
+                break;
+            }
+        }
+        rows += 1;
+        if rows > max_rows {
+            return Err(ApiError::Invalid(vec![FieldError::new(
+                "",
+                &format!("more than {max_rows} rows: the fleet limit (ACCEL_FLEET_MAX_ROWS)"),
+            )]));
+        }
+        let line = record.position().map_or(0, csv::Position::line);
+        if let Err(errs) = parse_row(&record, &cols, line, physics) {
+            for e in errs {
+                if errors.len() < MAX_LISTED {
+                    errors.push(e);
+                } else {
+                    more += 1;
+                }
+            }
+        }
+    }
+    if rows == 0 && errors.is_empty() {
+        errors.push(FieldError::at_cell(2, "", "the table has a header but no rows"));
+    }
+    if more > 0 {
+        errors.push(FieldError::new(
+            "",
+            &format!("and {more} more bad cells, not listed"),
+        ));
+    }
+    if errors.is_empty() {
+        Ok(Checked {
+            columns: cols,
+            ignored,
+            rows,
+        })
+    } else {
+        Err(ApiError::Invalid(errors))
+    }
+}
+
+/// The router of this resource.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(post_fleet_predictions))
+}

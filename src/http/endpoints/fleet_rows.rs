@@ -1,0 +1,379 @@
+//! The rows of a fleet table: which column holds what, one row into a model vehicle (every
+//! bad cell named by line and column), one prediction into an answer row.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use crate::http::error::{ApiError, FieldError};
+use crate::model::dynamics::extended::DrivenAxle;
+use crate::model::dynamics::road::Road;
+use crate::model::dynamics::vehicle::Vehicle;
+use crate::model::fleet::{predict, Prediction};
+use crate::model::specs::{
+    vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
+};
+
+/// The answer's header row.
+pub const OUTPUT_HEADER: &str = "id,t0_100_s,vmax_kmh,t0_60mph_s,x0_100_m,crossover_kmh,physics,mass_kg,frontal_area_m2,drag_coefficient,tractive_axle_fraction,efficiency,gearing,note";
+
+/// The columns the service reads, by name.
+const KNOWN: [&str; 13] = [
+    "power_kw",
+    "empty_mass_kg",
+    "wheel_drive",
+    "carbody",
+    "width_m",
+    "height_m",
+    "fuel",
+    "transmission",
+    "gear_ratios",
+    "final_drive",
+    "r_dyn_mm",
+    "rpm_at_pmax",
+    "rpm_at_120kmh",
+];
+/// Read when present (besides [`KNOWN`]).
+const EXTRA: [&str; 1] = ["max_torque_nm"];
+/// The target columns of the development table: allowed, not read.
+const TARGETS: [&str; 3] = ["t0_100_s", "vmax_kmh", "v_at_pmax_rpm_top_gear_kmh"];
+
+/// Where each known column is (index into the record).
+#[derive(Debug, Clone, Default)]
+pub struct Columns {
+    index: std::collections::HashMap<&'static str, usize>,
+}
+
+impl Columns {
+    fn get<'r>(&self, record: &'r csv::StringRecord, name: &str) -> Option<&'r str> {
+        self.index
+            .get(name)
+            .and_then(|&i| record.get(i))
+            .filter(|s| !s.is_empty())
+    }
+}
+
+/// The columns of a header row, and the names of those ignored.
+///
+/// # Errors
+/// 422 naming each required column that is missing, or a column given twice.
+pub fn columns(header: &csv::StringRecord) -> Result<(Columns, Vec<String>), ApiError> {
+    let mut cols = Columns::default();
+    let mut ignored = Vec::new();
+    let mut errors = Vec::new();
+    for (i, name) in header.iter().enumerate().skip(1) {
+        let known = KNOWN.iter().chain(EXTRA.iter()).find(|&&k| k == name);
+        match known {
+            Some(&k) => {
+                if cols.index.insert(k, i).is_some() {
+                    errors.push(FieldError::at_cell(1, name, "the column is given twice"));
+                }
+            }
+            None if TARGETS.contains(&name) => {}
+            None => ignored.push(name.to_owned()),
+        }
+    }
+    if header.is_empty() {
+        errors.push(FieldError::at_cell(1, "", "the header row is empty"));
+    }
+    for required in &KNOWN[..6] {
+        if !cols.index.contains_key(required) {
+            errors.push(FieldError::at_cell(1, required, "this column is required"));
+        }
+    }
+    if errors.is_empty() {
+        Ok((cols, ignored))
+    } else {
+        Err(ApiError::Invalid(errors))
+    }
+}
+
+/// A checked row: its id and its model vehicle.
+#[derive(Debug, Clone)]
+pub struct FleetRow {
+    id: String,
+    vehicle: Vehicle,
+    gearing: &'static str,
+    physics: Physics,
+}
+
+/// One answer row.
+pub struct PredictionRow<'a> {
+    row: &'a FleetRow,
+    prediction: Result<Prediction, String>,
+}
+
+/// Parses one row into a vehicle.
+///
+/// # Errors
+/// Every bad cell of the row, named by line and column.
+pub fn parse_row(
+    record: &csv::StringRecord,
+    cols: &Arc<Columns>,
+    line: u64,
+    physics: Physics,
+) -> Result<FleetRow, Vec<FieldError>> {
+    let mut errors = Vec::new();
+    let id = record.get(0).unwrap_or("").to_owned();
+    let mut number = |name: &str, lo: f64, hi: f64, required: bool| -> Option<f64> {
+        match cols.get(record, name) {
+            None => {
+                if required {
+                    errors.push(FieldError::at_cell(line, name, "is required"));
+                }
+                None
+            }
+            Some(s) => match s.parse::<f64>() {
+                Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Some(v),
+                _ => {
+                    errors.push(FieldError::at_cell(
+                        line,
+                        name,
+                        &format!("must be a number in [{lo}, {hi}] (got {s:?})"),
+                    ));
+                    None
+                }
+            },
+        }
+    };
+    let power_kw = number("power_kw", 1.0, 5000.0, true);
+    let empty_mass_kg = number("empty_mass_kg", 100.0, 99_000.0, true);
+    let width_m = number("width_m", 0.5, 3.0, true);
+    let height_m = number("height_m", 0.5, 4.5, true);
+    let final_drive = number("final_drive", 0.5, 10.0, false);
+    let r_dyn_mm = number("r_dyn_mm", 150.0, 800.0, false);
+    let rated_rpm = number("rpm_at_pmax", 1000.0, 20000.0, false);
+    let rpm_120 = number("rpm_at_120kmh", 500.0, 20000.0, false);
+    let max_torque_nm = number("max_torque_nm", 1.0, 5000.0, false);
+    let mut word = |name: &str, required: bool| -> Option<String> {
+        match cols.get(record, name) {
+            None if required => {
+                errors.push(FieldError::at_cell(line, name, "is required"));
+                None
+            }
+            other => other.map(str::to_ascii_lowercase),
+        }
+    };
+    let drive = word("wheel_drive", true);
+    let body = word("carbody", true);
+    let fuel = word("fuel", false);
+    let transmission = word("transmission", false);
+    let ratios = cols.get(record, "gear_ratios");
+    let driven = drive.as_deref().and_then(|d| match d {
+        "front" | "fwd" => Some(DrivenAxle::Front),
+        "rear" | "rwd" => Some(DrivenAxle::Rear),
+        "front+rear" | "all" | "awd" | "4wd" => Some(DrivenAxle::All),
+        _ => {
+            errors.push(FieldError::at_cell(
+                line,
+                "wheel_drive",
+                &format!("must be front, rear or front+rear (got {d:?})"),
+            ));
+            None
+        }
+    });
+    let body = body.as_deref().and_then(|b| match b {
+        "hatchback" => Some(Body::Hatchback),
+        "sedan" | "saloon" => Some(Body::Sedan),
+        "stationwagon" | "estate" | "wagon" => Some(Body::Stationwagon),
+        "suv" | "crossover" | "suv/crossover" => Some(Body::SuvCrossover),
+        "mpv" | "van" => Some(Body::Mpv),
+        "cabriolet" | "convertible" | "roadster" => Some(Body::Cabriolet),
+        "coupe" | "coupé" | "coup?" => Some(Body::Coupe),
+        _ => {
+            errors.push(FieldError::at_cell(
+                line,
+                "carbody",
+                &format!("must be hatchback, sedan, stationwagon, suv/crossover, mpv, cabriolet or coupe (got {b:?})"),
+            ));
+            None
+        }
+    });
+    let fuel = match fuel.as_deref() {
+        None | Some("petrol" | "gasoline") => Some(Fuel::Petrol),
+        Some("diesel") => Some(Fuel::Diesel),
+        Some(f) => {
+            errors.push(FieldError::at_cell(
+                line,
+                "fuel",
+                &format!("must be petrol or diesel (got {f:?})"),
+            ));
+            None
+        }
+    };
+    let transmission = match transmission.as_deref() {
+        None | Some("manual") => Some(Transmission::Manual),
+        Some("automatic" | "auto") => Some(Transmission::Automatic),
+        Some(t) => {
+            errors.push(FieldError::at_cell(
+                line,
+                "transmission",
+                &format!("must be manual or automatic (got {t:?})"),
+            ));
+            None
+        }
+    };
+    let gear_ratios = ratios.and_then(|s| match parse_ratios(s) {
+        Some(v) => Some(v),
+        None => {
+            errors.push(FieldError::at_cell(
+                line,
+                "gear_ratios",
+                &format!("must be 1 to 12 positive ratios, first gear first, as [4.1- 2.16- …] or space-separated (got {s:?})"),
+            ));
+            None
+        }
+    });
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    // Gearing when ratios, wheel radius and rated rpm are known; the final drive from the
+    // engine speed at 120 km/h in top gear when not given.
+    let mut gearing_note = "none";
+    let gearing = match (gear_ratios, r_dyn_mm, rated_rpm) {
+        (Some(g), Some(r), Some(n)) => {
+            let radius = r / 1000.0;
+            let fd = final_drive.or_else(|| {
+                rpm_120.map(|n120| {
+                    n120 * 2.0 * std::f64::consts::PI / 60.0 * radius
+                        / (120.0 / 3.6)
+                        / g[g.len() - 1]
+                })
+            });
+            fd.map(|final_drive| GearingFigures {
+                gear_ratios: g,
+                final_drive,
+                wheel_radius_m: radius,
+                rated_rpm: n,
+            })
+        }
+        _ => None,
+    };
+    if gearing.is_some() {
+        gearing_note = if final_drive.is_some() {
+            "given"
+        } else {
+            "final drive from rpm_at_120kmh"
+        };
+    }
+    let specs = PublishedSpecs {
+        power_kw: power_kw.unwrap_or_default(),
+        empty_mass_kg: empty_mass_kg.unwrap_or_default(),
+        body: body.unwrap_or(Body::Sedan),
+        width_m: width_m.unwrap_or_default(),
+        height_m: height_m.unwrap_or_default(),
+        driven: driven.unwrap_or(DrivenAxle::Front),
+        fuel: fuel.unwrap_or(Fuel::Petrol),
+        transmission: transmission.unwrap_or(Transmission::Manual),
+        gearing,
+        max_torque_nm,
+    };
+    match vehicle_from_specs(&specs, physics) {
+        Ok((vehicle, _)) => Ok(FleetRow {
+            id,
+            vehicle,
+            gearing: if physics == Physics::Paper {
+                "not used"
+            } else {
+                gearing_note
+            },
+            physics,
+        }),
+        Err(e) => {
+            // The model names its own field (`gearing/gear_ratios/4`): point at the column.
+            let field = e.field();
+            let column = match field.split('/').collect::<Vec<_>>().as_slice() {
+                ["gearing", "gear_ratios", ..] => "gear_ratios",
+                ["gearing", "final_drive"] => "final_drive",
+                ["gearing", "wheel_radius_m"] => "r_dyn_mm",
+                ["gearing", "rated_rpm" | "max_rpm" | "launch_rpm"] => "rpm_at_pmax",
+                ["gearing", "max_torque_nm"] => "max_torque_nm",
+                ["power_kw"] => "power_kw",
+                ["empty_mass_kg" | "mass_kg"] => "empty_mass_kg",
+                ["width_m"] => "width_m",
+                ["height_m"] => "height_m",
+                _ => "",
+            };
+            let detail = match &e {
+                crate::model::ModelError::Invalid { rule, .. } => format!("{field}: {rule}"),
+                other => other.to_string(),
+            };
+            Err(vec![FieldError::at_cell(line, column, &detail)])
+        }
+    }
+}
+
+/// `[4.1- 2.16- 1.34]`, `4.1 2.16 1.34`, `4.1;2.16;1.34` → the ratios.
+fn parse_ratios(s: &str) -> Option<Vec<f64>> {
+    let inner = s.trim().trim_start_matches('[').trim_end_matches(']');
+    let v: Vec<f64> = inner
+        .split(|c: char| c == '-' || c == ';' || c == '|' || c.is_whitespace())
+        .filter(|p| !p.is_empty())
+        .map(str::parse::<f64>)
+        .collect::<Result<_, _>>()
+        .ok()?;
+    (1..=12)
+        .contains(&v.len())
+        .then_some(v)
+        .filter(|v| v.iter().all(|&g| g.is_finite() && g > 0.0))
+}
+
+impl FleetRow {
+    /// The prediction of this row on `road`.
+    pub fn predict(&self, road: &Road, max_steps: usize) -> PredictionRow<'_> {
+        PredictionRow {
+            row: self,
+            prediction: predict(&self.vehicle, road, max_steps).map_err(|e| e.to_string()),
+        }
+    }
+}
+
+impl PredictionRow<'_> {
+    /// Appends the answer row (numbers to 4 decimals; empty where there is no value).
+    pub fn write_csv(&self, out: &mut String) {
+        let num = |out: &mut String, v: Option<f64>| {
+            out.push(',');
+            if let Some(v) = v {
+                let _ = write!(out, "{}", (v * 1e4).round() / 1e4);
+            }
+        };
+        out.push_str(&csv_text(&self.row.id));
+        let p = self.prediction.as_ref().ok();
+        num(out, p.and_then(|p| p.t0_100_s));
+        num(out, p.map(|p| p.vmax_kmh));
+        num(out, p.and_then(|p| p.t0_60mph_s));
+        num(out, p.and_then(|p| p.x0_100_m));
+        num(out, p.and_then(|p| p.crossover_kmh));
+        out.push_str(match self.row.physics {
+            Physics::Paper => ",paper",
+            Physics::Extended => ",extended",
+        });
+        let s = self.row.vehicle.spec();
+        for v in [
+            s.mass_kg,
+            s.frontal_area_m2,
+            s.drag_coefficient,
+            s.tractive_axle_fraction,
+            s.efficiency,
+        ] {
+            num(out, Some(v));
+        }
+        out.push(',');
+        out.push_str(self.row.gearing);
+        out.push(',');
+        match &self.prediction {
+            Err(e) => out.push_str(&csv_text(e)),
+            Ok(p) if p.t0_100_s.is_none() => out.push_str("100 km/h is above the top speed"),
+            Ok(_) => {}
+        }
+        out.push('\n');
+    }
+}
+
+/// A text cell, quoted when it needs to be (RFC 4180).
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_owned()
+    }
+}
