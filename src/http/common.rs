@@ -190,6 +190,22 @@ pub struct VehicleRef {
     pub id: Option<String>,
     /// Name, if known.
     pub name: Option<String>,
+    /// `extended` when the vehicle runs the extended physics (absent: the paper's model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<String>,
+    /// Every value the service estimated (from published specs, or an extended-physics
+    /// default), by input name, with its rule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimated: Option<std::collections::BTreeMap<String, EstimatedValue>>,
+}
+
+/// An estimated input.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct EstimatedValue {
+    /// The value used.
+    pub value: f64,
+    /// How it was estimated.
+    pub rule: String,
 }
 
 impl From<&Resolved> for VehicleRef {
@@ -197,6 +213,22 @@ impl From<&Resolved> for VehicleRef {
         Self {
             id: r.vehicle_id.clone(),
             name: r.vehicle_name.clone(),
+            physics: (r.physics == crate::model::specs::Physics::Extended)
+                .then(|| "extended".to_owned()),
+            estimated: (!r.estimated.is_empty()).then(|| {
+                r.estimated
+                    .iter()
+                    .map(|e| {
+                        (
+                            e.field.to_owned(),
+                            EstimatedValue {
+                                value: e.value,
+                                rule: e.rule.to_owned(),
+                            },
+                        )
+                    })
+                    .collect()
+            }),
         }
     }
 }

@@ -48,9 +48,11 @@ fn data_error(e: &serde_path_to_error::Error<serde_json::Error>, base: &str) -> 
     }
 }
 
-/// The request fields that hold arrays: of numbers in these, of objects in
+/// The request fields that hold arrays: of numbers (or names) in these, of objects in
 /// [`OBJECT_ARRAYS`].
-const NUMBER_ARRAYS: [&str; 5] = [
+const NUMBER_ARRAYS: [&str; 7] = [
+    "gear_ratios",
+    "parameters",
     "coefficients",
     "t_s",
     "speed_kmh",

@@ -215,14 +215,16 @@ pub fn default_extension(
     })
 }
 
-/// The model vehicle for published specs under `physics`, with every estimated value.
+/// The model inputs for published specs under `physics` (without the extension), with
+/// every estimated value.
 ///
 /// # Errors
 /// [`ModelError::Invalid`] naming the spec out of range (`empty_mass_kg`, `width_m`, ...).
-pub fn vehicle_from_specs(
+pub fn base_from_specs(
     specs: &PublishedSpecs,
     physics: Physics,
-) -> Result<(Vehicle, Vec<Estimate>), ModelError> {
+) -> Result<(VehicleSpec, Vec<Estimate>), ModelError> {
+    check_range("power_kw", specs.power_kw, 0.0, true, 5000.0, false)?;
     check_range("empty_mass_kg", specs.empty_mass_kg, 10.0, false, 99_000.0, false)?;
     check_range("width_m", specs.width_m, 0.5, false, 3.0, false)?;
     check_range("height_m", specs.height_m, 0.5, false, 4.5, false)?;
@@ -234,7 +236,7 @@ pub fn vehicle_from_specs(
         Physics::Paper => PAPER_EFFICIENCY,
         Physics::Extended => DRIVELINE_EFFICIENCY,
     };
-    let mut estimates = vec![
+    let estimates = vec![
         Estimate {
             field: "mass_kg",
             value: mass_kg,
@@ -267,7 +269,7 @@ pub fn vehicle_from_specs(
             },
         },
     ];
-    let vehicle = Vehicle::new(VehicleSpec {
+    let spec = VehicleSpec {
         power_kw: specs.power_kw,
         efficiency,
         mass_kg,
@@ -275,7 +277,20 @@ pub fn vehicle_from_specs(
         frontal_area_m2,
         drag_coefficient,
         power_factor: PowerFactor::FULL,
-    })?;
+    };
+    Ok((spec, estimates))
+}
+
+/// The model vehicle for published specs under `physics`, with every estimated value.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming the spec out of range (`empty_mass_kg`, `gearing/...`).
+pub fn vehicle_from_specs(
+    specs: &PublishedSpecs,
+    physics: Physics,
+) -> Result<(Vehicle, Vec<Estimate>), ModelError> {
+    let (spec, mut estimates) = base_from_specs(specs, physics)?;
+    let vehicle = Vehicle::new(spec)?;
     let vehicle = match physics {
         Physics::Paper => vehicle,
         Physics::Extended => {

@@ -23,6 +23,7 @@ use crate::http::extract::{read_body, BodyPolicy};
 use crate::http::state::AppState;
 use crate::model::dynamics::road::{Road, RoadSpec, Surface};
 use crate::model::dynamics::grade::GradeProfile;
+use crate::http::scenario::physics::SurfaceName;
 use crate::model::specs::Physics;
 
 /// Rows computed per chunk of the answer.
@@ -39,34 +40,6 @@ pub enum FleetPhysics {
     Extended,
     /// The paper's model with the baseline mapping (η 0.70, static axle shares, μ 0.6).
     Paper,
-}
-
-/// The surface of a fleet table's runs.
-#[derive(Debug, Clone, Copy, Deserialize, utoipa::ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum SurfaceName {
-    /// The paper's μ = 0.6.
-    Paper,
-    /// Dry asphalt, modern tyres, μ = 1.1.
-    Dry,
-    /// Wet asphalt, μ = 0.6.
-    Wet,
-    /// Packed snow, μ = 0.2.
-    Snow,
-    /// Ice, μ = 0.1.
-    Ice,
-}
-
-impl From<SurfaceName> for Surface {
-    fn from(s: SurfaceName) -> Self {
-        match s {
-            SurfaceName::Paper => Self::Paper,
-            SurfaceName::Dry => Self::Dry,
-            SurfaceName::Wet => Self::Wet,
-            SurfaceName::Snow => Self::Snow,
-            SurfaceName::Ice => Self::Ice,
-        }
-    }
 }
 
 /// The query of `POST /v1/fleet/predictions`.

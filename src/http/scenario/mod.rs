@@ -3,6 +3,7 @@
 //! ([`resolve`]), and the flat form of the GET endpoints' query strings ([`query`]).
 
 pub mod following;
+pub mod physics;
 pub mod query;
 pub mod resolve;
 
@@ -76,6 +77,29 @@ pub struct VehicleRequest {
     /// Power factor β (default constant 1.0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_factor: Option<PowerFactorRequest>,
+    /// Published specifications instead of the model's inputs (not with `id`): mass,
+    /// frontal area, drag coefficient, axle share and efficiency are estimated (the answer's
+    /// `vehicle.estimated` lists each with its rule); any of them given above wins.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specs: Option<physics::SpecsRequest>,
+    /// The model: absent, the paper's; `{"variant": "extended", ...}` adds weight transfer,
+    /// rotating inertia, gearing and shifts (docs/model.md §10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<physics::PhysicsRequest>,
+    /// Driven wheels (extended physics: where the weight transfer goes; default all when
+    /// `tractive_axle_fraction` is 1, else front).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub driven_wheels: Option<physics::DrivenWheels>,
+    /// Fuel (extended physics: the full-load curve; default petrol).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fuel: Option<physics::FuelName>,
+    /// Gearbox (extended physics: the shift time; default manual).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transmission: Option<physics::TransmissionName>,
+    /// Gearing (extended physics only): without it the engine gives `η·P/v` as in the
+    /// paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gearing: Option<physics::GearingRequest>,
 }
 
 /// The power factor β of Eq 26.
@@ -135,6 +159,11 @@ pub struct RoadRequest {
     #[schema(exclusive_minimum = 0.5, maximum = 1.1)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_coefficient: Option<f64>,
+    /// The surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1, `wet`
+    /// 0.6, `snow` 0.2, `ice` 0.1. Default: `paper`, or `dry` for a vehicle under the
+    /// extended physics.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<physics::SurfaceName>,
 }
 
 /// A grade profile.

@@ -9,12 +9,14 @@ use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
 use crate::model::dynamics::grade::GradeProfile;
 use crate::model::dynamics::road::{
-    altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
+    altitude_coefficient, Road, Surface, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
 };
 use crate::model::dynamics::spline::MAX_STATIONS;
 use crate::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
+use crate::model::specs::{Estimate, Physics};
 use crate::model::ModelError;
+use super::physics::{self as phys, ExtendedInputs};
 
 impl CriterionRequest {
     /// The model criterion, or the field error for more than one field.
@@ -45,6 +47,10 @@ pub struct Resolved {
     pub vehicle_id: Option<String>,
     /// The vehicle's name.
     pub vehicle_name: Option<String>,
+    /// The model the vehicle runs.
+    pub physics: Physics,
+    /// The values the service estimated (published specs, extended-physics defaults).
+    pub estimated: Vec<Estimate>,
 }
 
 impl Resolved {
@@ -100,9 +106,10 @@ impl ScenarioRequest {
                 None
             }
         };
+        let extended = phys::variant(self.vehicle.physics.as_ref()) == Physics::Extended;
         let road = self
             .road
-            .to_model(&format!("{base}/road"))
+            .to_model(&format!("{base}/road"), extended)
             .map_err(|e| errors.push(e))
             .ok();
         let driver = Driver::new(
@@ -123,21 +130,24 @@ impl ScenarioRequest {
             }
         };
         match (vehicle, road, driver, simulation) {
-            (
-                Some((vehicle, vehicle_id, vehicle_name)),
-                Some(road),
-                Some(driver),
-                Some(simulation),
-            ) if errors.is_empty() => Ok(Resolved {
-                scenario: Scenario {
-                    vehicle,
-                    road,
-                    driver,
-                    simulation,
-                },
-                vehicle_id,
-                vehicle_name,
-            }),
+            (Some(v), Some((road, road_estimate)), Some(driver), Some(simulation))
+                if errors.is_empty() =>
+            {
+                let mut estimated = v.estimated;
+                estimated.extend(road_estimate);
+                Ok(Resolved {
+                    scenario: Scenario {
+                        vehicle: v.vehicle,
+                        road,
+                        driver,
+                        simulation,
+                    },
+                    vehicle_id: v.id,
+                    vehicle_name: v.name,
+                    physics: v.physics,
+                    estimated,
+                })
+            }
             _ => Err(ApiError::Invalid(errors)),
         }
     }
@@ -148,15 +158,80 @@ enum VehicleError {
     Invalid(Vec<FieldError>),
 }
 
+struct ResolvedVehicle {
+    vehicle: Vehicle,
+    id: Option<String>,
+    name: Option<String>,
+    physics: Physics,
+    estimated: Vec<Estimate>,
+}
+
 impl VehicleRequest {
-    fn resolve(
-        &self,
-        catalogue: &Catalogue,
-        base: &str,
-    ) -> Result<(Vehicle, Option<String>, Option<String>), VehicleError> {
+    /// Refuses what only the extended physics reads when the vehicle runs the paper's.
+    fn check_paper_only(&self, base: &str) -> Result<(), VehicleError> {
+        let mut errors = Vec::new();
+        let rule = "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
+        let p = self.physics.as_ref();
+        for (name, given) in [
+            ("gearing", self.gearing.is_some()),
+            ("driven_wheels", self.driven_wheels.is_some() && self.specs.is_none()),
+            ("fuel", self.fuel.is_some()),
+            ("transmission", self.transmission.is_some()),
+            ("physics/cg_height_to_wheelbase", p.is_some_and(|p| p.cg_height_to_wheelbase.is_some())),
+            ("physics/mass_factor", p.is_some_and(|p| p.mass_factor.is_some())),
+            ("physics/mass_factor_per_ratio2", p.is_some_and(|p| p.mass_factor_per_ratio2.is_some())),
+            ("physics/shift_time_s", p.is_some_and(|p| p.shift_time_s.is_some())),
+        ] {
+            if given {
+                errors.push(FieldError::new(&format!("{base}/{name}"), rule));
+            }
+        }
+        if self.specs.is_some() && self.driven_wheels.is_some() {
+            errors.push(FieldError::new(
+                &format!("{base}/driven_wheels"),
+                "give it in specs.driven_wheels",
+            ));
+        }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(VehicleError::Invalid(errors))
+        }
+    }
+
+    fn resolve(&self, catalogue: &Catalogue, base: &str) -> Result<ResolvedVehicle, VehicleError> {
         let field = |f: &str| format!("{base}/{f}");
-        let (mut spec, id, name) = match &self.id {
-            Some(id) => {
+        let physics = phys::variant(self.physics.as_ref());
+        if physics == Physics::Paper {
+            self.check_paper_only(base)?;
+        }
+        let mut estimated = Vec::new();
+        let (mut spec, id, name) = match (&self.id, &self.specs) {
+            (Some(_), Some(_)) => {
+                return Err(VehicleError::Invalid(vec![FieldError::new(
+                    &field("specs"),
+                    "give a catalogue id or published specs, not both",
+                )]))
+            }
+            (None, Some(specs)) => {
+                let published = phys::published_specs(specs, self.fuel, self.transmission);
+                let (spec, e) = crate::model::specs::base_from_specs(&published, physics)
+                    .map_err(|e| {
+                        VehicleError::Invalid(vec![FieldError::from_model(&field("specs"), &e)])
+                    })?;
+                // A value given beside the specs wins over its estimate.
+                let given = |f: &str| match f {
+                    "mass_kg" => self.mass_kg.is_some(),
+                    "frontal_area_m2" => self.frontal_area_m2.is_some(),
+                    "drag_coefficient" => self.drag_coefficient.is_some(),
+                    "tractive_axle_fraction" => self.tractive_axle_fraction.is_some(),
+                    "efficiency" => self.efficiency.is_some(),
+                    _ => false,
+                };
+                estimated.extend(e.into_iter().filter(|e| !given(e.field)));
+                (spec, None, self.name.clone())
+            }
+            (Some(id), None) => {
                 let entry = catalogue
                     .vehicle(id)
                     .ok_or_else(|| VehicleError::Unknown(ApiError::UnknownVehicle(id.clone())))?;
@@ -166,7 +241,7 @@ impl VehicleRequest {
                     Some(self.name.clone().unwrap_or_else(|| entry.file.name.clone())),
                 )
             }
-            None => {
+            (None, None) => {
                 let missing: Vec<FieldError> = [
                     ("power_kw", self.power_kw),
                     ("efficiency", self.efficiency),
@@ -243,14 +318,40 @@ impl VehicleRequest {
                 };
             }
         }
-        Vehicle::new(spec)
-            .map(|v| (v, id, name))
-            .map_err(|e| VehicleError::Invalid(vec![FieldError::from_model(base, &e)]))
+        let vehicle = Vehicle::new(spec)
+            .map_err(|e| VehicleError::Invalid(vec![FieldError::from_model(base, &e)]))?;
+        let vehicle = match (&self.physics, physics) {
+            (Some(p), Physics::Extended) => {
+                let inputs = ExtendedInputs {
+                    physics: p,
+                    driven: self
+                        .driven_wheels
+                        .or(self.specs.as_ref().map(|s| s.driven_wheels)),
+                    tractive_axle_fraction: vehicle.spec().tractive_axle_fraction,
+                    fuel: self.fuel,
+                    transmission: self.transmission,
+                    gearing: self.gearing.as_ref(),
+                };
+                let (ext, e) = phys::extension(&inputs, base).map_err(VehicleError::Invalid)?;
+                estimated.extend(e);
+                vehicle.with_extension(ext)
+            }
+            _ => vehicle,
+        };
+        Ok(ResolvedVehicle {
+            vehicle,
+            id,
+            name,
+            physics,
+            estimated,
+        })
     }
 }
 
 impl RoadRequest {
-    fn to_model(&self, base: &str) -> Result<Road, FieldError> {
+    /// The road; under the extended physics with neither μ nor a surface given, on dry
+    /// asphalt (reported as estimated).
+    fn to_model(&self, base: &str, extended: bool) -> Result<(Road, Option<Estimate>), FieldError> {
         let grade_base = format!("{base}/grade");
         let grade = match &self.grade {
             GradeRequest::Constant { grade_percent } => {
@@ -295,14 +396,36 @@ impl RoadRequest {
             (None, Some(c)) => c,
             (None, None) => 1.0,
         };
+        let mut estimate = None;
+        let friction_coefficient = match (self.friction_coefficient, self.surface) {
+            (Some(_), Some(_)) => {
+                return Err(FieldError::new(
+                    &format!("{base}/surface"),
+                    "give friction_coefficient or surface, not both",
+                ))
+            }
+            (Some(mu), None) => mu,
+            (None, Some(s)) => Surface::from(s).friction_coefficient(),
+            (None, None) if extended => {
+                let mu = Surface::Dry.friction_coefficient();
+                estimate = Some(Estimate {
+                    field: "road/friction_coefficient",
+                    value: mu,
+                    rule: "not given: dry asphalt with modern tyres (surface dry), the extended physics' default",
+                });
+                mu
+            }
+            (None, None) => DEFAULT_FRICTION,
+        };
         Road::new(RoadSpec {
             grade,
-            friction_coefficient: self.friction_coefficient.unwrap_or(DEFAULT_FRICTION),
+            friction_coefficient,
             rolling_cr: self.rolling_cr.unwrap_or(DEFAULT_CR),
             rolling_c2: self.rolling_c2.unwrap_or(DEFAULT_C2),
             rolling_c3: self.rolling_c3.unwrap_or(DEFAULT_C3),
             altitude_coefficient: ch,
         })
+        .map(|r| (r, estimate))
         .map_err(|e| FieldError::from_model(base, &e))
     }
 }
