@@ -2,9 +2,9 @@
 //! `a(v) = (F(v) − R(v, G))/M` (Eq 20, 26, 29), sampled for simulators that take a
 //! speed-dependent acceleration limit (SUMO's `speedTable`/`maxAccelProfile`).
 
+use crate::model::dynamics::extended::steady_traction;
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
-use crate::model::dynamics::extended::steady_traction;
 use crate::model::dynamics::{equilibrium_speed_mps, forces, CannotClimb, Limit};
 use crate::model::error::{check_range, ModelError};
 

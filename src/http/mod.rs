@@ -39,8 +39,8 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
 use endpoints::{
-    batch, fleet, comparisons, dashboard, equilibrium, ops, platoons, polynomial, queue_discharge, sumo,
-    trajectories, vehicles,
+    batch, calibrations, comparisons, dashboard, equilibrium, fleet, ops, platoons, polynomial,
+    queue_discharge, sumo, trajectories, vehicles,
 };
 use error::ApiError;
 use extract::BodyPolicy;
@@ -69,6 +69,7 @@ fn item_routes() -> OpenApiRouter<AppState> {
         .merge(trajectories::router())
         .merge(equilibrium::router())
         .merge(fleet::router())
+        .merge(calibrations::router())
         .merge(polynomial::router())
         .merge(comparisons::router())
         .merge(sumo::router())

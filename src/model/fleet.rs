@@ -41,8 +41,17 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
         }
     })?;
     let vmax_kmh = mps_to_kmh(uf);
-    let target = if vmax_kmh > 100.0 { 100.0 } else { MPH60_KMH.min(vmax_kmh * 0.999) };
-    let simulation = Simulation::new(0.1, 0.0, StopCondition::Speed { speed_kmh: target }, max_steps)?;
+    let target = if vmax_kmh > 100.0 {
+        100.0
+    } else {
+        MPH60_KMH.min(vmax_kmh * 0.999)
+    };
+    let simulation = Simulation::new(
+        0.1,
+        0.0,
+        StopCondition::Speed { speed_kmh: target },
+        max_steps,
+    )?;
     let run = simulate(&Scenario {
         vehicle: vehicle.clone(),
         road: road.clone(),
@@ -53,7 +62,10 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
     Ok(Prediction {
         t0_100_s: to100.map(|(t, _)| t),
         x0_100_m: to100.map(|(_, x)| x),
-        t0_60mph_s: run.trajectory.first_reaching(kmh_to_mps(MPH60_KMH)).map(|(t, _)| t),
+        t0_60mph_s: run
+            .trajectory
+            .first_reaching(kmh_to_mps(MPH60_KMH))
+            .map(|(t, _)| t),
         vmax_kmh,
         crossover_kmh: run.summary.crossover_speed_mps.map(mps_to_kmh),
     })

@@ -9,9 +9,11 @@
 //!   the five-domain goodness of fit (its Figure 3);
 //! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
 //! - [`specs`]: vehicles from published specifications, by documented rules;
+//! - [`calibration`]: fitting parameters of a scenario to observed runs;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
+pub mod calibration;
 pub mod cancel;
 pub mod comparison;
 pub mod dynamics;

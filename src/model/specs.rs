@@ -182,7 +182,14 @@ pub fn default_extension(
                 Fuel::Petrol => (EngineCurve::Petrol, MAX_RPM_FRACTION_PETROL),
                 Fuel::Diesel => (EngineCurve::Diesel, MAX_RPM_FRACTION_DIESEL),
             };
-            check_range("gearing/rated_rpm", g.rated_rpm, 1000.0, false, 20000.0, false)?;
+            check_range(
+                "gearing/rated_rpm",
+                g.rated_rpm,
+                1000.0,
+                false,
+                20000.0,
+                false,
+            )?;
             Some(
                 Gearing::new(GearingSpec {
                     gear_ratios: g.gear_ratios.clone(),
@@ -225,7 +232,14 @@ pub fn base_from_specs(
     physics: Physics,
 ) -> Result<(VehicleSpec, Vec<Estimate>), ModelError> {
     check_range("power_kw", specs.power_kw, 0.0, true, 5000.0, false)?;
-    check_range("empty_mass_kg", specs.empty_mass_kg, 10.0, false, 99_000.0, false)?;
+    check_range(
+        "empty_mass_kg",
+        specs.empty_mass_kg,
+        10.0,
+        false,
+        99_000.0,
+        false,
+    )?;
     check_range("width_m", specs.width_m, 0.5, false, 3.0, false)?;
     check_range("height_m", specs.height_m, 0.5, false, 4.5, false)?;
     let mass_kg = specs.empty_mass_kg + OCCUPANT_KG;

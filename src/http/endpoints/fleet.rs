@@ -20,10 +20,10 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use super::fleet_rows::{columns, parse_row, OUTPUT_HEADER};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
-use crate::http::state::AppState;
-use crate::model::dynamics::road::{Road, RoadSpec, Surface};
-use crate::model::dynamics::grade::GradeProfile;
 use crate::http::scenario::physics::SurfaceName;
+use crate::http::state::AppState;
+use crate::model::dynamics::grade::GradeProfile;
+use crate::model::dynamics::road::{Road, RoadSpec, Surface};
 use crate::model::specs::Physics;
 
 /// Rows computed per chunk of the answer.
@@ -99,13 +99,10 @@ async fn post_fleet_predictions(
         FleetPhysics::Extended => Physics::Extended,
         FleetPhysics::Paper => Physics::Paper,
     };
-    let surface: Surface = query
-        .surface
-        .map(Surface::from)
-        .unwrap_or(match physics {
-            Physics::Extended => Surface::Dry,
-            Physics::Paper => Surface::Paper,
-        });
+    let surface: Surface = query.surface.map(Surface::from).unwrap_or(match physics {
+        Physics::Extended => Surface::Dry,
+        Physics::Paper => Surface::Paper,
+    });
     let road = Road::new(RoadSpec {
         friction_coefficient: surface.friction_coefficient(),
         ..RoadSpec::with_grade(GradeProfile::flat())
@@ -190,7 +187,13 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
     let mut reader = csv_reader(body.clone());
     let header = reader
         .headers()
-        .map_err(|e| ApiError::Invalid(vec![FieldError::at_cell(1, "", &format!("the header row: {e}"))]))?
+        .map_err(|e| {
+            ApiError::Invalid(vec![FieldError::at_cell(
+                1,
+                "",
+                &format!("the header row: {e}"),
+            )])
+        })?
         .clone();
     let (cols, ignored) = columns(&header)?;
     let cols = std::sync::Arc::new(cols);
@@ -204,7 +207,11 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
             Ok(false) => break,
             Err(e) => {
                 let line = e.position().map_or(0, csv::Position::line);
-                errors.push(FieldError::at_cell(line, "", &format!("not a CSV row: {e}")));
+                errors.push(FieldError::at_cell(
+                    line,
+                    "",
+                    &format!("not a CSV row: {e}"),
+                ));
                 break;
             }
         }
@@ -227,7 +234,11 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
         }
     }
     if rows == 0 && errors.is_empty() {
-        errors.push(FieldError::at_cell(2, "", "the table has a header but no rows"));
+        errors.push(FieldError::at_cell(
+            2,
+            "",
+            "the table has a header but no rows",
+        ));
     }
     if more > 0 {
         errors.push(FieldError::new(

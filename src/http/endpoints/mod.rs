@@ -2,6 +2,7 @@
 //! call the model, encode the answer.
 
 pub mod batch;
+pub mod calibrations;
 pub mod comparisons;
 pub mod dashboard;
 pub mod equilibrium;

@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::http::error::FieldError;
-use crate::model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec};
+use crate::model::dynamics::extended::{
+    DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec,
+};
 use crate::model::specs::{
     default_extension, extension_estimates, Body, Estimate, Fuel, GearingFigures, Physics,
     PublishedSpecs, Transmission,
@@ -255,7 +257,8 @@ pub fn extension(
         rated_rpm: g.rated_rpm,
     });
     let gbase = format!("{base}/gearing");
-    let field_err = |prefix: &str, e: crate::model::ModelError| vec![FieldError::from_model(prefix, &e)];
+    let field_err =
+        |prefix: &str, e: crate::model::ModelError| vec![FieldError::from_model(prefix, &e)];
     let mut spec: ExtensionSpec = default_extension(
         driven,
         fuel,
@@ -313,7 +316,11 @@ pub fn extension(
         "gearing/launch_rpm" => inputs.gearing.is_some_and(|g| g.launch_rpm.is_some()),
         _ => false,
     };
-    estimates.extend(extension_estimates(&spec).into_iter().filter(|e| !given(e.field)));
+    estimates.extend(
+        extension_estimates(&spec)
+            .into_iter()
+            .filter(|e| !given(e.field)),
+    );
     let ext = Extension::new(spec).map_err(|e| field_err(&format!("{base}/physics"), e))?;
     Ok((ext, estimates))
 }

@@ -1,6 +1,7 @@
 //! From request types to the model's: every part checked, every error named by its JSON
 //! pointer in the request, once.
 
+use super::physics::{self as phys, ExtendedInputs};
 use super::{
     CriterionRequest, GradeRequest, PowerFactorRequest, RoadRequest, ScenarioRequest,
     SimulationRequest, UntilRequest, VehicleRequest,
@@ -9,14 +10,14 @@ use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
 use crate::model::dynamics::grade::GradeProfile;
 use crate::model::dynamics::road::{
-    altitude_coefficient, Road, Surface, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
+    altitude_coefficient, Road, RoadSpec, Surface, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
+    DEFAULT_FRICTION,
 };
 use crate::model::dynamics::spline::MAX_STATIONS;
 use crate::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
 use crate::model::specs::{Estimate, Physics};
 use crate::model::ModelError;
-use super::physics::{self as phys, ExtendedInputs};
 
 impl CriterionRequest {
     /// The model criterion, or the field error for more than one field.
@@ -170,17 +171,33 @@ impl VehicleRequest {
     /// Refuses what only the extended physics reads when the vehicle runs the paper's.
     fn check_paper_only(&self, base: &str) -> Result<(), VehicleError> {
         let mut errors = Vec::new();
-        let rule = "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
+        let rule =
+            "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
         let p = self.physics.as_ref();
         for (name, given) in [
             ("gearing", self.gearing.is_some()),
-            ("driven_wheels", self.driven_wheels.is_some() && self.specs.is_none()),
+            (
+                "driven_wheels",
+                self.driven_wheels.is_some() && self.specs.is_none(),
+            ),
             ("fuel", self.fuel.is_some()),
             ("transmission", self.transmission.is_some()),
-            ("physics/cg_height_to_wheelbase", p.is_some_and(|p| p.cg_height_to_wheelbase.is_some())),
-            ("physics/mass_factor", p.is_some_and(|p| p.mass_factor.is_some())),
-            ("physics/mass_factor_per_ratio2", p.is_some_and(|p| p.mass_factor_per_ratio2.is_some())),
-            ("physics/shift_time_s", p.is_some_and(|p| p.shift_time_s.is_some())),
+            (
+                "physics/cg_height_to_wheelbase",
+                p.is_some_and(|p| p.cg_height_to_wheelbase.is_some()),
+            ),
+            (
+                "physics/mass_factor",
+                p.is_some_and(|p| p.mass_factor.is_some()),
+            ),
+            (
+                "physics/mass_factor_per_ratio2",
+                p.is_some_and(|p| p.mass_factor_per_ratio2.is_some()),
+            ),
+            (
+                "physics/shift_time_s",
+                p.is_some_and(|p| p.shift_time_s.is_some()),
+            ),
         ] {
             if given {
                 errors.push(FieldError::new(&format!("{base}/{name}"), rule));
@@ -215,8 +232,8 @@ impl VehicleRequest {
             }
             (None, Some(specs)) => {
                 let published = phys::published_specs(specs, self.fuel, self.transmission);
-                let (spec, e) = crate::model::specs::base_from_specs(&published, physics)
-                    .map_err(|e| {
+                let (spec, e) =
+                    crate::model::specs::base_from_specs(&published, physics).map_err(|e| {
                         VehicleError::Invalid(vec![FieldError::from_model(&field("specs"), &e)])
                     })?;
                 // A value given beside the specs wins over its estimate.

@@ -1,10 +1,10 @@
 //! The integrator (Eq 24–25, 33, 35): the paper's explicit step, from a scenario to a run.
 
 use super::driver::{alpha_for_step, Driver};
-use super::extended::{traction, ShiftState};
-use super::forces::Limit;
 use super::equilibrium::equilibrium_speed_mps;
+use super::extended::{traction, ShiftState};
 use super::forces::forces;
+use super::forces::Limit;
 use super::road::Road;
 use super::run::{Run, StopReason, Trajectory};
 use super::simulation::{steps_for_time, Simulation, StopCondition};

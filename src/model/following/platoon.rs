@@ -30,8 +30,8 @@
 //! model's run exactly.
 
 use crate::model::cancel;
-use crate::model::dynamics::forces::forces;
 use crate::model::dynamics::extended::steady_traction;
+use crate::model::dynamics::forces::forces;
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
 use crate::model::dynamics::{Driver, Scenario};

@@ -96,7 +96,14 @@ impl Gearing {
             check_range(&field, g, 0.0, true, 10.0, false)?;
         }
         check_range("final_drive", spec.final_drive, 0.0, true, 10.0, false)?;
-        check_range("wheel_radius_m", spec.wheel_radius_m, 0.15, false, 0.8, false)?;
+        check_range(
+            "wheel_radius_m",
+            spec.wheel_radius_m,
+            0.15,
+            false,
+            0.8,
+            false,
+        )?;
         check_range("rated_rpm", spec.rated_rpm, 1000.0, false, 20000.0, false)?;
         let n = spec.rated_rpm;
         check_range("max_rpm", spec.max_rpm, n, false, 1.5 * n, false)?;

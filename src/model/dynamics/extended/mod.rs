@@ -105,14 +105,7 @@ impl Extension {
             0.5,
             false,
         )?;
-        check_range(
-            "mass_factor",
-            spec.mass_factor_base,
-            1.0,
-            false,
-            2.0,
-            false,
-        )?;
+        check_range("mass_factor", spec.mass_factor_base, 1.0, false, 2.0, false)?;
         check_range(
             "mass_factor_per_ratio2",
             spec.mass_factor_per_ratio2,
@@ -155,6 +148,18 @@ impl Extension {
     /// `k`.
     pub fn mass_factor_per_ratio2(&self) -> f64 {
         self.mass_factor_per_ratio2
+    }
+
+    /// The same extension with another `δ_0`.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming `mass_factor` outside [1, 2].
+    pub fn with_mass_factor_base(&self, mass_factor_base: f64) -> Result<Self, ModelError> {
+        check_range("mass_factor", mass_factor_base, 1.0, false, 2.0, false)?;
+        Ok(Self {
+            mass_factor_base,
+            ..self.clone()
+        })
     }
 
     /// The mass factor `δ` in `gear` (Eq 10.3): `δ_0 + k·(i_g·i_f)²`, `δ_0` without gearing.

@@ -166,17 +166,18 @@ pub fn traction(
     let m = vehicle.spec().mass_kg;
     let delta = ext.mass_factor(state.gear());
     let (af, ff) = friction_accel(vehicle, road, ext, delta, grade, r_n);
-    let (tractive_n, limit, accel) = match engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n) {
-        None => (0.0, Limit::Shift, -r_n / (delta * m)),
-        Some(fe) => {
-            let ae = (fe - r_n) / (delta * m);
-            if ae < af {
-                (fe, Limit::Power, ae)
-            } else {
-                (ff, Limit::Friction, af)
+    let (tractive_n, limit, accel) =
+        match engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n) {
+            None => (0.0, Limit::Shift, -r_n / (delta * m)),
+            Some(fe) => {
+                let ae = (fe - r_n) / (delta * m);
+                if ae < af {
+                    (fe, Limit::Power, ae)
+                } else {
+                    (ff, Limit::Friction, af)
+                }
             }
-        }
-    };
+        };
     Traction {
         forces: Forces {
             tractive_n,
@@ -206,7 +207,13 @@ pub fn steady_traction(
 
 /// The net force at `speed_mps` on `grade` with no acceleration (so the axle load has no
 /// transfer from it), in the best gear, N: `min(F_e, μ·g·M·φ(0)) − R`.
-fn steady_net_n(vehicle: &Vehicle, road: &Road, ext: &Extension, speed_mps: f64, grade: f64) -> f64 {
+fn steady_net_n(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    speed_mps: f64,
+    grade: f64,
+) -> f64 {
     let spec = vehicle.spec();
     let mut state = ShiftState::default();
     state.select(ext, spec.power_kw, speed_mps, 0.0);
