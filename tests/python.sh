@@ -22,10 +22,10 @@ PATH="$PWD/$venv/bin:$PATH" "$venv/bin/openapi-python-client" generate --path op
   --config clients/python/generator.yaml --output-path "$out/accel_profiles_client" --meta none \
   > target/python-client.log 2>&1 || { cat target/python-client.log; exit 1; }
 # Its only warnings may be the media types it has no model for: the SUMO operations'
-# application/xml answers and /v1/batch's NDJSON (answer and alternative body), one
-# "Unsupported content[_ ]type ..." line per warning.
+# application/xml answers, /v1/batch's NDJSON (answer and alternative body) and the fleet
+# table's text/csv body, one "Unsupported content[_ ]type ..." line per warning.
 warnings=$(grep -c '^WARNING' target/python-client.log || true)
-xml=$(grep -cE 'Unsupported content[_ ]type application/(xml|x-ndjson)' target/python-client.log || true)
+xml=$(grep -cE 'Unsupported content[_ ]type (application/(xml|x-ndjson)|text/csv)' target/python-client.log || true)
 if [ "$warnings" != "$xml" ]; then
   echo "openapi-python-client warned about more than the XML answers:"; cat target/python-client.log; exit 1
 fi

@@ -3,7 +3,8 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite, every curl example of README.md and docs/api.md, the Python example and the
+#      suite, every curl example of README.md and docs/api.md, the fleet table's error
+#      figures (tests/fleet/mape.py), the Python example and the
 #      generated Python client, the dashboard's browser test, and the SUMO
 #      check (the exported vType in a real SUMO run against the model's trajectory).
 # Needs curl, jq, python3-venv, chromium and chromium-driver: tests/setup.sh installs them
@@ -39,6 +40,9 @@ bash tests/curl/suite.sh "$BASE"
 # Slow and hostile clients: header, body and idle timeouts, head and body limits, request ids.
 python3 tests/reliability/hostile.py "$BASE"
 bash tests/readme.sh "$BASE"
+# Real cars: the fleet development table through POST /v1/fleet/predictions, both physics;
+# the paper mapping must give the data's baseline, the extended physics its recorded figures.
+python3 tests/fleet/mape.py "$BASE" tests/fleet/fleet-dev.csv --check
 # Python: the requests + pandas example, and a client generated from the OpenAPI document.
 bash tests/python.sh "$BASE"
 

@@ -13,17 +13,19 @@ import json
 import pathlib
 import sys
 
+import httpx
+
 BASE, GENERATED = sys.argv[1].rstrip("/"), sys.argv[2]
 sys.path.insert(0, GENERATED)
 
 from accel_profiles_client import Client  # noqa: E402
 from accel_profiles_client.api.models import (  # noqa: E402
     get_trajectory, get_vtype, post_batch, post_calibration, post_comparison, post_equilibrium, post_platoon,
-    post_queue_discharge, post_trajectory, post_vtype)
+    post_queue_discharge, post_run_calibration, post_trajectory, post_vtype)
 from accel_profiles_client.api.operations import healthz, index, metrics_text, openapi_json, readyz  # noqa: E402
 from accel_profiles_client.api.vehicles import detail, list_  # noqa: E402
 from accel_profiles_client.models import (  # noqa: E402
-    BatchRequest, ComparisonRequest, PlatoonRequest, PolynomialRequest, Problem, QueueDischargeRequest, ScenarioRequest,
+    BatchRequest, CalibrationRequest, ComparisonRequest, PlatoonRequest, PolynomialRequest, Problem, QueueDischargeRequest, ScenarioRequest,
     SumoRequest)
 
 client = Client(base_url=BASE, timeout=30.0, raise_on_unexpected_status=True)
@@ -94,6 +96,18 @@ lines = [json.loads(line) for line in bt.content.decode().splitlines()]
 assert [(x["id"], x["status"]) for x in lines] == [("a", 200), ("b", 422)]
 # The item's answer is the endpoint's: the Accord's flat-road u_f, as in its trajectory's summary.
 assert lines[0]["body"]["equilibrium_speed_kmh"] == t.summary.equilibrium_speed_kmh
+
+# Calibration: η of the Accord recovered from its own run, sampled every second.
+run = call(post_trajectory, body=ScenarioRequest.from_dict({**ACCORD, "simulation": {"until": {"time_s": 30}}})).parsed
+obs = {"t_s": run.t_s[::10], "speed_kmh": run.speed_kmh[::10]}
+fit = call(post_run_calibration, body=CalibrationRequest.from_dict(
+    {"vehicle": {"id": "honda-accord-1998", "efficiency": 0.8}, "observations": obs, "parameters": ["efficiency"]})).parsed
+assert abs(fit.fitted["efficiency"] - accord.efficiency) < 1e-3, fit.fitted
+# The fleet table is text/csv, which the generator has no model for: the raw bytes.
+csv_body = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\nx,74,1225,front,hatchback,1.76,1.51\n"
+fleet = httpx.post(f"{BASE}/v1/fleet/predictions", content=csv_body, headers={"content-type": "text/csv"})
+assert fleet.status_code == 200 and fleet.text.splitlines()[1].startswith("x,")
+called.add("post_fleet_predictions")
 
 # Every operation of the document was called.
 spec = json.loads(pathlib.Path(__file__).resolve().parents[2].joinpath("openapi/openapi.json").read_text())

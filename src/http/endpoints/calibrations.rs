@@ -251,7 +251,7 @@ fn central_speeds(t: &[f64], x: &[f64]) -> Vec<f64> {
     request_body(content = CalibrationRequest, content_type = "application/json"),
     responses((status = 200, description = "The fit", body = CalibrationResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
-async fn post_calibration(
+async fn post_run_calibration(
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<CalibrationRequest>,
@@ -264,5 +264,5 @@ async fn post_calibration(
 
 /// The router of this resource.
 pub fn router() -> OpenApiRouter<AppState> {
-    OpenApiRouter::new().routes(routes!(post_calibration))
+    OpenApiRouter::new().routes(routes!(post_run_calibration))
 }
