@@ -6,8 +6,10 @@
 "use strict";
 
 const PARAMS = ["power_kw", "efficiency", "mass_kg", "tractive_axle_fraction", "frontal_area_m2", "drag_coefficient"];
-const FIELDS = ["vehicle", ...PARAMS, "grade_kind", "grade_percent", "altitude_m", "friction_coefficient",
-  "acceleration_factor", "smoothing_alpha", "dt_s", "until_kind", "until_value"];
+const SPECS = ["spec_power_kw", "spec_empty_mass_kg", "spec_body", "spec_width_m", "spec_height_m"];
+const FIELDS = ["vehicle", ...PARAMS, "physics", "driven_wheels", "surface", "source", ...SPECS, "grade_kind",
+  "grade_percent", "altitude_m", "friction_coefficient", "acceleration_factor", "smoothing_alpha", "dt_s",
+  "until_kind", "until_value"];
 const COLORS = ["#111111", "#d9480f", "#2b8a3e", "#1971c2", "#c2255c", "#7048e8", "#e8590c", "#0c8599"];
 const PANELS = [
   { id: "chart-speed-distance", x: "x_m", y: "speed_kmh", xl: "Distance (m)", yl: "Speed (km/h)" },
@@ -37,20 +39,32 @@ function num(id) {
 function scenario() {
   const id = $("vehicle").value;
   const vehicle = {};
-  if (id) vehicle.id = id;
-  const base = catalogue.get(id);
-  for (const p of PARAMS) {
-    const v = num(p);
-    if (v === undefined) continue;
-    // With a catalogue vehicle, send only what was edited (overrides).
-    if (!base || base[p] !== v) vehicle[p] = v;
+  const extended = $("physics").value === "extended";
+  if ($("source").value === "specs") {
+    // Published specs: the service estimates mass, area, C_d, axle share and η (and says so).
+    vehicle.specs = {
+      power_kw: num("spec_power_kw"), empty_mass_kg: num("spec_empty_mass_kg"), body: $("spec_body").value,
+      width_m: num("spec_width_m"), height_m: num("spec_height_m"), driven_wheels: $("driven_wheels").value || "front",
+    };
+  } else {
+    if (id) vehicle.id = id;
+    const base = catalogue.get(id);
+    for (const p of PARAMS) {
+      const v = num(p);
+      if (v === undefined) continue;
+      // With a catalogue vehicle, send only what was edited (overrides).
+      if (!base || base[p] !== v) vehicle[p] = v;
+    }
+    if (extended && $("driven_wheels").value) vehicle.driven_wheels = $("driven_wheels").value;
   }
+  if (extended) vehicle.physics = { variant: "extended" };
   const grade = $("grade_kind").value === "smart_road"
     ? { kind: "smart_road" }
     : { kind: "constant", grade_percent: num("grade_percent") ?? 0 };
   const road = { grade };
   if (num("altitude_m") !== undefined) road.altitude_m = num("altitude_m");
-  if (num("friction_coefficient") !== undefined) road.friction_coefficient = num("friction_coefficient");
+  if ($("surface").value) road.surface = $("surface").value;
+  else if (num("friction_coefficient") !== undefined) road.friction_coefficient = num("friction_coefficient");
   const driver = {};
   if (num("acceleration_factor") !== undefined) driver.acceleration_factor = num("acceleration_factor");
   if (num("smoothing_alpha") !== undefined) driver.smoothing_alpha = num("smoothing_alpha");
@@ -145,6 +159,9 @@ function summaryHtml(t) {
     ["Run", `${s.rows} steps, ${fmt(s.duration_s, 1)} s, ${fmt(s.distance_m, 0)} m`],
     ["Stopped", `${s.stop_reason.replace("_", " ")}: ${s.stop_detail}`],
   ];
+  if (t.vehicle?.physics) items.push(["Physics", t.vehicle.physics]);
+  // Every value the service estimated (published specs, extended-physics defaults), with its rule.
+  for (const [k, e] of Object.entries(t.vehicle?.estimated ?? {})) items.push([`${k} (estimated)`, `${fmt(e.value, 4)} — ${e.rule}`]);
   return `<dl>${items.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("")}</dl>`;
 }
 
@@ -152,7 +169,9 @@ function summaryHtml(t) {
 // stretches show in their own colours.
 function dynamicsSeries(t, name, colorIndex) {
   const friction = (col) => t[col].map((v, i) => (t.limit[i] === "friction" ? v : null));
-  const power = (col) => t[col].map((v, i) => (t.limit[i] === "power" || t.limit[i + 1] === "power" ? v : null));
+  // Engine-limited, shifts included (the extended physics' "shift" rows).
+  const engine = (l) => l === "power" || l === "shift";
+  const power = (col) => t[col].map((v, i) => (engine(t.limit[i]) || engine(t.limit[i + 1]) ? v : null));
   const split = (col) => ({ friction: friction(col), power: power(col) });
   return [
     { name: `${name} — friction-limited`, color: COLORS[colorIndex % COLORS.length], dash: [6, 3], cols: split, part: "friction", t },

@@ -171,6 +171,26 @@ try:
     wait(d, "(window.__charts.sumo ?? '').includes('<vType')")
     check("SUMO vType downloaded", 'id="dodge-intrepid-1995"' in d.execute_script("return window.__charts.sumo"))
 
+    # The physics switch and the published-specs path: the extended physics on specs, the
+    # estimated values listed with their rules, a 0–100 time that differs from the paper's.
+    d.find_element(By.ID, "run").click()
+    wait(d, "window.__charts.view === 'trajectory'")
+    paper_t100 = d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent")
+    drawn = d.execute_script("return window.__charts.drawn")
+    Select(d.find_element(By.ID, "source")).select_by_value("specs")
+    Select(d.find_element(By.ID, "physics")).select_by_value("extended")
+    Select(d.find_element(By.ID, "surface")).select_by_value("dry")
+    d.find_element(By.ID, "run").click()
+    wait(d, f"window.__charts.drawn > {drawn} && window.__charts.scenario.vehicle.physics?.variant === 'extended' && !!window.__charts.scenario.vehicle.specs")
+    wait(d, "document.getElementById('summary').textContent.includes('mass_kg (estimated)')")
+    summary = d.execute_script("return document.getElementById('summary').textContent")
+    check("published specs: estimated values shown", "empty mass + 75 kg" in summary and "Physicsextended" in summary, summary[:300])
+    check("extended physics drawn", d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent") != paper_t100)
+    d.save_screenshot(os.path.join(OUT, "extended-specs.png"))
+    Select(d.find_element(By.ID, "source")).select_by_value("model")
+    Select(d.find_element(By.ID, "physics")).select_by_value("paper")
+    Select(d.find_element(By.ID, "surface")).select_by_value("")
+
     # An invalid field: the API's error next to it.
     m = d.find_element(By.ID, "mass_kg")
     m.clear()
