@@ -499,3 +499,33 @@ async fn fleet_predictions_answer_every_row_or_list_every_bad_cell() {
     let r = post("/v1/fleet/predictions", &json!({})).await;
     r.problem(415, "unsupported-media-type");
 }
+
+#[tokio::test]
+async fn the_sumo_export_takes_the_same_vehicles_and_physics() {
+    // The same published specs under both physics: the vType's acceleration (its maximum,
+    // from rest) is the friction limit's, μ·g·f_ta − R/M, in each; under the extended
+    // physics on dry asphalt with weight transfer it is higher for this rear-driven car.
+    let vehicle = |physics: &str| {
+        json!({"specs": {"power_kw": 150, "empty_mass_kg": 1300, "body": "coupe", "width_m": 1.8,
+            "height_m": 1.3, "driven_wheels": "rear"}, "physics": {"variant": physics}})
+    };
+    let accel = |xml: &[u8]| -> f64 {
+        let s = String::from_utf8_lossy(xml).to_string();
+        let at = s.find(" accel=\"").expect("an accel attribute") + 8;
+        s[at..at + s[at..].find('"').unwrap()].parse().unwrap()
+    };
+    let paper = post("/v1/sumo/vtype", &json!({"vehicle": vehicle("paper")})).await;
+    assert_eq!(
+        paper.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&paper.body)
+    );
+    let ext = post("/v1/sumo/vtype", &json!({"vehicle": vehicle("extended")})).await;
+    assert_eq!(ext.status, 200, "{}", String::from_utf8_lossy(&ext.body));
+    let (a_paper, a_ext) = (accel(&paper.body), accel(&ext.body));
+    // Paper mapping: μ 0.6, f_ta 0.45, M 1375 kg: 0.6·9.8066·0.45 − R/M at rest.
+    let want = 0.6 * G_MPS2 * 0.45 - rest_resistance(1375.0) / 1375.0;
+    assert!((a_paper - want).abs() < 0.01, "{a_paper} vs {want}");
+    assert!(a_ext > a_paper * 1.5, "{a_ext} vs {a_paper}");
+}

@@ -10,7 +10,7 @@ use libfuzzer_sys::fuzz_target;
 #[path = "common.rs"]
 mod common;
 
-const ROUTES: [&str; 7] = [
+const ROUTES: [&str; 8] = [
     "/v1/trajectories",
     "/v1/equilibrium",
     "/v1/polynomial/calibration",
@@ -18,6 +18,7 @@ const ROUTES: [&str; 7] = [
     "/v1/sumo/vtype",
     "/v1/platoons",
     "/v1/queue-discharge",
+    "/v1/calibrations",
 ];
 
 fuzz_target!(|data: &[u8]| {

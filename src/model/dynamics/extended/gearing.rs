@@ -252,14 +252,14 @@ mod tests {
 
     #[test]
     fn engine_speed_is_v_times_ratio_over_radius() {
-        // 100 km/h in 4th: 27.78/0.30·0.97·4.0 = 359.3 rad/s = 3431 rpm (hand calculation).
+        // 100 km/h in 4th: 27.778/0.30·0.97·4.0 = 359.26 rad/s = 3430.67 rpm (hand calculation).
         let g = five_speed();
         assert_relative_eq!(
             g.engine_rpm(3, 100.0 / 3.6),
             100.0 / 3.6 / 0.30 * 0.97 * 4.0 * 60.0 / (2.0 * PI),
             max_relative = 1e-15
         );
-        assert_relative_eq!(g.engine_rpm(3, 100.0 / 3.6), 3430.9, epsilon = 0.1);
+        assert_relative_eq!(g.engine_rpm(3, 100.0 / 3.6), 3430.67, epsilon = 0.01);
     }
 
     #[test]
