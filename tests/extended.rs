@@ -481,6 +481,20 @@ async fn fleet_predictions_answer_every_row_or_list_every_bad_cell() {
     let uf = mps_to_kmh(equilibrium_speed_mps(&v, &road(0.6), 0.0).unwrap());
     let got: f64 = rows[1].split(',').nth(2).unwrap().parse().unwrap();
     assert!((got - uf).abs() < 1e-4, "{got} vs {uf}");
+    // Compressed (gzip, as httpx and browsers ask): the stream ends cleanly (it once panicked
+    // when the encoder polled it after its end).
+    let r = send(
+        axum::http::Request::post("/v1/fleet/predictions")
+            .header("content-type", "text/csv")
+            .header("accept-encoding", "gzip")
+            .body(axum::body::Body::from(format!(
+                "{head}\na,74,1225,front,hatchback,1.76,1.51,red\n"
+            )))
+            .unwrap(),
+    )
+    .await;
+    assert_eq!(r.status, 200);
+    assert_eq!(r.headers["content-encoding"], "gzip");
     // Two bad cells in two rows: both listed, by line and column; nothing answered.
     let r = post_csv(
         "/v1/fleet/predictions",

@@ -11,7 +11,7 @@ use axum::extract::{Query, Request, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use bytes::{Buf, Bytes};
-use futures_util::stream;
+use futures_util::stream::{self, StreamExt};
 use serde::Deserialize;
 use std::time::Duration;
 use utoipa::IntoParams;
@@ -48,8 +48,10 @@ pub enum FleetPhysics {
 #[into_params(parameter_in = Query)]
 pub struct FleetQuery {
     /// `extended` (default) or `paper` (the paper's model with the baseline mapping).
+    #[param(inline)]
     pub physics: Option<FleetPhysics>,
     /// Road surface (default: `dry` with the extended physics, `paper` with the paper's).
+    #[param(inline)]
     pub surface: Option<SurfaceName>,
 }
 
@@ -149,7 +151,8 @@ async fn post_fleet_predictions(
             Some((Ok(Bytes::from(out)), Some((reader, cols, None))))
         }
     });
-    let mut res = (StatusCode::OK, Body::from_stream(chunks)).into_response();
+    // Fused: the compression layer polls once more after the end.
+    let mut res = (StatusCode::OK, Body::from_stream(chunks.fuse())).into_response();
     let h = res.headers_mut();
     h.insert(
         header::CONTENT_TYPE,
