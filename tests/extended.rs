@@ -1,51 +1,22 @@
 //! The extended physics (docs/model.md §10) against closed forms and its limit in the paper's
-//! model; calibration (§12) recovering a known η; vehicles from published specs (§11).
+//! model; calibration (§12) recovering a known η (the HTTP side is in `extended_api.rs`).
 
 mod support;
 
-use accel_profiles::catalogue::Catalogue;
+use support::cars::{intrepid, rest_resistance, road, run_for};
+
 use accel_profiles::model::calibration::{calibrate, CalibrationError, Observed, Parameter};
 use accel_profiles::model::comparison::fit::reference_from_observations;
 use accel_profiles::model::dynamics::extended::{
     DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
 };
 use accel_profiles::model::dynamics::forces::Limit;
-use accel_profiles::model::dynamics::grade::GradeProfile;
-use accel_profiles::model::dynamics::road::{Road, RoadSpec};
 use accel_profiles::model::dynamics::vehicle::Vehicle;
 use accel_profiles::model::dynamics::{
     equilibrium_speed_mps, simulate, Driver, Scenario, Simulation, StopCondition,
 };
-use accel_profiles::model::units::{mps_to_kmh, C1, G_MPS2};
+use accel_profiles::model::units::{C1, G_MPS2};
 use approx::assert_relative_eq;
-use serde_json::json;
-use support::*;
-
-fn intrepid() -> Vehicle {
-    Catalogue::builtin()
-        .vehicle("dodge-intrepid-1995")
-        .unwrap()
-        .vehicle
-        .clone()
-}
-
-fn road(mu: f64) -> Road {
-    Road::new(RoadSpec {
-        friction_coefficient: mu,
-        ..RoadSpec::with_grade(GradeProfile::flat())
-    })
-    .unwrap()
-}
-
-fn run_for(vehicle: Vehicle, road: Road, t_s: f64) -> accel_profiles::model::dynamics::Run {
-    simulate(&Scenario {
-        vehicle,
-        road,
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s }, 100_000).unwrap(),
-    })
-    .unwrap()
-}
 
 fn with(spec: ExtensionSpec) -> Vehicle {
     intrepid().with_extension(Extension::new(spec).unwrap())
@@ -78,11 +49,6 @@ fn a_neutral_extension_is_the_papers_model() {
     )
     .unwrap();
     assert_relative_eq!(uf_paper, uf_ext, max_relative = 1e-9);
-}
-
-/// Resistance at rest on the flat (Eq 29): rolling only, `g·M·C_r/1000·c3`.
-fn rest_resistance(m: f64) -> f64 {
-    G_MPS2 * m * 1.25 / 1000.0 * 4.575
 }
 
 #[test]
@@ -329,217 +295,4 @@ fn calibration_recovers_a_known_efficiency_from_noisy_runs() {
         matches!(err, CalibrationError::Unidentifiable { index: 1, .. }),
         "{err:?}"
     );
-}
-
-#[tokio::test]
-async fn calibrations_endpoint_fits_and_refuses() {
-    let truth = run_for(intrepid(), road(0.6), 30.0);
-    let t: Vec<f64> = truth.trajectory.t_s.iter().step_by(10).copied().collect();
-    let u: Vec<f64> = truth
-        .trajectory
-        .speed_mps
-        .iter()
-        .step_by(10)
-        .map(|&v| mps_to_kmh(v))
-        .collect();
-    let body = json!({
-        "vehicle": {"id": "dodge-intrepid-1995", "efficiency": 0.75},
-        "observations": {"t_s": t, "speed_kmh": u},
-        "parameters": ["efficiency"]
-    });
-    let r = post("/v1/calibrations", &body).await;
-    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-    let v = r.json();
-    let eta = v["fitted"]["efficiency"].as_f64().unwrap();
-    assert!((eta - 0.68).abs() < 1e-3, "{eta}");
-    assert_eq!(v["initial"]["efficiency"], 0.75);
-    assert!(v["after"]["domains"]["speed_time_kmh"].as_f64().unwrap() < 0.05);
-    assert!(v["before"]["domains"]["speed_time_kmh"].as_f64().unwrap() > 1.0);
-    // Friction from a run above the crossover speed: 422 at /parameters/0.
-    let rolling: Vec<f64> = u.iter().map(|&s| s.max(90.0)).collect();
-    let r = post(
-        "/v1/calibrations",
-        &json!({
-            "vehicle": {"id": "dodge-intrepid-1995"},
-            "simulation": {"initial_speed_kmh": 90.0},
-            "observations": {"t_s": [0, 1, 2, 3], "speed_kmh": [rolling[0], 92.0, 94.0, 95.5]},
-            "parameters": ["friction_coefficient"]
-        }),
-    )
-    .await;
-    let p = r.problem(422, "invalid-input");
-    assert_eq!(p["errors"][0]["pointer"], "/parameters/0");
-    // The mass factor needs the extended physics.
-    let r = post(
-        "/v1/calibrations",
-        &json!({
-            "vehicle": {"id": "dodge-intrepid-1995"},
-            "observations": {"t_s": [0, 1, 2], "speed_kmh": [0, 10, 20]},
-            "parameters": ["mass_factor"]
-        }),
-    )
-    .await;
-    let p = r.problem(422, "invalid-input");
-    assert_eq!(p["errors"][0]["pointer"], "/parameters/0/mass_factor");
-}
-
-#[tokio::test]
-async fn published_specs_are_estimated_and_reported() {
-    let r = post(
-        "/v1/equilibrium",
-        &json!({"vehicle": {"specs": {"power_kw": 74, "empty_mass_kg": 1225, "body": "hatchback",
-            "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"}}}),
-    )
-    .await;
-    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-    let v = r.json();
-    let est = &v["vehicle"]["estimated"];
-    assert_eq!(est["mass_kg"]["value"], 1300.0);
-    assert_relative_eq!(
-        est["frontal_area_m2"]["value"].as_f64().unwrap(),
-        0.85 * 1.76 * 1.51,
-        max_relative = 1e-12
-    );
-    assert_eq!(est["efficiency"]["value"], 0.7);
-    assert!(
-        v["vehicle"].get("physics").is_none(),
-        "paper physics by default"
-    );
-    // Under the extended physics the gearing is refused without it, and the driveline
-    // efficiency replaces the paper's; a value given beside the specs is not estimated.
-    let r = post(
-        "/v1/equilibrium",
-        &json!({"vehicle": {"specs": {"power_kw": 74, "empty_mass_kg": 1225, "body": "hatchback",
-            "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"}, "drag_coefficient": 0.31,
-            "physics": {"variant": "extended"}}}),
-    )
-    .await;
-    let v = r.json();
-    assert_eq!(v["vehicle"]["physics"], "extended");
-    assert_eq!(v["vehicle"]["estimated"]["efficiency"]["value"], 0.85);
-    assert!(v["vehicle"]["estimated"].get("drag_coefficient").is_none());
-    assert_eq!(
-        v["vehicle"]["estimated"]["road/friction_coefficient"]["value"],
-        1.1
-    );
-    // Extended-only fields on a paper vehicle are refused, not ignored.
-    let r = post(
-        "/v1/equilibrium",
-        &json!({"vehicle": {"id": "geo-metro-1996", "gearing": {"gear_ratios": [3.5, 2.0],
-            "final_drive": 4.0, "wheel_radius_m": 0.28, "rated_rpm": 5700}}}),
-    )
-    .await;
-    let p = r.problem(422, "invalid-input");
-    assert_eq!(p["errors"][0]["pointer"], "/vehicle/gearing");
-    let r = post(
-        "/v1/equilibrium",
-        &json!({"vehicle": {"id": "geo-metro-1996"}, "road": {"surface": "wet", "friction_coefficient": 0.5}}),
-    )
-    .await;
-    let p = r.problem(422, "invalid-input");
-    assert_eq!(p["errors"][0]["pointer"], "/road/surface");
-}
-
-async fn post_csv(uri: &str, body: &str) -> Reply {
-    send(
-        axum::http::Request::post(uri)
-            .header("content-type", "text/csv")
-            .body(axum::body::Body::from(body.to_owned()))
-            .unwrap(),
-    )
-    .await
-}
-
-#[tokio::test]
-async fn fleet_predictions_answer_every_row_or_list_every_bad_cell() {
-    let head = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m,colour";
-    let r = post_csv(
-        "/v1/fleet/predictions?physics=paper",
-        &format!("{head}\na,74,1225,front,hatchback,1.76,1.51,red\nb,110,1400,rear,sedan,1.8,1.45,blue\n"),
-    )
-    .await;
-    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-    assert!(r.content_type.starts_with("text/csv"));
-    assert_eq!(r.headers["x-ignored-columns"], "colour");
-    let text = String::from_utf8(r.body.clone()).unwrap();
-    let rows: Vec<&str> = text.lines().collect();
-    assert_eq!(rows.len(), 3);
-    assert!(rows[0].starts_with("id,t0_100_s,vmax_kmh,"));
-    assert!(rows[1].starts_with("a,") && rows[2].starts_with("b,"));
-    // Row a under the paper mapping is the paper's model for the estimated vehicle: its top
-    // speed is the equilibrium of η 0.70, M 1300, f 0.6, A 0.85·1.76·1.51, C_d 0.30.
-    let v = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
-        power_kw: 74.0,
-        efficiency: 0.70,
-        mass_kg: 1300.0,
-        tractive_axle_fraction: 0.6,
-        frontal_area_m2: 0.85 * 1.76 * 1.51,
-        drag_coefficient: 0.30,
-        power_factor: accel_profiles::model::dynamics::vehicle::PowerFactor::FULL,
-    })
-    .unwrap();
-    let uf = mps_to_kmh(equilibrium_speed_mps(&v, &road(0.6), 0.0).unwrap());
-    let got: f64 = rows[1].split(',').nth(2).unwrap().parse().unwrap();
-    assert!((got - uf).abs() < 1e-4, "{got} vs {uf}");
-    // Compressed (gzip, as httpx and browsers ask): the stream ends cleanly (it once panicked
-    // when the encoder polled it after its end).
-    let r = send(
-        axum::http::Request::post("/v1/fleet/predictions")
-            .header("content-type", "text/csv")
-            .header("accept-encoding", "gzip")
-            .body(axum::body::Body::from(format!(
-                "{head}\na,74,1225,front,hatchback,1.76,1.51,red\n"
-            )))
-            .unwrap(),
-    )
-    .await;
-    assert_eq!(r.status, 200);
-    assert_eq!(r.headers["content-encoding"], "gzip");
-    // Two bad cells in two rows: both listed, by line and column; nothing answered.
-    let r = post_csv(
-        "/v1/fleet/predictions",
-        &format!("{head}\na,74,1225,front,hatchback,1.76,1.51,red\nb,-1,1400,rear,sedan,1.8,1.45,x\nc,90,1400,sideways,sedan,1.8,1.45,y\n"),
-    )
-    .await;
-    let p = r.problem(422, "invalid-input");
-    let errors = p["errors"].as_array().unwrap();
-    assert_eq!(errors.len(), 2, "{p}");
-    assert_eq!(errors[0]["pointer"], "/lines/3/power_kw");
-    assert_eq!(errors[1]["pointer"], "/lines/4/wheel_drive");
-    // A missing required column, and JSON instead of CSV.
-    let r = post_csv("/v1/fleet/predictions", "id,power_kw\na,74\n").await;
-    let p = r.problem(422, "invalid-input");
-    assert_eq!(p["errors"][0]["pointer"], "/lines/1/empty_mass_kg");
-    let r = post("/v1/fleet/predictions", &json!({})).await;
-    r.problem(415, "unsupported-media-type");
-}
-
-#[tokio::test]
-async fn the_sumo_export_takes_the_same_vehicles_and_physics() {
-    // The same published specs under both physics: the vType's acceleration (its maximum,
-    // from rest) is the friction limit's, μ·g·f_ta − R/M, in each; under the extended
-    // physics on dry asphalt with weight transfer it is higher for this rear-driven car.
-    let vehicle = |physics: &str| {
-        json!({"specs": {"power_kw": 150, "empty_mass_kg": 1300, "body": "coupe", "width_m": 1.8,
-            "height_m": 1.3, "driven_wheels": "rear"}, "physics": {"variant": physics}})
-    };
-    let accel = |xml: &[u8]| -> f64 {
-        let s = String::from_utf8_lossy(xml).to_string();
-        let at = s.find(" accel=\"").expect("an accel attribute") + 8;
-        s[at..at + s[at..].find('"').unwrap()].parse().unwrap()
-    };
-    let paper = post("/v1/sumo/vtype", &json!({"vehicle": vehicle("paper")})).await;
-    assert_eq!(
-        paper.status,
-        200,
-        "{}",
-        String::from_utf8_lossy(&paper.body)
-    );
-    let ext = post("/v1/sumo/vtype", &json!({"vehicle": vehicle("extended")})).await;
-    assert_eq!(ext.status, 200, "{}", String::from_utf8_lossy(&ext.body));
-    let (a_paper, a_ext) = (accel(&paper.body), accel(&ext.body));
-    // Paper mapping: μ 0.6, f_ta 0.45, M 1375 kg: 0.6·9.8066·0.45 − R/M at rest.
-    let want = 0.6 * G_MPS2 * 0.45 - rest_resistance(1375.0) / 1375.0;
-    assert!((a_paper - want).abs() < 0.01, "{a_paper} vs {want}");
-    assert!(a_ext > a_paper * 1.5, "{a_ext} vs {a_paper}");
 }

@@ -11,6 +11,8 @@ use http_body_util::BodyExt;
 use serde_json::Value;
 use tower::ServiceExt;
 
+pub mod cars;
+
 pub fn service() -> Router {
     app(AppState::new(
         Catalogue::builtin(),
