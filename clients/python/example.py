@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import json
+import pathlib
 import sys
 
 import pandas as pd
@@ -78,6 +79,15 @@ def comparison(scenario: dict) -> pd.DataFrame:
     return pd.DataFrame({m["model"]: m["fit"] for m in c["models"] if m["fit"]}).T
 
 
+def fleet_predictions(table: pd.DataFrame, physics: str = "extended") -> pd.DataFrame:
+    """POST /v1/fleet/predictions: a table of published specs in, one prediction per row out."""
+    r = session.post(f"{BASE}/v1/fleet/predictions", params={"physics": physics},
+                     data=table.to_csv(index=False).encode(), headers={"Content-Type": "text/csv"}, timeout=120)
+    if r.status_code != 200:
+        raise ApiError(r.json())
+    return pd.read_csv(io.StringIO(r.text))
+
+
 def main() -> None:
     accord = {"vehicle": {"id": "honda-accord-1998"}}
 
@@ -116,6 +126,15 @@ def main() -> None:
     except ApiError as e:
         print(f"\nRefused as expected: {e}")
         assert e.problem["errors"][0]["pointer"] == "/vehicle/mass_kg"
+    # A fleet: the development table of real cars, the extended physics against the paper's.
+    cars = pd.read_csv(pathlib.Path(__file__).resolve().parents[2] / "tests/fleet/fleet-dev.csv")
+    ext, paper = fleet_predictions(cars), fleet_predictions(cars, "paper")
+    assert len(ext) == len(cars) and (ext["id"] == cars["db_id"]).all()
+    err = lambda p: (p["t0_100_s"] - cars["t0_100_s"]).abs() / cars["t0_100_s"] * 100
+    by_drive = pd.DataFrame({"extended": err(ext), "paper": err(paper), "drive": cars["wheel_drive"]})
+    table = by_drive.groupby("drive").mean().round(1)
+    print("\n0-100 km/h mean absolute error by drive type (%):\n" + table.to_string())
+    assert table.loc["rear", "extended"] < table.loc["rear", "paper"] / 3
     print("\npython example: all checks passed")
 
 

@@ -168,6 +168,19 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
     }
 }
 
+/// The request's media type without parameters, lower-case (`""` if none).
+pub fn media_type(headers: &axum::http::HeaderMap) -> String {
+    headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("")
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase()
+}
+
 /// How a request body is read: at most `limit` bytes, within `timeout` (set on each request
 /// by `app()` from the settings).
 #[derive(Debug, Clone, Copy)]

@@ -275,16 +275,7 @@ async fn post_batch(
     Extension(Inner(router)): Extension<Inner>,
     req: Request,
 ) -> Result<Response, ApiError> {
-    let ctype = req
-        .headers()
-        .get(header::CONTENT_TYPE)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("")
-        .split(';')
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_ascii_lowercase();
+    let ctype = crate::http::extract::media_type(req.headers());
     let max_items = state.settings.batch_max_items;
     let items: std::pin::Pin<Box<dyn Stream<Item = Result<BatchItem, ApiError>> + Send>> =
         match ctype.as_str() {

@@ -76,16 +76,7 @@ async fn post_fleet_predictions(
     Query(query): Query<FleetQuery>,
     req: Request,
 ) -> Result<Response, ApiError> {
-    let ctype = req
-        .headers()
-        .get(header::CONTENT_TYPE)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("")
-        .split(';')
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_ascii_lowercase();
+    let ctype = crate::http::extract::media_type(req.headers());
     if ctype != "text/csv" {
         return Err(ApiError::UnsupportedMediaType(format!(
             "{ctype} (this endpoint takes text/csv)"

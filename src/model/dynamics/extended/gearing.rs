@@ -237,17 +237,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn five_speed() -> Gearing {
-        Gearing::new(GearingSpec {
-            gear_ratios: vec![3.55, 1.9, 1.31, 0.97, 0.82],
-            final_drive: 4.0,
-            wheel_radius_m: 0.30,
-            rated_rpm: 6000.0,
-            max_rpm: 6300.0,
-            launch_rpm: 4200.0,
-            curve: EngineCurve::Petrol,
-            max_torque_nm: None,
-        })
-        .unwrap()
+        Gearing::new(five_speed_spec()).unwrap()
     }
 
     #[test]
