@@ -139,6 +139,26 @@ functional() {
   post queue-mixed-bad /v1/queue-discharge '{"vehicle":{"id":"honda-accord-1998"},"vehicles":[],"grades_percent":[0]}'
   expect_problem queue-mixed-bad 422 invalid-input
 
+  # --- real cars (docs/model.md §10–12)
+  # The paper's model through the published-specs path: u_f of η 0.70, M = empty + 75 kg.
+  post specs-paper /v1/equilibrium '{"vehicle":{"specs":{"power_kw":74,"empty_mass_kg":1225,"body":"hatchback","width_m":1.76,"height_m":1.51,"driven_wheels":"front"}}}'
+  expect_status specs-paper 200
+  expect_jq specs-paper '.vehicle.estimated.mass_kg.value == 1300 and .vehicle.estimated.efficiency.value == 0.7 and (.vehicle | has("physics") | not)'
+  post specs-extended /v1/trajectories?view=summary '{"vehicle":{"specs":{"power_kw":74,"empty_mass_kg":1225,"body":"hatchback","width_m":1.76,"height_m":1.51,"driven_wheels":"front"},"gearing":{"gear_ratios":[3.55,1.9,1.31,0.97,0.82],"final_drive":4.06,"wheel_radius_m":0.307,"rated_rpm":6000},"physics":{"variant":"extended"}}}'
+  expect_jq specs-extended '.vehicle.physics == "extended" and .summary.time_to_100_kmh_s > 8 and .summary.time_to_100_kmh_s < 16'
+  post paper-gearing-bad /v1/equilibrium '{"vehicle":{"id":"geo-metro-1996","transmission":"manual"}}'
+  expect_problem paper-gearing-bad 422 invalid-input
+  expect_jq paper-gearing-bad '.errors[0].pointer == "/vehicle/transmission"'
+  req fleet POST /v1/fleet/predictions -H 'content-type: text/csv' --data-binary $'id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\na,74,1225,front,hatchback,1.76,1.51\nb,150,1500,rear,coupe,1.8,1.3\n'
+  expect_status fleet 200
+  expect_type fleet text/csv
+  if [ "$(wc -l < "$TMP/body")" = 3 ] && head -1 "$TMP/body" | grep -q '^id,t0_100_s,vmax_kmh,'; then ok; else bad "fleet: $(head -c 300 "$TMP/body")"; fi
+  req fleet-bad POST /v1/fleet/predictions -H 'content-type: text/csv' --data-binary $'id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\na,x,1225,front,hatchback,1.76,1.51\nb,150,1500,rear,boat,1.8,1.3\n'
+  expect_problem fleet-bad 422 invalid-input
+  expect_jq fleet-bad '[.errors[].pointer] == ["/lines/2/power_kw", "/lines/3/carbody"]'
+  post calibration /v1/calibrations '{"vehicle":{"id":"dodge-intrepid-1995","efficiency":0.8},"observations":{"t_s":[0,2,4,6,8,10],"speed_kmh":[0,22.2,44.2,62.8,76.6,87.8]},"parameters":["efficiency"]}'
+  expect_jq calibration '(.fitted.efficiency - 0.68 | fabs) < 0.005 and .after.residual_rmse < .before.residual_rmse'
+
   # --- polynomial
   post polynomial /v1/polynomial/calibration '{"uf_kmh":169,"xf_m":5994,"tf_s":152}'
   expect_status polynomial 200
