@@ -111,6 +111,16 @@ async fn published_specs_are_estimated_and_reported() {
     .await;
     let p = r.problem(422, "invalid-input");
     assert_eq!(p["errors"][0]["pointer"], "/vehicle/gearing");
+    // The driven wheels in one place: beside the specs is refused under either physics.
+    let r = post(
+        "/v1/equilibrium",
+        &json!({"vehicle": {"specs": {"power_kw": 74, "empty_mass_kg": 1225, "body": "hatchback",
+            "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"}, "driven_wheels": "rear",
+            "physics": {"variant": "extended"}}}),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(p["errors"][0]["pointer"], "/vehicle/driven_wheels");
     let r = post(
         "/v1/equilibrium",
         &json!({"vehicle": {"id": "geo-metro-1996"}, "road": {"surface": "wet", "friction_coefficient": 0.5}}),

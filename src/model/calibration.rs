@@ -356,7 +356,9 @@ pub fn calibrate(
         residual_rmse_after: rms(&after),
         domains_before: domains(&initial)?,
         domains_after: domains(&best)?,
-        evaluations: evaluations + 4 * parameters.len() + 2,
+        // Nelder–Mead's, two Jacobians (2 runs per parameter each), the residuals before
+        // and after, and the five-domain runs before and after.
+        evaluations: evaluations + 4 * parameters.len() + 4,
         scenario,
     })
 }

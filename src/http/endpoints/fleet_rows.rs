@@ -228,7 +228,6 @@ pub fn parse_row(
     }
     // Gearing when ratios, wheel radius and rated rpm are known; the final drive from the
     // engine speed at 120 km/h in top gear when not given.
-    let mut gearing_note = "none";
     let gearing = match (gear_ratios, r_dyn_mm, rated_rpm) {
         (Some(g), Some(r), Some(n)) => {
             let radius = r / 1000.0;
@@ -248,13 +247,11 @@ pub fn parse_row(
         }
         _ => None,
     };
-    if gearing.is_some() {
-        gearing_note = if final_drive.is_some() {
-            "given"
-        } else {
-            "final drive from rpm_at_120kmh"
-        };
-    }
+    let gearing_note = match (&gearing, final_drive) {
+        (None, _) => "none",
+        (Some(_), Some(_)) => "given",
+        (Some(_), None) => "final drive from rpm_at_120kmh",
+    };
     let specs = PublishedSpecs {
         power_kw: power_kw.unwrap_or_default(),
         empty_mass_kg: empty_mass_kg.unwrap_or_default(),

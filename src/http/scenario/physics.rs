@@ -113,6 +113,15 @@ pub enum FuelName {
     Diesel,
 }
 
+impl From<FuelName> for Fuel {
+    fn from(f: FuelName) -> Self {
+        match f {
+            FuelName::Petrol => Self::Petrol,
+            FuelName::Diesel => Self::Diesel,
+        }
+    }
+}
+
 /// Gearbox.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
@@ -121,6 +130,15 @@ pub enum TransmissionName {
     Manual,
     /// Automatic (torque converter, dual clutch).
     Automatic,
+}
+
+impl From<TransmissionName> for Transmission {
+    fn from(t: TransmissionName) -> Self {
+        match t {
+            TransmissionName::Manual => Self::Manual,
+            TransmissionName::Automatic => Self::Automatic,
+        }
+    }
 }
 
 /// Body type.
@@ -242,14 +260,11 @@ pub fn extension(
             }
         }
     };
-    let fuel = match inputs.fuel.unwrap_or(FuelName::Petrol) {
-        FuelName::Petrol => Fuel::Petrol,
-        FuelName::Diesel => Fuel::Diesel,
-    };
-    let transmission = match inputs.transmission.unwrap_or(TransmissionName::Manual) {
-        TransmissionName::Manual => Transmission::Manual,
-        TransmissionName::Automatic => Transmission::Automatic,
-    };
+    let fuel: Fuel = inputs.fuel.unwrap_or(FuelName::Petrol).into();
+    let transmission: Transmission = inputs
+        .transmission
+        .unwrap_or(TransmissionName::Manual)
+        .into();
     let figures = inputs.gearing.map(|g| GearingFigures {
         gear_ratios: g.gear_ratios.clone(),
         final_drive: g.final_drive,
@@ -339,14 +354,8 @@ pub fn published_specs(
         width_m: s.width_m,
         height_m: s.height_m,
         driven: s.driven_wheels.into(),
-        fuel: match fuel.unwrap_or(FuelName::Petrol) {
-            FuelName::Petrol => Fuel::Petrol,
-            FuelName::Diesel => Fuel::Diesel,
-        },
-        transmission: match transmission.unwrap_or(TransmissionName::Manual) {
-            TransmissionName::Manual => Transmission::Manual,
-            TransmissionName::Automatic => Transmission::Automatic,
-        },
+        fuel: fuel.unwrap_or(FuelName::Petrol).into(),
+        transmission: transmission.unwrap_or(TransmissionName::Manual).into(),
         gearing: None,
         max_torque_nm: None,
     }

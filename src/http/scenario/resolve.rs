@@ -203,12 +203,6 @@ impl VehicleRequest {
                 errors.push(FieldError::new(&format!("{base}/{name}"), rule));
             }
         }
-        if self.specs.is_some() && self.driven_wheels.is_some() {
-            errors.push(FieldError::new(
-                &format!("{base}/driven_wheels"),
-                "give it in specs.driven_wheels",
-            ));
-        }
         if errors.is_empty() {
             Ok(())
         } else {
@@ -219,6 +213,13 @@ impl VehicleRequest {
     fn resolve(&self, catalogue: &Catalogue, base: &str) -> Result<ResolvedVehicle, VehicleError> {
         let field = |f: &str| format!("{base}/{f}");
         let physics = phys::variant(self.physics.as_ref());
+        if self.specs.is_some() && self.driven_wheels.is_some() {
+            // Under either physics: one place for the driven wheels, not two that may differ.
+            return Err(VehicleError::Invalid(vec![FieldError::new(
+                &field("driven_wheels"),
+                "give it in specs.driven_wheels",
+            )]));
+        }
         if physics == Physics::Paper {
             self.check_paper_only(base)?;
         }
