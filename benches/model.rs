@@ -1,11 +1,13 @@
 //! In-process cost of the model: the default trajectory (Intrepid, flat, Δt = 0.1 s, to the
-//! equilibrium criterion, about 1500 steps), the equilibrium speed alone, the served answer,
+//! equilibrium criterion, about 1500 steps), the same run without columns as POST
+//! /v1/equilibrium makes it, the equilibrium speed alone, the served answer,
 //! and car following (a 20-vehicle platoon for 60 s, a 20-vehicle queue discharge).
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::model::dynamics::road::Road;
 use accel_profiles::model::dynamics::{
-    equilibrium_speed_mps, simulate, Driver, Scenario, Simulation,
+    equilibrium, equilibrium_speed_mps, simulate, Driver, EquilibriumCriterion, Scenario,
+    Simulation,
 };
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
@@ -23,6 +25,16 @@ fn model(c: &mut Criterion) {
     };
     c.bench_function("trajectory/intrepid_flat_equilibrium", |b| {
         b.iter(|| simulate(black_box(&scenario)).unwrap())
+    });
+    // What POST /v1/equilibrium computes: u_f and the run to the criterion, no columns.
+    c.bench_function("equilibrium/intrepid_flat_summary_run", |b| {
+        b.iter(|| {
+            equilibrium(
+                black_box(&scenario),
+                EquilibriumCriterion::AccelBelow { accel_mps2: 0.005 },
+            )
+            .unwrap()
+        })
     });
     let road = Road::flat();
     c.bench_function("equilibrium_speed/intrepid_flat", |b| {

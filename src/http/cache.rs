@@ -37,8 +37,9 @@ fn not_modified(headers: &HeaderMap, etag: &HeaderValue) -> bool {
         })
 }
 
-/// Answers from the cache under `key`, or computes the body with `make`, caches it and
-/// answers. Sets `ETag`; answers 304 when `If-None-Match` matches.
+/// Answers from the cache under `key`, or computes the body with `make`, caches it (unless
+/// the request says `Cache-Control: no-store`) and answers. Sets `ETag`; answers 304 when
+/// `If-None-Match` matches.
 ///
 /// The computation runs on the blocking pool, at most [`AppState::compute`]'s permits at a
 /// time (twice the cores), so that the async workers keep accepting and answering, and the
@@ -50,10 +51,11 @@ pub async fn cached<F>(
     state: &AppState,
     key: String,
     headers: &HeaderMap,
+    hand: Hand,
     make: F,
 ) -> Result<Response, ApiError>
 where
-    F: FnOnce(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+    F: Fn(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
 {
     let entry = if let Some(hit) = state.cache.get(&key) {
         metrics::counter!("cache_hits_total").increment(1);
@@ -73,7 +75,7 @@ where
         let result = cell
             .get_or_try_init(|| {
                 ran.store(true, Ordering::Relaxed);
-                compute(state, &key, make)
+                compute(state, &key, hand, make)
             })
             .await
             .cloned();
@@ -84,7 +86,9 @@ where
         }
         let entry = result?;
         if ran.load(Ordering::Relaxed) {
-            if admit(state, &key, &entry) {
+            if no_store(headers) {
+                metrics::counter!("cache_not_stored_total").increment(1);
+            } else if admit(state, &key, &entry) {
                 state.cache.insert(key, entry.clone());
             }
         } else {
@@ -108,6 +112,18 @@ where
     Ok(res)
 }
 
+/// Whether the request says `Cache-Control: no-store` (RFC 9111 §5.2.1.5): its answer is
+/// not stored (an answer already stored is still served). `/v1/batch` sends it with each
+/// item, so that one-off items do not push out the answers asked for again.
+fn no_store(headers: &HeaderMap) -> bool {
+    headers
+        .get_all(header::CACHE_CONTROL)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .any(|d| d.trim().eq_ignore_ascii_case("no-store"))
+}
+
 /// Whether a freshly computed entry goes into the cache: a small one always, a large one
 /// only when its key was seen before, so that one-off 200 kB bodies do not push out the
 /// ones that are asked for again.
@@ -127,12 +143,42 @@ fn admit(state: &AppState, key: &str, entry: &Cached) -> bool {
     }
 }
 
-/// The computation of a miss on the blocking pool, at most [`AppState::compute`]'s permits at
-/// a time; the body is kept as it was encoded (no copy to trim its buffer).
-async fn compute<F>(state: &AppState, key: &str, make: F) -> Result<Arc<Cached>, ApiError>
+/// Where a miss is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hand {
+    /// On the blocking pool: work of unknown length (many runs, many vehicles).
+    Pool,
+    /// On the async worker that holds the request when its run is short (under
+    /// [`cancel::CHECK_EVERY`] steps, a few hundred microseconds with its encoding), else on
+    /// the pool, started again there. Short runs so skip two thread wake-ups; measured in
+    /// docs/performance.md.
+    ShortInline,
+}
+
+/// The computation of a miss: inline if `hand` allows and the run is short, else on the
+/// blocking pool, at most [`AppState::compute`]'s permits at a time; the body is kept as it
+/// was encoded (no copy to trim its buffer).
+async fn compute<F>(
+    state: &AppState,
+    key: &str,
+    hand: Hand,
+    make: F,
+) -> Result<Arc<Cached>, ApiError>
 where
-    F: FnOnce(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+    F: Fn(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
 {
+    if hand == Hand::ShortInline {
+        match cancel::short_only(|| make(state)) {
+            Err(ApiError::Cancelled) => {
+                metrics::counter!("computations_moved_to_pool_total").increment(1);
+            }
+            made => {
+                metrics::counter!("computations_inline_total").increment(1);
+                let (body, content_type) = made?;
+                return Ok(entry(key, body, content_type));
+            }
+        }
+    }
     let permit = state
         .compute
         .clone()
@@ -155,14 +201,18 @@ where
     .await
     .map_err(|e| ApiError::Internal(e.to_string()))??;
     gone.disarm();
+    Ok(entry(key, body, content_type))
+}
+
+fn entry(key: &str, body: Vec<u8>, content_type: &'static str) -> Arc<Cached> {
     let etag = etag_of(key, body.len());
     let held = body.capacity();
-    Ok(Arc::new(Cached {
+    Arc::new(Cached {
         body: Bytes::from(body),
         content_type,
         etag,
         held,
-    }))
+    })
 }
 
 /// Sets its flag when dropped before [`CancelOnDrop::disarm`]: the request's future was
@@ -195,17 +245,19 @@ pub async fn cached_request<R, F>(
     kind: &str,
     req: R,
     headers: &HeaderMap,
+    hand: Hand,
     make: F,
 ) -> Result<Response, ApiError>
 where
     R: Serialize + Send + 'static,
-    F: FnOnce(&AppState, &R) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
+    F: Fn(&AppState, &R) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
 {
     let canonical = serde_json::to_string(&req).map_err(|e| ApiError::Internal(e.to_string()))?;
     cached(
         state,
         format!("{kind}|{canonical}"),
         headers,
+        hand,
         move |state| make(state, &req),
     )
     .await

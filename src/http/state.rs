@@ -74,13 +74,31 @@ pub struct Cached {
 /// second (the cache admits them once the same request was seen before).
 pub const ADMIT_AT_ONCE_BYTES: usize = 16 * 1024;
 
+/// What an entry costs beyond its key and body bytes: the cache's own bookkeeping (its
+/// hash table slot, access-order node and entry record, the key's and value's reference
+/// counts) and the [`Cached`] record, a few hundred bytes; weighed so that many small
+/// answers do not hold far more memory than the capacity says.
+const ENTRY_OVERHEAD_BYTES: usize = 320;
+
 /// Computations in progress by key: concurrent misses of one key wait for one computation.
 pub type InFlight =
     std::sync::Mutex<std::collections::HashMap<String, Arc<tokio::sync::OnceCell<Arc<Cached>>>>>;
 
-/// What every handler shares: the catalogue, the response cache, the settings.
+/// What every handler shares: the catalogue, the response cache, the settings. One
+/// reference-counted pointer (every request clones it: one count, not one per field).
 #[derive(Clone)]
-pub struct AppState {
+pub struct AppState(Arc<Shared>);
+
+impl std::ops::Deref for AppState {
+    type Target = Shared;
+
+    fn deref(&self) -> &Shared {
+        &self.0
+    }
+}
+
+/// The fields of [`AppState`].
+pub struct Shared {
     /// The vehicles, loaded and validated once.
     pub catalogue: Arc<Catalogue>,
     /// Computed responses by canonical request.
@@ -104,11 +122,11 @@ impl AppState {
     pub fn new(catalogue: Catalogue, settings: Settings) -> Self {
         let cache = moka::sync::Cache::builder()
             .weigher(|k: &String, v: &Arc<Cached>| {
-                u32::try_from(k.len() + v.held + 64).unwrap_or(u32::MAX)
+                u32::try_from(k.len() + v.held + ENTRY_OVERHEAD_BYTES).unwrap_or(u32::MAX)
             })
             .max_capacity(settings.cache_bytes)
             .build();
-        Self {
+        Self(Arc::new(Shared {
             catalogue: Arc::new(catalogue),
             cache,
             settings: Arc::new(settings),
@@ -119,7 +137,7 @@ impl AppState {
             )),
             in_flight: Arc::default(),
             seen: moka::sync::Cache::new(16_384),
-        }
+        }))
     }
 
     /// Limits put on scenarios.

@@ -28,6 +28,16 @@ pub fn with_flag<R>(flag: Arc<AtomicBool>, f: impl FnOnce() -> R) -> R {
     f()
 }
 
+/// Runs `f` so that its first look at the flag stops it: a run of fewer than
+/// [`CHECK_EVERY`] steps finishes as it would anywhere, a longer one stops at its first check
+/// (the caller then runs it again where long runs belong). The HTTP layer answers short runs
+/// on its async workers this way, without a hand-off to the blocking pool.
+pub fn short_only<R>(f: impl FnOnce() -> R) -> R {
+    static STOP_AT_FIRST_CHECK: std::sync::LazyLock<Arc<AtomicBool>> =
+        std::sync::LazyLock::new(|| Arc::new(AtomicBool::new(true)));
+    with_flag(STOP_AT_FIRST_CHECK.clone(), f)
+}
+
 /// Whether this thread's flag is set.
 pub fn is_cancelled() -> bool {
     FLAG.with(|c| {
@@ -50,6 +60,12 @@ mod tests {
             flag.store(true, Ordering::Relaxed);
             assert!(is_cancelled());
         });
+        assert!(!is_cancelled(), "restored after the call");
+    }
+
+    #[test]
+    fn a_short_only_call_stops_at_its_first_check() {
+        assert!(short_only(is_cancelled));
         assert!(!is_cancelled(), "restored after the call");
     }
 }

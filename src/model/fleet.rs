@@ -4,7 +4,7 @@
 use crate::model::dynamics::equilibrium::equilibrium_speed_mps;
 use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
-use crate::model::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
+use crate::model::dynamics::{simulate_summary, Driver, Scenario, Simulation, StopCondition};
 use crate::model::error::ModelError;
 use crate::model::units::{kmh_to_mps, mps_to_kmh};
 
@@ -52,21 +52,21 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
         StopCondition::Speed { speed_kmh: target },
         max_steps,
     )?;
-    let run = simulate(&Scenario {
-        vehicle: vehicle.clone(),
-        road: road.clone(),
-        driver: Driver::default(),
-        simulation,
-    })?;
-    let to100 = run.summary.to_100_kmh;
+    let (summary, tally) = simulate_summary(
+        &Scenario {
+            vehicle: vehicle.clone(),
+            road: road.clone(),
+            driver: Driver::default(),
+            simulation,
+        },
+        &[kmh_to_mps(MPH60_KMH)],
+    )?;
+    let to100 = summary.to_100_kmh;
     Ok(Prediction {
         t0_100_s: to100.map(|(t, _)| t),
         x0_100_m: to100.map(|(_, x)| x),
-        t0_60mph_s: run
-            .trajectory
-            .first_reaching(kmh_to_mps(MPH60_KMH))
-            .map(|(t, _)| t),
+        t0_60mph_s: tally.reached(0).map(|(t, _)| t),
         vmax_kmh,
-        crossover_kmh: run.summary.crossover_speed_mps.map(mps_to_kmh),
+        crossover_kmh: summary.crossover_speed_mps.map(mps_to_kmh),
     })
 }

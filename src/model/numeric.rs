@@ -1,4 +1,35 @@
-//! The numerical methods the models share: one line search, one root finder.
+//! The numerical methods the models share: one line search, one root finder, one rounding.
+
+/// `y.round()` (half away from zero), bit for bit, without the library call that
+/// `f64::round` is on x86-64 without SSE4.1 (the integrator rounds each step's time; the
+/// call was 6 % of a run): the integer part by truncation to `i64` (exact below 2^52, where
+/// every larger float is an integer already), the fraction `y − trunc(y)` (exact) against
+/// ±0.5, the sign of `y` kept for a zero.
+///
+/// ```
+/// use accel_profiles::model::numeric::round_half_away;
+/// assert_eq!(round_half_away(2.5), 3.0);
+/// assert_eq!(round_half_away(-2.5), -3.0);
+/// assert!(round_half_away(-0.3).is_sign_negative());
+/// ```
+#[inline]
+#[must_use]
+pub fn round_half_away(y: f64) -> f64 {
+    if !(y.abs() < 4_503_599_627_370_496.0) {
+        return y; // an integer already, ±∞ or NaN: f64::round returns it unchanged
+    }
+    // |y| < 2^52: the truncation and its conversion back are exact.
+    let t = (y as i64) as f64;
+    let f = y - t;
+    let r = if f >= 0.5 {
+        t + 1.0
+    } else if f <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    };
+    r.copysign(y)
+}
 
 /// The minimiser of a unimodal `f` on `[a, b]` by golden-section search, after
 /// `iterations` reductions of the bracket by the golden ratio (each keeps 61.8 % of it).
@@ -142,5 +173,54 @@ mod tests {
         // A linear function: the first secant is the root.
         let g = |x: f64| 1.0 - x;
         assert_eq!(illinois_root(g, (0.0, 1.0), (4.0, -3.0), 1e-12, 200), 1.0);
+    }
+}
+
+#[cfg(test)]
+mod rounding {
+    use super::round_half_away;
+
+    #[test]
+    fn round_half_away_is_f64_round_bit_for_bit() {
+        let mut special = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            0.499_999_999_999_999_94,
+            -0.499_999_999_999_999_94,
+            4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            -4_503_599_627_370_495.5,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        // The integrator's values: k·Δt·1e9 for the step sizes a scenario allows.
+        for dt in [0.1, 0.01, 0.001, 0.05, 0.3, 1.0 / 3.0] {
+            special.extend((0..20_000).map(|k| f64::from(k) * dt * 1e9));
+        }
+        // And a spread of magnitudes and fractions (a fixed LCG, no dependency).
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..200_000 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            let bits = (state >> 12) | 0x3ff0_0000_0000_0000;
+            let unit = f64::from_bits(bits) - 1.0;
+            let scale = 10f64.powi(((state >> 4) % 18) as i32 - 3);
+            let sign = if state & 1 == 0 { 1.0 } else { -1.0 };
+            special.push(sign * unit * scale);
+            special.push(sign * ((unit * scale).floor() + 0.5));
+        }
+        for y in special {
+            assert_eq!(round_half_away(y).to_bits(), y.round().to_bits(), "{y:e}");
+        }
+        assert!(round_half_away(f64::NAN).is_nan());
     }
 }

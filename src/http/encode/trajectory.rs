@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::http::common::{round, LimitName, StopName, VehicleRef};
-use crate::model::dynamics::{Run, StopReason};
+use crate::model::dynamics::{Run, StopReason, Summary};
 use crate::model::units::mps_to_kmh;
 
 /// What the run amounts to.
@@ -86,7 +86,11 @@ pub fn stop_detail(reason: StopReason) -> &'static str {
 
 /// The summary of a run, rounded to `d` decimals.
 pub fn summary(run: &Run, d: Option<u8>) -> TrajectorySummary {
-    let sum = &run.summary;
+    summary_from(&run.summary, d)
+}
+
+/// The summary of a run's [`Summary`], rounded to `d` decimals.
+pub fn summary_from(sum: &Summary, d: Option<u8>) -> TrajectorySummary {
     TrajectorySummary {
         stop_reason: sum.stop.into(),
         stop_detail: stop_detail(sum.stop).to_owned(),

@@ -45,7 +45,8 @@ pub struct BatchItem {
     pub url: String,
     /// The JSON body of a POST.
     #[serde(default)]
-    pub body: Option<serde_json::Value>,
+    #[schema(value_type = Option<serde_json::Value>)]
+    pub body: Option<Box<serde_json::value::RawValue>>,
 }
 
 /// Many calls.
@@ -60,8 +61,13 @@ pub struct BatchRequest {
     pub requests: Vec<BatchItem>,
 }
 
-/// Items answered at once (each item's computation also waits for the compute permits).
-const IN_FLIGHT: usize = 16;
+/// Chunks of items answered at once (each item's computation also waits for the compute
+/// permits when it goes to the pool).
+const IN_FLIGHT: usize = 8;
+
+/// Most items of a chunk: those already read, up to this many, are answered by one task and
+/// sent as one piece (one task and one write per item measured at half the rate).
+const CHUNK: usize = 32;
 
 /// Longest NDJSON line, bytes.
 const MAX_LINE: usize = 1 << 20;
@@ -143,11 +149,16 @@ async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> 
             )]),
         );
     }
-    let mut req = Request::builder().method(method).uri(item.url.as_str());
+    // The answers of one-off items are not stored: a batch of 100 000 would push out the
+    // answers that are asked for again (an answer already stored is still served).
+    let mut req = Request::builder()
+        .method(method)
+        .uri(item.url.as_str())
+        .header(header::CACHE_CONTROL, "no-store");
     let body = match item.body {
         Some(v) => {
             req = req.header(header::CONTENT_TYPE, "application/json");
-            Body::from(serde_json::to_vec(&v).unwrap_or_default())
+            Body::from(Bytes::from(v.get().to_owned()))
         }
         None => Body::empty(),
     };
@@ -318,11 +329,19 @@ async fn post_batch(
         };
     let lines = items
         .enumerate()
-        .map(move |(i, item)| {
-            // Each item on a task of its own, so that both workers share the parsing and
-            // routing; aborted if the batch is dropped (the client went away).
+        .ready_chunks(CHUNK)
+        .map(move |chunk| {
+            // Each chunk on a task of its own, so that both workers share the parsing,
+            // routing and computing; its items one after the other, their lines sent as one
+            // piece. Aborted if the batch is dropped (the client went away).
             let r = router.clone();
-            AbortOnDrop(tokio::spawn(answer(r, i + 1, item)))
+            AbortOnDrop(tokio::spawn(async move {
+                let mut out = BytesMut::new();
+                for (i, item) in chunk {
+                    out.extend_from_slice(&answer(r.clone(), i + 1, item).await);
+                }
+                out.freeze()
+            }))
         })
         .buffered(IN_FLIGHT)
         .map(Ok::<_, std::convert::Infallible>);

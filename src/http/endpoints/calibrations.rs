@@ -11,7 +11,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::comparisons::DomainFit;
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::ApiJson;
@@ -256,9 +256,14 @@ async fn post_run_calibration(
     headers: HeaderMap,
     ApiJson(req): ApiJson<CalibrationRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "calibration", req, &headers, |state, req| {
-        to_json(&calibration(state, req)?)
-    })
+    cached_request(
+        &state,
+        "calibration",
+        req,
+        &headers,
+        Hand::Pool,
+        |state, req| to_json(&calibration(state, req)?),
+    )
     .await
 }
 

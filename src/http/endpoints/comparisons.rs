@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, KinematicsColumns, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::ApiJson;
@@ -201,9 +201,14 @@ async fn post_comparison(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ComparisonRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "comparison", req, &headers, |state, req| {
-        to_json(&comparison(state, req)?)
-    })
+    cached_request(
+        &state,
+        "comparison",
+        req,
+        &headers,
+        Hand::Pool,
+        |state, req| to_json(&comparison(state, req)?),
+    )
     .await
 }
 

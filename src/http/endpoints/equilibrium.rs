@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::ApiJson;
@@ -80,21 +80,28 @@ async fn post_equilibrium(
     headers: HeaderMap,
     ApiJson(req): ApiJson<ScenarioRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "equilibrium", req, &headers, |state, req| {
-        let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-        let criterion = resolved.equilibrium_criterion()?;
-        let e = equilibrium(&resolved.scenario, criterion)
-            .map_err(|e| ApiError::from_model_at("", e))?;
-        to_json(&EquilibriumResponse {
-            vehicle: VehicleRef::from(&resolved),
-            equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
-            grade_percent: e.grade * 100.0,
-            time_s: e.time_s,
-            distance_m: e.distance_m,
-            reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
-            criterion: e.criterion.into(),
-        })
-    })
+    cached_request(
+        &state,
+        "equilibrium",
+        req,
+        &headers,
+        Hand::ShortInline,
+        |state, req| {
+            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+            let criterion = resolved.equilibrium_criterion()?;
+            let e = equilibrium(&resolved.scenario, criterion)
+                .map_err(|e| ApiError::from_model_at("", e))?;
+            to_json(&EquilibriumResponse {
+                vehicle: VehicleRef::from(&resolved),
+                equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
+                grade_percent: e.grade * 100.0,
+                time_s: e.time_s,
+                distance_m: e.distance_m,
+                reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
+                criterion: e.criterion.into(),
+            })
+        },
+    )
     .await
 }
 

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::ApiJson;
@@ -353,9 +353,14 @@ async fn post_platoon(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "platoon", req, &headers, |state, req| {
-        platoon(state, req)
-    })
+    cached_request(
+        &state,
+        "platoon",
+        req,
+        &headers,
+        Hand::Pool,
+        |state, req| platoon(state, req),
+    )
     .await
 }
 

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, KinematicsColumns};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::ApiJson;
@@ -221,9 +221,14 @@ async fn post_calibration(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PolynomialRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "polynomial", req, &headers, |state, req| {
-        to_json(&calibrate(state, req)?)
-    })
+    cached_request(
+        &state,
+        "polynomial",
+        req,
+        &headers,
+        Hand::Pool,
+        |state, req| to_json(&calibrate(state, req)?),
+    )
     .await
 }
 

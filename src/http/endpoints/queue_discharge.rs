@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::ApiJson;
@@ -219,7 +219,7 @@ async fn post_queue_discharge(
     headers: HeaderMap,
     ApiJson(req): ApiJson<QueueDischargeRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "queue", req, &headers, |state, req| {
+    cached_request(&state, "queue", req, &headers, Hand::Pool, |state, req| {
         queue(state, req)
     })
     .await

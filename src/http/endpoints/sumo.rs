@@ -16,7 +16,7 @@ use crate::export::sumo::{
     is_attribute_name, is_vtype_id, is_xml_char, write_vtypes, VType, VTypeOptions,
     CAR_FOLLOW_MODELS, RESERVED,
 };
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
@@ -283,7 +283,7 @@ async fn answer(
     req: SumoRequest,
     headers: &HeaderMap,
 ) -> Result<Response, ApiError> {
-    cached_request(state, "sumo", req, headers, |state, req| {
+    cached_request(state, "sumo", req, headers, Hand::Pool, |state, req| {
         Ok((vtypes(state, req)?, APPLICATION_XML))
     })
     .await

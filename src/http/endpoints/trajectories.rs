@@ -6,7 +6,7 @@ use axum::http::HeaderMap;
 use axum::response::Response;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::cache::cached_request;
+use crate::http::cache::{cached_request, Hand};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -14,14 +14,14 @@ use crate::http::common::{
     check_decimals, round, to_json, Format, OutputQuery, VehicleRef, View, APPLICATION_JSON,
     ARROW_STREAM, TEXT_CSV,
 };
-use crate::http::encode::trajectory::{summary, TrajectoryResponse, TrajectorySummary};
+use crate::http::encode::trajectory::{summary_from, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
 use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
-use crate::model::dynamics::simulate;
+use crate::model::dynamics::{simulate, simulate_summary};
 use crate::model::units::kmh_to_mps;
 
 /// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
@@ -37,15 +37,26 @@ async fn answer(
     let decimals = check_decimals(decimals)?;
     let format = Format::negotiate(headers);
     let kind = format!("trajectory|{format:?}|{decimals:?}|{summary_of:?}");
-    cached_request(state, &kind, req, headers, move |state, req| {
+    // A summary is small: computed inline when its run is short. A full run's columns are
+    // hundreds of kB to encode: on the pool (measured both ways in docs/performance.md).
+    let hand = if summary_of.is_some() {
+        Hand::ShortInline
+    } else {
+        Hand::Pool
+    };
+    cached_request(state, &kind, req, headers, hand, move |state, req| {
         let body = (|| {
             let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-            let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
             if let Some(speeds) = &summary_of {
+                // No columns: the run's summary kept step by step.
+                let targets: Vec<f64> = speeds.iter().map(|&v| kmh_to_mps(v)).collect();
+                let (sum, tally) = simulate_summary(&resolved.scenario, &targets)
+                    .map_err(|e| ApiError::from_model_at("", e))?;
                 let to_speeds = speeds
                     .iter()
-                    .map(|&v| {
-                        let at = run.trajectory.first_reaching(kmh_to_mps(v));
+                    .enumerate()
+                    .map(|(i, &v)| {
+                        let at = tally.reached(i);
                         SpeedReached {
                             speed_kmh: v,
                             time_s: at.map(|a| round(a.0, decimals)),
@@ -55,10 +66,11 @@ async fn answer(
                     .collect();
                 return to_json(&SummaryView {
                     vehicle: VehicleRef::from(&resolved),
-                    summary: summary(&run, decimals),
+                    summary: summary_from(&sum, decimals),
                     to_speeds,
                 });
             }
+            let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
             Ok(match format {
                 Format::Json => (
                     json::json_body(&VehicleRef::from(&resolved), &run, decimals)?,

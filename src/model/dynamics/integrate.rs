@@ -4,13 +4,15 @@ use super::driver::{alpha_for_step, Driver};
 use super::equilibrium::equilibrium_speed_mps;
 use super::extended::{traction, ShiftState};
 use super::forces::forces;
-use super::forces::Limit;
+use super::grade::GradeProfile;
 use super::road::Road;
-use super::run::{Run, StopReason, Trajectory};
+use super::run::{Record, Run, StopReason, Summary, Trajectory};
 use super::simulation::{steps_for_time, Simulation, StopCondition};
+use super::tally::Tally;
 use super::vehicle::Vehicle;
 use crate::model::cancel;
 use crate::model::error::ModelError;
+use crate::model::numeric::round_half_away;
 use crate::model::units::{kmh_to_mps, mps_to_kmh};
 
 /// A vehicle on a road with a driver, integrated as the simulation says.
@@ -51,6 +53,32 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// assert!(run.summary.final_speed_mps * 3.6 > 190.0);
 /// ```
 pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
+    let mut trajectory = Trajectory::default();
+    let summary = run_into(s, &mut trajectory, |t, stop, c, e| t.summarise(stop, c, e))?;
+    Ok(Run {
+        trajectory,
+        summary,
+    })
+}
+
+/// The run of [`simulate`] without its columns: its summary, and where each of
+/// `speeds_mps` was first reached (as [`Trajectory::first_reaching`] finds it). The same
+/// steps, none of the columns' memory: for answers that need no columns.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_summary(s: &Scenario, speeds_mps: &[f64]) -> Result<(Summary, Tally), ModelError> {
+    let mut tally = Tally::new(speeds_mps);
+    let summary = run_into(s, &mut tally, |t, stop, c, e| t.summarise(stop, c, e))?;
+    Ok((summary, tally))
+}
+
+/// The integration of [`simulate`], each row given to `out`, summarised by `summarise`.
+fn run_into<R: Record>(
+    s: &Scenario,
+    out: &mut R,
+    summarise: impl FnOnce(&R, StopReason, Option<f64>, Option<f64>) -> Summary,
+) -> Result<Summary, ModelError> {
     let (vehicle, road, sim) = (&s.vehicle, &s.road, &s.simulation);
     let grade_profile = road.grade();
     let dt = sim.dt_s();
@@ -106,33 +134,33 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
         time_steps + 1
     }
     .min(sim.max_steps() + 1);
-    let mut out = Trajectory::with_capacity(capacity);
-    let finish = |out: Trajectory, stop: StopReason| {
+    out.reserve(capacity);
+    let finish = |out: &R, stop: StopReason| {
         let crossover = match extension {
             None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
             // Extended physics (docs/model.md §10): where the run first turns from the
             // friction limit to the engine's.
-            Some(_) => out
-                .limit
-                .windows(2)
-                .position(|w| w[0] == Limit::Friction && w[1] == Limit::Power)
-                .map(|i| out.speed_mps[i + 1]),
+            Some(_) => out.friction_to_power_mps(),
         };
-        let summary = out.summarise(stop, crossover, end_equilibrium.ok());
-        Ok(Run {
-            trajectory: out,
-            summary,
-        })
+        Ok(summarise(out, stop, crossover, end_equilibrium.ok()))
     };
 
     let (mut t, mut x, mut v) = (0.0_f64, 0.0_f64, sim.initial_speed_mps());
     let mut smoothed = 0.0_f64;
     let mut checked_end = false;
+    // The grade of a constant profile, read once (the lookup was not inlined: 3 % of a run).
+    let constant_grade = match grade_profile {
+        GradeProfile::Constant(g) => Some(*g),
+        _ => None,
+    };
     for k in 0..=sim.max_steps() {
         if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
             return Err(ModelError::Cancelled);
         }
-        let grade = grade_profile.grade_at(x);
+        let grade = match constant_grade {
+            Some(g) => g,
+            None => grade_profile.grade_at(x),
+        };
         let (f, raw, shifting) = match extension {
             None => {
                 let f = forces(vehicle, road, v, grade);
@@ -190,7 +218,7 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
         v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
         x += v * dt; // Eq 25, with the new speed.
                      // Rounded to the nanosecond so that 3·0.1 s reads 0.3 s, not 0.30000000000000004 s.
-        t = ((k + 1) as f64 * dt * 1e9).round() / 1e9;
+        t = round_half_away((k + 1) as f64 * dt * 1e9) / 1e9;
     }
     Err(ModelError::StepLimit {
         limit: sim.max_steps(),

@@ -10,6 +10,7 @@
 //! - [`simulation`]: how a run is integrated and when it stops;
 //! - [`integrate`]: the paper's explicit step (Eq 24–25) from a scenario to a [`Run`];
 //! - [`run`]: what a run holds: its columns and its summary;
+//! - [`tally`]: a run's summary kept step by step, without its columns;
 //! - [`extended`]: physics beyond the paper, opt-in (docs/model.md §10);
 //! - [`time_to_equilibrium`]: `t_f` and `x_f`, the run until the criterion is met.
 
@@ -23,13 +24,14 @@ pub mod road;
 pub mod run;
 pub mod simulation;
 pub mod spline;
+pub mod tally;
 pub mod time_to_equilibrium;
 pub mod vehicle;
 
 pub use driver::{alpha_for_step, Driver, PAPER_DT_S};
 pub use equilibrium::{equilibrium_speed_mps, CannotClimb, EquilibriumCriterion};
 pub use forces::{forces, Forces, Limit};
-pub use integrate::{simulate, Scenario};
+pub use integrate::{simulate, simulate_summary, Scenario};
 pub use run::{Run, StopReason, Summary, Trajectory};
 pub use simulation::{Simulation, StopCondition, DEFAULT_MAX_STEPS};
 pub use time_to_equilibrium::{equilibrium, Equilibrium};

@@ -88,6 +88,17 @@ impl Trajectory {
     }
 }
 
+/// Where a run's rows go: every column ([`Trajectory`]) or only what its summary needs
+/// ([`super::tally::Tally`]).
+pub(super) trait Record {
+    /// Room for `rows` rows.
+    fn reserve(&mut self, rows: usize);
+    /// One row: the state, its acceleration and grade, the forces at it.
+    fn push(&mut self, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces);
+    /// The speed of the first row whose limit turned from friction to the engine's.
+    fn friction_to_power_mps(&self) -> Option<f64>;
+}
+
 /// What a run amounts to: top speed, time and distance to 60 and 100 km/h, peak
 /// acceleration, why it stopped.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,7 +2,7 @@
 //! until the criterion is met.
 
 use super::equilibrium::{equilibrium_speed_mps, EquilibriumCriterion};
-use super::integrate::{simulate, Scenario};
+use super::integrate::{simulate_summary, Scenario};
 use super::run::StopReason;
 use super::simulation::StopCondition;
 use crate::model::error::ModelError;
@@ -45,14 +45,16 @@ pub fn equilibrium(
                 reason: e.to_string(),
             }
         })?;
-    let run = simulate(&Scenario {
-        simulation: scenario
-            .simulation
-            .with_until(StopCondition::Equilibrium(criterion))
-            .map_err(|e| e.within("simulation"))?,
-        ..scenario.clone()
-    })?
-    .summary;
+    let (run, _) = simulate_summary(
+        &Scenario {
+            simulation: scenario
+                .simulation
+                .with_until(StopCondition::Equilibrium(criterion))
+                .map_err(|e| e.within("simulation"))?,
+            ..scenario.clone()
+        },
+        &[],
+    )?;
     if run.stop == StopReason::CannotMove {
         return Err(ModelError::Unreachable {
             field: "road/grade".into(),

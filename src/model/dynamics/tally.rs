@@ -1,0 +1,127 @@
+//! A run's summary without its columns: what [`Trajectory::summarise`] reads, kept step by
+//! step. For answers that need no columns (the equilibrium's `t_f`, a summary view, a fleet
+//! row), the same run at none of the columns' memory.
+
+use super::forces::{Forces, Limit};
+use super::run::{Record, StopReason, Summary, Trajectory};
+use crate::model::units::kmh_to_mps;
+
+/// The running summary of a run: row count, the last row, the highest speed and
+/// acceleration, where given speeds were first reached, the first turn from the friction
+/// limit to the engine's. Fed the same rows as a [`Trajectory`], it gives the same
+/// [`Summary`] (a test holds them equal).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tally {
+    rows: usize,
+    last: (f64, f64, f64),
+    top: f64,
+    peak: f64,
+    previous_limit: Option<Limit>,
+    friction_to_power_mps: Option<f64>,
+    /// Speeds (m/s): 60 and 100 km/h, then the caller's.
+    speeds: Vec<f64>,
+    reached: Vec<Option<(f64, f64)>>,
+}
+
+impl Tally {
+    /// A tally that also notes where each of `speeds_mps` is first reached.
+    pub fn new(speeds_mps: &[f64]) -> Self {
+        let mut speeds = vec![kmh_to_mps(60.0), kmh_to_mps(100.0)];
+        speeds.extend_from_slice(speeds_mps);
+        Self {
+            rows: 0,
+            last: (0.0, 0.0, 0.0),
+            top: 0.0,
+            peak: f64::NEG_INFINITY,
+            previous_limit: None,
+            friction_to_power_mps: None,
+            reached: vec![None; speeds.len()],
+            speeds,
+        }
+    }
+
+    /// `(t, x)` where the speed first reached the `i`-th of the caller's speeds, interpolated
+    /// linearly between rows as [`Trajectory::first_reaching`] does.
+    pub fn reached(&self, i: usize) -> Option<(f64, f64)> {
+        self.reached.get(i + 2).copied().flatten()
+    }
+
+    /// The summary, as [`Trajectory::summarise`] gives it for the same rows.
+    pub(super) fn summarise(
+        &self,
+        stop: StopReason,
+        crossover_speed_mps: Option<f64>,
+        equilibrium_speed_mps: Option<f64>,
+    ) -> Summary {
+        let (t, x, v) = self.last;
+        Summary {
+            stop,
+            rows: self.rows,
+            duration_s: t,
+            distance_m: x,
+            final_speed_mps: v,
+            top_speed_mps: self.top,
+            peak_accel_mps2: self.peak,
+            to_60_kmh: self.reached[0],
+            to_100_kmh: self.reached[1],
+            crossover_speed_mps,
+            equilibrium_speed_mps,
+        }
+    }
+}
+
+impl Record for Tally {
+    fn reserve(&mut self, _rows: usize) {}
+
+    #[inline]
+    fn push(&mut self, t: f64, x: f64, v: f64, a: f64, _grade: f64, f: &Forces) {
+        let (t0, x0, v0) = self.last;
+        for (target, reached) in self.speeds.iter().zip(self.reached.iter_mut()) {
+            if reached.is_some() {
+                continue;
+            }
+            let target = *target;
+            if self.rows == 0 {
+                if v >= target {
+                    *reached = Some((t, x));
+                }
+            } else if v0 < target && v >= target {
+                let w = (target - v0) / (v - v0);
+                *reached = Some((t0 + w * (t - t0), x0 + w * (x - x0)));
+            }
+        }
+        if self.friction_to_power_mps.is_none()
+            && self.previous_limit == Some(Limit::Friction)
+            && f.limit == Limit::Power
+        {
+            self.friction_to_power_mps = Some(v);
+        }
+        self.previous_limit = Some(f.limit);
+        self.top = self.top.max(v);
+        self.peak = self.peak.max(a);
+        self.last = (t, x, v);
+        self.rows += 1;
+    }
+
+    fn friction_to_power_mps(&self) -> Option<f64> {
+        self.friction_to_power_mps
+    }
+}
+
+impl Record for Trajectory {
+    fn reserve(&mut self, rows: usize) {
+        *self = Trajectory::with_capacity(rows);
+    }
+
+    #[inline]
+    fn push(&mut self, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces) {
+        Trajectory::push(self, t, x, v, a, grade, f);
+    }
+
+    fn friction_to_power_mps(&self) -> Option<f64> {
+        self.limit
+            .windows(2)
+            .position(|w| w[0] == Limit::Friction && w[1] == Limit::Power)
+            .map(|i| self.speed_mps[i + 1])
+    }
+}
