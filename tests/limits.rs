@@ -20,11 +20,13 @@ async fn overload_sheds_with_retry_after() {
         Catalogue::builtin(),
         Settings {
             concurrency_limit: 1,
+            max_steps: 1_000_000,
             ..Settings::default()
         },
     );
     let svc = app(state);
-    let slow = json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"dt_s": 0.001, "until": {"time_s": 99}}}).to_string();
+    // 999 000 steps: some 200 ms, far beyond the 40 ms after which the second one comes.
+    let slow = json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"dt_s": 0.001, "until": {"time_s": 999}}}).to_string();
     let first = {
         let svc = svc.clone();
         tokio::spawn(async move {

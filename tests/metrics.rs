@@ -15,14 +15,15 @@ async fn a_request_whose_client_went_away_stops_its_run() {
     let state = AppState::new(
         Catalogue::builtin(),
         Settings {
-            max_steps: 2_000_000,
+            max_steps: 10_000_000,
             ..Settings::default()
         },
     );
-    // 1 000 000 steps: far longer than the 50 ms the client waits before it goes away.
+    // 9 999 000 steps (some 120 ms): longer than the 50 ms the client waits before it
+    // goes away. The summary view keeps no columns, so the run holds no memory meanwhile.
     let long = json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 1001},
-        "simulation": {"dt_s": 0.001, "until": {"time_s": 1000}}});
-    let req = Request::post("/v1/trajectories")
+        "simulation": {"dt_s": 0.001, "until": {"time_s": 9999}}});
+    let req = Request::post("/v1/trajectories?view=summary")
         .header(header::CONTENT_TYPE, "application/json")
         .body(Body::from(long.to_string()))
         .unwrap();
@@ -93,4 +94,11 @@ async fn identical_misses_at_once_compute_once() {
         .find_map(|l| l.strip_prefix("single_flight_joins_total "))
         .map_or(0, |v| v.parse().unwrap());
     assert!(joins >= 1, "{text}");
+    // Counted under the route the router matched (the log and metrics run outside it).
+    assert!(
+        text.contains(
+            r#"http_requests_total{route="/v1/trajectories",method="POST",status="200"} 8"#
+        ),
+        "{text}"
+    );
 }

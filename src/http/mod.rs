@@ -141,46 +141,50 @@ pub fn app(state: AppState) -> Router {
             next.run(req)
         }))
         .with_state(state.clone());
-    router
+    let routes = router
         .merge(ops::docs_router())
         .merge(dashboard::assets_router())
-        .layer(Extension(ops::OpenApiJson(document)))
-        .layer(Extension(batch::Inner(items)))
+        .route_layer(middleware::from_fn(observe::note_route))
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
-        .layer(axum::extract::DefaultBodyLimit::max(body.limit))
+        .with_state(state);
+    // The layers wrap the routes once, outermost first: `Router::layer` would wrap each
+    // route on its own and clone every layer's service at each request (measured in
+    // docs/performance.md).
+    let stack = ServiceBuilder::new()
+        .layer(option_layer(cors))
+        .layer(middleware::from_fn(guard::sanitize_request_id))
+        .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))
+        .layer(PropagateRequestIdLayer::new(request_id))
+        .layer(tower_http::catch_panic::CatchPanicLayer::custom(|_| {
+            ApiError::Internal("a handler panicked".into()).into_response()
+        }))
+        .layer(middleware::from_fn(observe::observe))
+        .layer(middleware::from_fn(move |req: Request, next: Next| {
+            guard::limit_head(max_head, req, next)
+        }))
+        .layer(HandleErrorLayer::new(|e: BoxError| async move {
+            if e.is::<tower::timeout::error::Elapsed>() {
+                ApiError::Timeout
+            } else if e.is::<tower::load_shed::error::Overloaded>() {
+                ApiError::Overloaded
+            } else {
+                ApiError::Internal(e.to_string())
+            }
+        }))
+        .load_shed()
+        .layer(tower::limit::GlobalConcurrencyLimitLayer::new(
+            settings.concurrency_limit,
+        ))
+        .timeout(settings.request_timeout)
+        .layer(CompressionLayer::new())
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
             req.extensions_mut().insert(body);
             next.run(req)
         }))
-        .layer(CompressionLayer::new())
-        .layer(
-            ServiceBuilder::new()
-                .layer(HandleErrorLayer::new(|e: BoxError| async move {
-                    if e.is::<tower::timeout::error::Elapsed>() {
-                        ApiError::Timeout
-                    } else if e.is::<tower::load_shed::error::Overloaded>() {
-                        ApiError::Overloaded
-                    } else {
-                        ApiError::Internal(e.to_string())
-                    }
-                }))
-                .load_shed()
-                .layer(tower::limit::GlobalConcurrencyLimitLayer::new(
-                    settings.concurrency_limit,
-                ))
-                .timeout(settings.request_timeout),
-        )
-        .layer(middleware::from_fn(move |req: Request, next: Next| {
-            guard::limit_head(max_head, req, next)
-        }))
-        .layer(middleware::from_fn(observe::observe))
-        .layer(tower_http::catch_panic::CatchPanicLayer::custom(|_| {
-            ApiError::Internal("a handler panicked".into()).into_response()
-        }))
-        .layer(PropagateRequestIdLayer::new(request_id.clone()))
-        .layer(SetRequestIdLayer::new(request_id, MakeRequestUuid))
-        .layer(middleware::from_fn(guard::sanitize_request_id))
-        .layer(option_layer(cors))
-        .with_state(state)
+        .layer(axum::extract::DefaultBodyLimit::max(body.limit))
+        .layer(Extension(batch::Inner(items)))
+        .layer(Extension(ops::OpenApiJson(document)))
+        .service(routes);
+    Router::new().fallback_service(stack)
 }

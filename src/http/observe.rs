@@ -1,6 +1,6 @@
 //! Observability: one log line and the metrics for each request, and the Prometheus recorder.
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 use axum::extract::{MatchedPath, Request};
@@ -32,14 +32,29 @@ pub fn metrics_handle() -> PrometheusHandle {
         .clone()
 }
 
+/// Where the router notes the route it matched ([`note_route`]), for [`observe`], which
+/// runs outside the router.
+#[derive(Clone, Default)]
+pub struct RouteSlot(Arc<OnceLock<MatchedPath>>);
+
+/// Inside the router (a route layer): notes the matched route in the request's
+/// [`RouteSlot`].
+pub async fn note_route(req: Request, next: Next) -> Response {
+    if let (Some(slot), Some(path)) = (
+        req.extensions().get::<RouteSlot>(),
+        req.extensions().get::<MatchedPath>(),
+    ) {
+        let _ = slot.0.set(path.clone());
+    }
+    next.run(req).await
+}
+
 /// One log line and the metrics for each request: method, matched route, status, latency.
-pub async fn observe(req: Request, next: Next) -> Response {
+pub async fn observe(mut req: Request, next: Next) -> Response {
     let start = Instant::now();
     let method = req.method().clone();
-    let route = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map_or_else(|| "unmatched".to_owned(), |p| p.as_str().to_owned());
+    let route = RouteSlot::default();
+    req.extensions_mut().insert(route.clone());
     let id = req
         .headers()
         .get("x-request-id")
@@ -65,7 +80,7 @@ pub async fn observe(req: Request, next: Next) -> Response {
 struct Pending {
     start: Instant,
     method: axum::http::Method,
-    route: String,
+    route: RouteSlot,
     id: String,
     answered: bool,
 }
@@ -73,10 +88,11 @@ struct Pending {
 impl Pending {
     fn record(&self, status: u16, message: &'static str) {
         let latency = self.start.elapsed();
-        let (method, route, id) = (&self.method, &self.route, &self.id);
-        metrics::counter!("http_requests_total", "route" => route.clone(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
+        let route = self.route.0.get().map_or("unmatched", MatchedPath::as_str);
+        let (method, id) = (&self.method, &self.id);
+        metrics::counter!("http_requests_total", "route" => route.to_owned(), "method" => method.to_string(), "status" => status.to_string()).increment(1);
         if status != 499 {
-            metrics::histogram!("http_request_duration_seconds", "route" => route.clone())
+            metrics::histogram!("http_request_duration_seconds", "route" => route.to_owned())
                 .record(latency.as_secs_f64());
         }
         tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "{message}");
