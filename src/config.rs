@@ -29,7 +29,7 @@ pub struct Config {
     #[arg(long, env = "ACCEL_VEHICLES")]
     pub vehicles: Option<PathBuf>,
     /// Bytes of computed responses kept in the cache.
-    #[arg(long, env = "ACCEL_CACHE_BYTES", default_value_t = 48 * 1024 * 1024)]
+    #[arg(long, env = "ACCEL_CACHE_BYTES", default_value_t = 40 * 1024 * 1024)]
     pub cache_bytes: u64,
     /// Longest a request may take, in milliseconds (then 503 `timeout`).
     #[arg(long, env = "ACCEL_REQUEST_TIMEOUT_MS", default_value_t = 10_000)]

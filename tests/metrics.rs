@@ -1,7 +1,8 @@
 //! Checks that read the metrics, in a test binary of their own (the recorder is global: no
 //! other test may count in it; each test here reads counters the other does not touch): a
 //! request whose client went away stops its run (model/cancel.rs); identical misses at once
-//! compute once (single flight, http/cache.rs).
+//! compute once (single flight, http/cache.rs); `Cache-Control: no-store` answers are not kept
+//! and short runs are computed inline.
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::http::{app, AppState, Settings};
@@ -101,4 +102,60 @@ async fn identical_misses_at_once_compute_once() {
         ),
         "{text}"
     );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn no_store_answers_are_computed_inline_and_not_kept() {
+    let state = AppState::new(Catalogue::builtin(), Settings::default());
+    let router = app(state.clone());
+    let eq = json!({"vehicle": {"id": "saturn-sl-1995", "mass_kg": 1111}}).to_string();
+    let send = |uri: &'static str, ctype: &'static str, body: String, no_store: bool| {
+        let mut req = Request::post(uri).header(header::CONTENT_TYPE, ctype);
+        if no_store {
+            req = req.header(header::CACHE_CONTROL, "max-age=0, No-Store");
+        }
+        router.clone().oneshot(req.body(Body::from(body)).unwrap())
+    };
+    // Twice with no-store: computed twice (the first answer was not kept), each inline (a
+    // run of some 1 500 steps, under the 4 096 of one check).
+    for _ in 0..2 {
+        let res = send("/v1/equilibrium", "application/json", eq.clone(), true).await;
+        assert_eq!(res.unwrap().status(), 200);
+    }
+    // A batch sends its items with no-store: two more.
+    let items = [1112, 1113]
+        .map(|m| format!(r#"{{"url":"/v1/equilibrium","body":{{"vehicle":{{"id":"saturn-sl-1995","mass_kg":{m}}}}}}}"#))
+        .join("\n");
+    let res = send("/v1/batch", "application/x-ndjson", items, false)
+        .await
+        .unwrap();
+    let lines = http_body_util::BodyExt::collect(res.into_body())
+        .await
+        .unwrap()
+        .to_bytes();
+    assert_eq!(
+        String::from_utf8_lossy(&lines)
+            .matches(r#""status":200"#)
+            .count(),
+        2
+    );
+    // Without it the answer is kept: the second request is a hit, not computed.
+    for _ in 0..2 {
+        let res = send(
+            "/v1/equilibrium",
+            "application/json",
+            eq.replace("1111", "1114"),
+            false,
+        )
+        .await;
+        assert_eq!(res.unwrap().status(), 200);
+    }
+    let text = state.metrics.render();
+    let counter = |name: &str| -> u64 {
+        text.lines()
+            .find_map(|l| l.strip_prefix(name)?.strip_prefix(' '))
+            .map_or(0, |v| v.parse().unwrap())
+    };
+    assert_eq!(counter("cache_not_stored_total"), 4, "{text}");
+    assert_eq!(counter("computations_inline_total"), 5, "{text}");
 }

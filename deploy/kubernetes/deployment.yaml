@@ -47,7 +47,7 @@ spec:
             - name: ACCEL_LOG_FORMAT
               value: json
             - name: ACCEL_CACHE_BYTES
-              value: "50331648" # 48 MiB, the default; counted in the memory request below
+              value: "41943040" # 40 MiB, the default; counted in the memory request below
             - name: ACCEL_REQUEST_TIMEOUT_MS
               value: "10000"
           # Measured (benches/load.sh 5 on 2026-12-16, 64 connections, full cache, then a

@@ -42,7 +42,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            cache_bytes: 48 * 1024 * 1024,
+            cache_bytes: 40 * 1024 * 1024,
             request_timeout: Duration::from_secs(10),
             body_limit: 2 * 1024 * 1024,
             concurrency_limit: 512,

@@ -15,7 +15,7 @@
 #[inline]
 #[must_use]
 pub fn round_half_away(y: f64) -> f64 {
-    if !(y.abs() < 4_503_599_627_370_496.0) {
+    if y.is_nan() || y.abs() >= 4_503_599_627_370_496.0 {
         return y; // an integer already, ±∞ or NaN: f64::round returns it unchanged
     }
     // |y| < 2^52: the truncation and its conversion back are exact.

@@ -353,15 +353,7 @@ async fn post_platoon(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(
-        &state,
-        "platoon",
-        req,
-        &headers,
-        Hand::Pool,
-        |state, req| platoon(state, req),
-    )
-    .await
+    cached_request(&state, "platoon", req, &headers, Hand::Pool, platoon).await
 }
 
 /// The router of this resource.
