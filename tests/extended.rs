@@ -3,13 +3,11 @@
 
 mod support;
 
-use support::cars::{intrepid, rest_resistance, road, run_for};
+use support::cars::{gearing, intrepid, rest_resistance, road, run_for};
 
 use accel_profiles::model::calibration::{calibrate, CalibrationError, Observed, Parameter};
 use accel_profiles::model::comparison::fit::reference_from_observations;
-use accel_profiles::model::dynamics::extended::{
-    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
-};
+use accel_profiles::model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
 use accel_profiles::model::dynamics::forces::Limit;
 use accel_profiles::model::dynamics::vehicle::Vehicle;
 use accel_profiles::model::dynamics::{
@@ -142,20 +140,6 @@ fn the_mass_factor_divides_the_net_force() {
         (f - r) / (1.1 * m),
         max_relative = 1e-12
     );
-}
-
-fn gearing(max_rpm: f64) -> Gearing {
-    Gearing::new(GearingSpec {
-        gear_ratios: vec![3.55, 1.9, 1.31, 0.97, 0.82],
-        final_drive: 4.0,
-        wheel_radius_m: 0.30,
-        rated_rpm: 6000.0,
-        max_rpm,
-        launch_rpm: 4200.0,
-        curve: EngineCurve::Petrol,
-        max_torque_nm: None,
-    })
-    .unwrap()
 }
 
 #[test]

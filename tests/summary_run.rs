@@ -4,12 +4,10 @@
 
 mod support;
 
-use support::cars::{intrepid, road};
+use support::cars::{gearing, intrepid, road};
 
 use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::extended::{
-    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
-};
+use accel_profiles::model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
 use accel_profiles::model::dynamics::forces::Limit;
 use accel_profiles::model::dynamics::grade::GradeProfile;
 use accel_profiles::model::dynamics::road::{Road, RoadSpec};
@@ -94,17 +92,7 @@ fn grades_smoothing_a_rolling_start_and_each_stop_condition() {
 fn the_extended_physics_with_gears_shifts_and_weight_transfer() {
     // Shifts (limit "shift"), the friction-to-engine turn of the extended crossover, the
     // launch and the limiter all pass through the tally.
-    let gearing = Gearing::new(GearingSpec {
-        gear_ratios: vec![3.55, 1.9, 1.31, 0.97, 0.82],
-        final_drive: 4.0,
-        wheel_radius_m: 0.30,
-        rated_rpm: 6000.0,
-        max_rpm: 6300.0,
-        launch_rpm: 4200.0,
-        curve: EngineCurve::Petrol,
-        max_torque_nm: None,
-    })
-    .unwrap();
+    let gearing = gearing(6300.0);
     let mut turned = 0;
     for (axle, mu) in [
         (DrivenAxle::Front, 0.3),
