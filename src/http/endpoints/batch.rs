@@ -45,8 +45,7 @@ pub struct BatchItem {
     pub url: String,
     /// The JSON body of a POST.
     #[serde(default)]
-    #[schema(value_type = Option<serde_json::Value>)]
-    pub body: Option<Box<serde_json::value::RawValue>>,
+    pub body: Option<serde_json::Value>,
 }
 
 /// Many calls.
@@ -158,7 +157,7 @@ async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> 
     let body = match item.body {
         Some(v) => {
             req = req.header(header::CONTENT_TYPE, "application/json");
-            Body::from(Bytes::from(v.get().to_owned()))
+            Body::from(serde_json::to_vec(&v).unwrap_or_default())
         }
         None => Body::empty(),
     };
