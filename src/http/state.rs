@@ -79,7 +79,7 @@ pub const ADMIT_AT_ONCE_BYTES: usize = 16 * 1024;
 /// counts), the [`Cached`] record and the allocator's rounding. Measured: 23 237 equilibrium
 /// answers (336 B bodies) raised the resident memory by 1 265 B each, 600 B more than their
 /// key and body; weighed so that many small answers hold no more memory than the capacity
-/// says (with 64 B the whole load benchmark peaked at 126 MB, see docs/performance.md).
+/// says (docs/performance.md).
 const ENTRY_OVERHEAD_BYTES: usize = 640;
 
 /// Computations in progress by key: concurrent misses of one key wait for one computation.

@@ -54,7 +54,7 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// ```
 pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
     let mut trajectory = Trajectory::default();
-    let summary = run_into(s, &mut trajectory, |t, stop, c, e| t.summarise(stop, c, e))?;
+    let summary = run_into(s, &mut trajectory)?;
     Ok(Run {
         trajectory,
         summary,
@@ -69,16 +69,12 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
 /// As [`simulate`].
 pub fn simulate_summary(s: &Scenario, speeds_mps: &[f64]) -> Result<(Summary, Tally), ModelError> {
     let mut tally = Tally::new(speeds_mps);
-    let summary = run_into(s, &mut tally, |t, stop, c, e| t.summarise(stop, c, e))?;
+    let summary = run_into(s, &mut tally)?;
     Ok((summary, tally))
 }
 
-/// The integration of [`simulate`], each row given to `out`, summarised by `summarise`.
-fn run_into<R: Record>(
-    s: &Scenario,
-    out: &mut R,
-    summarise: impl FnOnce(&R, StopReason, Option<f64>, Option<f64>) -> Summary,
-) -> Result<Summary, ModelError> {
+/// The integration of [`simulate`], each row given to `out`, and the summary `out` makes.
+fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError> {
     let (vehicle, road, sim) = (&s.vehicle, &s.road, &s.simulation);
     let grade_profile = road.grade();
     let dt = sim.dt_s();
@@ -142,7 +138,7 @@ fn run_into<R: Record>(
             // friction limit to the engine's.
             Some(_) => out.friction_to_power_mps(),
         };
-        Ok(summarise(out, stop, crossover, end_equilibrium.ok()))
+        Ok(out.summary(stop, crossover, end_equilibrium.ok()))
     };
 
     let (mut t, mut x, mut v) = (0.0_f64, 0.0_f64, sim.initial_speed_mps());

@@ -97,6 +97,13 @@ pub(super) trait Record {
     fn push(&mut self, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces);
     /// The speed of the first row whose limit turned from friction to the engine's.
     fn friction_to_power_mps(&self) -> Option<f64>;
+    /// The summary of the rows given, for a run that stopped for `stop`.
+    fn summary(
+        &self,
+        stop: StopReason,
+        crossover_speed_mps: Option<f64>,
+        equilibrium_speed_mps: Option<f64>,
+    ) -> Summary;
 }
 
 /// What a run amounts to: top speed, time and distance to 60 and 100 km/h, peak

@@ -106,6 +106,10 @@ impl Record for Tally {
     fn friction_to_power_mps(&self) -> Option<f64> {
         self.friction_to_power_mps
     }
+
+    fn summary(&self, stop: StopReason, crossover: Option<f64>, uf: Option<f64>) -> Summary {
+        self.summarise(stop, crossover, uf)
+    }
 }
 
 impl Record for Trajectory {
@@ -123,5 +127,9 @@ impl Record for Trajectory {
             .windows(2)
             .position(|w| w[0] == Limit::Friction && w[1] == Limit::Power)
             .map(|i| self.speed_mps[i + 1])
+    }
+
+    fn summary(&self, stop: StopReason, crossover: Option<f64>, uf: Option<f64>) -> Summary {
+        self.summarise(stop, crossover, uf)
     }
 }

@@ -36,6 +36,7 @@ use crate::model::dynamics::road::Road;
 use crate::model::dynamics::vehicle::Vehicle;
 use crate::model::dynamics::{Driver, Scenario};
 use crate::model::error::ModelError;
+use crate::model::numeric::round_half_away;
 
 use super::rule::SteadyState;
 
@@ -254,7 +255,7 @@ pub fn run_platoon(
             return Err(ModelError::Cancelled);
         }
         // The leader's next state (Eq 24–25 when it moves under its dynamics).
-        let t_next = ((k + 1) as f64 * dt * 1e9).round() / 1e9;
+        let t_next = round_half_away((k + 1) as f64 * dt * 1e9) / 1e9;
         let under_dynamics = |d: &Dynamics, desired: f64| {
             let a = d.max_accel_mps2(v[0], x[0]);
             let u = (v[0] + a * dt).max(0.0);
