@@ -130,6 +130,18 @@ pub fn parse_json<T: DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
     serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
 }
 
+/// [`parse_json`] of a body already parsed, read in place: the same checks (the wording of
+/// an error may differ; `/v1/batch` sends an item that fails here through the router).
+///
+/// # Errors
+/// [`ApiError::Invalid`] naming the field for data that does not fit `T`.
+pub fn parse_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, ApiError> {
+    if let Some(e) = misplaced_array(value, None, &mut String::new()) {
+        return Err(ApiError::Invalid(vec![e]));
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
+}
+
 /// A JSON body extractor that checks the content type and answers in problem+json.
 #[derive(Debug, Clone)]
 pub struct ApiJson<T>(pub T);

@@ -23,9 +23,12 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
+use crate::http::endpoints::equilibrium;
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::parse_json;
+use crate::http::extract::{parse_json, parse_value};
+use crate::http::scenario::ScenarioRequest;
 use crate::http::state::AppState;
+use crate::model::cancel;
 
 /// The router items are sent to: every endpoint but this one.
 #[derive(Clone)]
@@ -118,43 +121,67 @@ fn line(id: &str, status: u16, content_type: &str, body: &[u8]) -> Bytes {
     out.freeze()
 }
 
-/// One item through the router.
-async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> Bytes {
+/// An item checked: its id, method and path; its body as sent.
+struct Call {
+    id: String,
+    method: Method,
+    url: String,
+    body: Option<serde_json::Value>,
+}
+
+/// The item's call, or the line that answers a bad method or path.
+fn check(n: usize, item: Result<BatchItem, ApiError>) -> Result<Call, Bytes> {
     let default_id = n.to_string();
     let item = match item {
         Ok(i) => i,
-        Err(e) => return problem_line(&default_id, &e),
+        Err(e) => return Err(problem_line(&default_id, &e)),
     };
-    let id = item.id.clone().unwrap_or(default_id);
+    let id = item.id.unwrap_or(default_id);
     let method = match item.method.as_deref().unwrap_or("POST") {
         "POST" => Method::POST,
         "GET" => Method::GET,
         other => {
-            return problem_line(
+            return Err(problem_line(
                 &id,
                 &ApiError::Invalid(vec![FieldError::new(
                     "/method",
                     &format!("must be GET or POST (got {other:?})"),
                 )]),
-            )
+            ))
         }
     };
     if !item.url.starts_with('/') || item.url.starts_with("/v1/batch") {
-        return problem_line(
+        return Err(problem_line(
             &id,
             &ApiError::Invalid(vec![FieldError::new(
                 "/url",
                 "must be a path of this service other than /v1/batch",
             )]),
-        );
+        ));
     }
+    Ok(Call {
+        id,
+        method,
+        url: item.url,
+        body: item.body,
+    })
+}
+
+/// One call through the router.
+async fn route(router: Router, call: Call) -> Bytes {
+    let Call {
+        id,
+        method,
+        url,
+        body,
+    } = call;
     // The answers of one-off items are not stored: a batch of 100 000 would push out the
     // answers that are asked for again (an answer already stored is still served).
     let mut req = Request::builder()
         .method(method)
-        .uri(item.url.as_str())
+        .uri(url.as_str())
         .header(header::CACHE_CONTROL, "no-store");
-    let body = match item.body {
+    let body = match body {
         Some(v) => {
             req = req.header(header::CONTENT_TYPE, "application/json");
             Body::from(serde_json::to_vec(&v).unwrap_or_default())
@@ -185,6 +212,66 @@ async fn answer(router: Router, n: usize, item: Result<BatchItem, ApiError>) -> 
         Ok(b) => line(&id, status, &ctype, &b.to_bytes()),
         Err(e) => problem_line(&id, &ApiError::Internal(e.to_string())),
     }
+}
+
+/// The scenario of a call of `POST /v1/equilibrium` that the router would take as it is: a
+/// body within `limit` bytes that reads as a scenario. Anything else goes through the router.
+fn equilibrium_call(call: &Call, limit: usize) -> Option<ScenarioRequest> {
+    struct Count(usize);
+    impl std::io::Write for Count {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0 += b.len();
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    if call.method != Method::POST || call.url != "/v1/equilibrium" {
+        return None;
+    }
+    let body = call.body.as_ref()?;
+    let mut size = Count(0);
+    serde_json::to_writer(&mut size, body).ok()?;
+    if size.0 > limit {
+        return None;
+    }
+    parse_value(body).ok()
+}
+
+/// The lines of a chunk of items, in order. A call of `POST /v1/equilibrium` is answered
+/// here by the endpoint's own code ([`equilibrium::answer`], under the same checks: the same
+/// bytes, a test holds them equal) without the router's request, response and cache key; a
+/// call that fails there, or whose run is long, goes through the router as every other call
+/// does (so its error, or its run on the blocking pool, is the endpoint's).
+async fn answer_chunk(
+    state: AppState,
+    router: Router,
+    chunk: Vec<(usize, Result<BatchItem, ApiError>)>,
+) -> Bytes {
+    let limit = state.settings.body_limit;
+    let mut out = BytesMut::new();
+    for (i, item) in chunk {
+        let call = match check(i + 1, item) {
+            Ok(call) => call,
+            Err(l) => {
+                out.extend_from_slice(&l);
+                continue;
+            }
+        };
+        // As the endpoint does: a short run here, a long one stops at its first check.
+        let direct = equilibrium_call(&call, limit)
+            .and_then(|req| cancel::short_only(|| equilibrium::answer(&state, &req)).ok());
+        let l = match direct {
+            Some((body, ctype)) => {
+                metrics::counter!("batch_items_direct_total").increment(1);
+                line(&call.id, 200, ctype, &body)
+            }
+            None => route(router.clone(), call).await,
+        };
+        out.extend_from_slice(&l);
+    }
+    out.freeze()
 }
 
 /// The NDJSON lines of a streamed body, each parsed as an item; a line over [`MAX_LINE`] or
@@ -333,14 +420,11 @@ async fn post_batch(
             // Each chunk on a task of its own, so that both workers share the parsing,
             // routing and computing; its items one after the other, their lines sent as one
             // piece. Aborted if the batch is dropped (the client went away).
-            let r = router.clone();
-            AbortOnDrop(tokio::spawn(async move {
-                let mut out = BytesMut::new();
-                for (i, item) in chunk {
-                    out.extend_from_slice(&answer(r.clone(), i + 1, item).await);
-                }
-                out.freeze()
-            }))
+            AbortOnDrop(tokio::spawn(answer_chunk(
+                state.clone(),
+                router.clone(),
+                chunk,
+            )))
         })
         .buffered(IN_FLIGHT)
         .map(Ok::<_, std::convert::Infallible>);

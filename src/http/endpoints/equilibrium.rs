@@ -86,23 +86,29 @@ async fn post_equilibrium(
         req,
         &headers,
         Hand::ShortInline,
-        |state, req| {
-            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-            let criterion = resolved.equilibrium_criterion()?;
-            let e = equilibrium(&resolved.scenario, criterion)
-                .map_err(|e| ApiError::from_model_at("", e))?;
-            to_json(&EquilibriumResponse {
-                vehicle: VehicleRef::from(&resolved),
-                equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
-                grade_percent: e.grade * 100.0,
-                time_s: e.time_s,
-                distance_m: e.distance_m,
-                reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
-                criterion: e.criterion.into(),
-            })
-        },
+        answer,
     )
     .await
+}
+
+/// The body of the answer to `req` (what a miss computes; `/v1/batch` calls it directly).
+pub(crate) fn answer(
+    state: &AppState,
+    req: &ScenarioRequest,
+) -> Result<(Vec<u8>, &'static str), ApiError> {
+    let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+    let criterion = resolved.equilibrium_criterion()?;
+    let e =
+        equilibrium(&resolved.scenario, criterion).map_err(|e| ApiError::from_model_at("", e))?;
+    to_json(&EquilibriumResponse {
+        vehicle: VehicleRef::from(&resolved),
+        equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
+        grade_percent: e.grade * 100.0,
+        time_s: e.time_s,
+        distance_m: e.distance_m,
+        reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
+        criterion: e.criterion.into(),
+    })
 }
 
 /// The router of this resource.

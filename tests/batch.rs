@@ -1,0 +1,118 @@
+//! `/v1/batch` answers its calls of `POST /v1/equilibrium` with the endpoint's code but not
+//! through the router; here every kind of such call, good and bad, against the endpoint
+//! itself: the same bytes on every line.
+
+mod support;
+
+use axum::http::StatusCode;
+use serde_json::{json, Value};
+use support::*;
+use tower::ServiceExt;
+
+/// Calls of every kind: catalogue vehicles with overrides, published specs under both
+/// physics, grades, surfaces, criteria, smoothing, a rolling start; and those the endpoint
+/// refuses (a typo, a value out of range, an unknown vehicle, a grade it cannot climb, an
+/// array for an object, a body over the limit) or runs on the pool (over 4 096 steps).
+fn bodies() -> Vec<Value> {
+    let specs = json!({"power_kw": 74, "empty_mass_kg": 1225, "body": "hatchback",
+        "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"});
+    let mut all = vec![
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}}),
+        json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 900}}),
+        json!({"vehicle": {"id": "ford-windstar-1998"}, "road": {"grade": {"kind": "constant", "grade_percent": 6}}}),
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}, "road": {"altitude_coefficient": 0.95, "surface": "wet"}}),
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}, "simulation": {"until": {"equilibrium": {"within_kmh": 1.0}}}}),
+        json!({"vehicle": {"id": "honda-accord-1998"}, "simulation": {"initial_speed_kmh": 50, "until": {"equilibrium": {"fraction": 0.98}}}}),
+        json!({"vehicle": {"id": "saturn-sl-1995"}, "driver": {"acceleration_factor": 0.8, "smoothing_alpha": 0.08}}),
+        json!({"vehicle": {"specs": specs}}),
+        json!({"vehicle": {"specs": specs, "physics": {"variant": "extended"}}}),
+        // Refused, each with its own problem.
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}, "raod": {}}),
+        json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": -1}}),
+        json!({"vehicle": {"id": "no-such-car"}}),
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}, "road": {"grade": {"kind": "constant", "grade_percent": 40}}}),
+        json!({"vehicle": [{"id": "dodge-intrepid-1995"}]}),
+        json!({"vehicle": {"id": "dodge-intrepid-1995", "name": "x".repeat(70_000)}}),
+        // Over 4 096 steps: the pool's.
+        json!({"vehicle": {"id": "dodge-intrepid-1995"}, "simulation": {"dt_s": 0.01}}),
+    ];
+    for m in [1000.0, 1333.3, 2500.0] {
+        all.push(json!({"vehicle": {"id": "chevrolet-blazer-1995", "mass_kg": m}}));
+    }
+    all
+}
+
+fn direct_items(metrics: &str) -> u64 {
+    metrics
+        .lines()
+        .find_map(|l| l.strip_prefix("batch_items_direct_total "))
+        .map_or(0, |v| v.trim().parse().unwrap())
+}
+
+#[tokio::test]
+async fn equilibrium_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
+    let bodies = bodies();
+    let mut expected = String::new();
+    let mut statuses = Vec::new();
+    for (i, b) in bodies.iter().enumerate() {
+        let r = post("/v1/equilibrium", b).await;
+        statuses.push(r.status);
+        let mut body = String::from_utf8(r.body).unwrap();
+        if b["vehicle"].is_array() {
+            // Refused as an item already (the batch reads each item whole): the same problem,
+            // its pointer from the item's root.
+            body = body.replace("\"/vehicle", "\"/body/vehicle");
+        }
+        expected += &format!(
+            "{{\"id\":\"{}\",\"status\":{},\"body\":{body}}}\n",
+            i + 1,
+            r.status.as_u16()
+        );
+    }
+    // Answers and refusals both (400 for the body over the test service's 64 KiB is 413).
+    let ok = statuses.iter().filter(|s| **s == StatusCode::OK).count();
+    assert_eq!(ok, 13, "{statuses:?}");
+    assert!(statuses.contains(&StatusCode::PAYLOAD_TOO_LARGE));
+    assert!(statuses.contains(&StatusCode::UNPROCESSABLE_ENTITY));
+    assert!(statuses.contains(&StatusCode::NOT_FOUND));
+
+    let app = service();
+    let before = direct_items(&get_from(&app, "/metrics").await);
+    let ndjson: String = bodies
+        .iter()
+        .map(|b| json!({"url": "/v1/equilibrium", "body": b}).to_string() + "\n")
+        .collect();
+    let r = app
+        .clone()
+        .oneshot(body_request("/v1/batch", "application/x-ndjson", ndjson))
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let got = axum::body::to_bytes(r.into_body(), usize::MAX)
+        .await
+        .unwrap();
+    assert_eq!(String::from_utf8(got.to_vec()).unwrap(), expected);
+    // The 12 short runs answered directly (the 13th, over 4 096 steps, on the pool), none of
+    // the refused calls; other tests of this binary do not batch.
+    let after = direct_items(&get_from(&app, "/metrics").await);
+    assert_eq!(after - before, 12);
+}
+
+async fn get_from(app: &axum::Router, uri: &str) -> String {
+    let r = app
+        .clone()
+        .oneshot(
+            axum::http::Request::get(uri)
+                .body(axum::body::Body::empty())
+                .unwrap(),
+        )
+        .await
+        .unwrap();
+    String::from_utf8(
+        axum::body::to_bytes(r.into_body(), usize::MAX)
+            .await
+            .unwrap()
+            .to_vec(),
+    )
+    .unwrap()
+}
