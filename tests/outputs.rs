@@ -238,3 +238,79 @@ async fn an_arrow_answer_holds_the_json_answers_numbers_bit_for_bit() {
         }
     }
 }
+
+/// The Arrow stream of `body` posted to `uri`: its schema's metadata and its one batch.
+async fn arrow_of(
+    uri: &str,
+    body: &Value,
+) -> (
+    std::collections::HashMap<String, String>,
+    arrow_array::RecordBatch,
+) {
+    let r = send(
+        Request::post(uri)
+            .header(header::CONTENT_TYPE, "application/json")
+            .header(header::ACCEPT, "application/vnd.apache.arrow.stream")
+            .body(Body::from(body.to_string()))
+            .unwrap(),
+    )
+    .await;
+    assert_eq!(r.status, StatusCode::OK);
+    assert_eq!(r.content_type, "application/vnd.apache.arrow.stream");
+    let mut reader =
+        arrow_ipc::reader::StreamReader::try_new(std::io::Cursor::new(r.body), None).unwrap();
+    let meta = reader
+        .schema()
+        .metadata()
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let batch = reader.next().unwrap().unwrap();
+    assert!(reader.next().is_none(), "one record batch");
+    (meta, batch)
+}
+
+#[tokio::test]
+async fn a_platoon_as_arrow_is_the_json_answer_in_long_form_bit_for_bit() {
+    use arrow_array::{Array, Float64Array, StringArray, UInt32Array};
+    let body = json!({"leader": {"kind": "stopped", "until_s": 5, "vehicle": {"id": "honda-accord-1998"}},
+        "followers": [{"vehicle": {"id": "geo-metro-1996"}}, {"vehicle": {"id": "ford-windstar-1998"}, "initial_spacing_m": 30}],
+        "road": {"grade": {"kind": "constant", "grade_percent": 3}}, "duration_s": 30});
+    let j = post("/v1/platoons", &body).await.json();
+    let (meta, batch) = arrow_of("/v1/platoons", &body).await;
+    let t = j["t_s"].as_array().unwrap();
+    let vehicles = j["vehicles"].as_array().unwrap();
+    assert_eq!(batch.num_rows(), t.len() * 3);
+    let column = |name: &str| batch.column_by_name(name).unwrap().clone();
+    let index = column("vehicle");
+    let index = index.as_any().downcast_ref::<UInt32Array>().unwrap();
+    let constraint = column("constraint");
+    let constraint = constraint.as_any().downcast_ref::<StringArray>().unwrap();
+    let others: Value = serde_json::from_str(&meta["vehicles"]).unwrap();
+    for (v, vehicle) in vehicles.iter().enumerate() {
+        let rows = v * t.len()..(v + 1) * t.len();
+        assert!(rows.clone().all(|r| index.value(r) as usize == v));
+        for name in ["x_m", "speed_kmh", "accel_mps2"] {
+            let col = column(name);
+            let col = col.as_any().downcast_ref::<Float64Array>().unwrap();
+            for (k, e) in vehicle[name].as_array().unwrap().iter().enumerate() {
+                let got = col.value(rows.start + k);
+                assert_eq!(got.to_bits(), e.as_f64().unwrap().to_bits(), "{name}[{v}, {k}]");
+            }
+        }
+        let times = column("t_s");
+        let times = times.as_any().downcast_ref::<Float64Array>().unwrap();
+        assert!(t.iter().enumerate().all(|(k, e)| times.value(rows.start + k) == e.as_f64().unwrap()));
+        let names = vehicle["constraint"].as_array().unwrap();
+        assert!(names.iter().enumerate().all(|(k, e)| constraint.value(rows.start + k) == e));
+        // The other fields, as the JSON answer has them.
+        let mut rest = vehicle.clone();
+        for c in ["x_m", "speed_kmh", "accel_mps2", "constraint"] {
+            rest.as_object_mut().unwrap().remove(c);
+        }
+        assert_eq!(others[v], rest);
+    }
+    assert_eq!(others[2]["steps_by_constraint"], vehicles[2]["steps_by_constraint"]);
+    let units: Value = serde_json::from_str(&meta["units"]).unwrap();
+    assert_eq!(units, json!({"vehicle": "", "t_s": "s", "x_m": "m", "speed_kmh": "km/h", "accel_mps2": "m/s²", "constraint": ""}));
+}

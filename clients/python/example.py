@@ -63,6 +63,14 @@ def trajectory_arrow(scenario: dict) -> tuple[pd.DataFrame, dict]:
     return table.to_pandas(), json.loads(meta["summary"])
 
 
+def platoon_arrow(platoon: dict) -> tuple[pd.DataFrame, list]:
+    """A platoon as Arrow: one long table (a row per vehicle and step), the vehicles' other
+    fields in the schema's metadata."""
+    r = post("/v1/platoons", platoon, headers={"accept": "application/vnd.apache.arrow.stream"})
+    table = pa.ipc.open_stream(r.content).read_all()
+    return table.to_pandas(), json.loads(table.schema.metadata[b"vehicles"])
+
+
 def equilibrium_by_grade(vehicle: dict, grades_percent: list[float]) -> pd.DataFrame:
     """Top (or crawl) speed and the time and distance to reach it, one row per grade."""
     rows = []
@@ -126,6 +134,20 @@ def main() -> None:
     except ApiError as e:
         print(f"\nRefused as expected: {e}")
         assert e.problem["errors"][0]["pointer"] == "/vehicle/mass_kg"
+    # A platoon discharging behind a leader stopped for 5 s: Arrow in long form, the JSON's
+    # very numbers; a polars or DuckDB user groups it by `vehicle`.
+    queue = {"leader": {"kind": "stopped", "until_s": 5, "vehicle": accord["vehicle"]},
+             "followers": [{"vehicle": {"id": "geo-metro-1996"}}] * 3, "duration_s": 30}
+    long, vehicles = platoon_arrow(queue)
+    as_json = post("/v1/platoons", queue).json()
+    for i, v in enumerate(as_json["vehicles"]):
+        rows = long[long.vehicle == i].reset_index(drop=True)
+        for name in ("x_m", "speed_kmh", "accel_mps2", "constraint"):
+            assert rows[name].tolist() == v[name], (i, name)
+        assert rows.t_s.tolist() == as_json["t_s"]
+        assert vehicles[i]["peak_decel_mps2"] == v["peak_decel_mps2"]
+    print(f"\nPlatoon as Arrow: {len(long)} rows, the last follower at "
+          f"{long[long.vehicle == 3].speed_kmh.iloc[-1]:.1f} km/h after 30 s")
     # A fleet: the development table of real cars, the extended physics against the paper's.
     cars = pd.read_csv(pathlib.Path(__file__).resolve().parents[2] / "tests/fleet/fleet-dev.csv")
     ext, paper = fleet_predictions(cars), fleet_predictions(cars, "paper")

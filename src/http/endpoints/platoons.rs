@@ -9,7 +9,8 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, VehicleRef};
+use crate::http::common::{to_json, Format, VehicleRef, ARROW_STREAM};
+use crate::http::encode::arrow::{self, Column};
 use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
@@ -150,7 +151,7 @@ pub struct PlatoonResponse {
     pub vehicles: Vec<PlatoonVehicle>,
 }
 
-fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static str), ApiError> {
+fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, ApiError> {
     let dt = check_in("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
     let duration = check_in("/duration_s", req.duration_s, 1e-9, 3600.0)?;
     if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
@@ -331,10 +332,54 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
             steps_by_constraint: by,
         });
     }
-    to_json(&PlatoonResponse {
+    Ok(PlatoonResponse {
         t_s: run.t_s,
         vehicles: out,
     })
+}
+
+/// A platoon as one Arrow table in long form, a row per vehicle and step: `vehicle` (0 the
+/// leader, then the followers in order), `t_s`, `x_m`, `speed_kmh`, `accel_mps2`,
+/// `constraint`, the JSON answer's values; each vehicle's other fields (role, vehicle,
+/// car-following parameters, least spacing, strongest deceleration, steps by constraint) as
+/// the JSON array `vehicles` in the schema's metadata.
+fn platoon_arrow(p: &PlatoonResponse) -> Result<Vec<u8>, ApiError> {
+    let n = p.t_s.len() * p.vehicles.len();
+    let (mut index, mut t) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut x, mut speed, mut accel) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    let mut constraint = Vec::with_capacity(n);
+    let mut others = Vec::with_capacity(p.vehicles.len());
+    for (j, v) in p.vehicles.iter().enumerate() {
+        let j = u32::try_from(j).map_err(|e| ApiError::Internal(e.to_string()))?;
+        index.extend(std::iter::repeat_n(j, p.t_s.len()));
+        t.extend_from_slice(&p.t_s);
+        x.extend_from_slice(&v.x_m);
+        speed.extend_from_slice(&v.speed_kmh);
+        accel.extend_from_slice(&v.accel_mps2);
+        constraint.extend(v.constraint.iter().map(String::as_str));
+        let mut o = serde_json::to_value(v).map_err(|e| ApiError::Internal(e.to_string()))?;
+        if let Some(o) = o.as_object_mut() {
+            for column in ["x_m", "speed_kmh", "accel_mps2", "constraint"] {
+                o.remove(column);
+            }
+        }
+        others.push(o);
+    }
+    arrow::table_body(
+        vec![
+            Column::Index("vehicle", index),
+            Column::Numbers("t_s", t),
+            Column::Numbers("x_m", x),
+            Column::Numbers("speed_kmh", speed),
+            Column::Numbers("accel_mps2", accel),
+            Column::Text("constraint", constraint),
+        ],
+        vec![("vehicles", serde_json::Value::Array(others).to_string())],
+    )
 }
 
 /// A platoon on one lane: the leader moves as given (its maximum acceleration, stopped
@@ -344,16 +389,32 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<(Vec<u8>, &'static 
 /// Eq 30–33), and the collision-avoidance speed behind a slower leader (Eq 3–4, never
 /// closer than the jam spacing). Per vehicle: columns of position, speed, acceleration and
 /// the constraint that set each step. Vehicles × steps is bounded (10 × the step limit).
+/// With `Accept: application/vnd.apache.arrow.stream`, one Arrow table in long form (a row
+/// per vehicle and step, `vehicle` 0 the leader; the other fields as schema metadata).
 #[utoipa::path(post, path = "/v1/platoons", tag = "models",
     request_body(content = PlatoonRequest, content_type = "application/json"),
     responses((status = 200, description = "The platoon's run", body = PlatoonResponse,
+        content(
+            (PlatoonResponse = "application/json"),
+            (String = "application/vnd.apache.arrow.stream")
+        ),
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_platoon(
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
-    cached_request(&state, "platoon", req, &headers, Hand::Pool, platoon).await
+    if Format::negotiate(&headers) == Format::Arrow {
+        cached_request(&state, "platoon|Arrow", req, &headers, Hand::Pool, |state, req| {
+            Ok((platoon_arrow(&platoon(state, req)?)?, ARROW_STREAM))
+        })
+        .await
+    } else {
+        cached_request(&state, "platoon", req, &headers, Hand::Pool, |state, req| {
+            to_json(&platoon(state, req)?)
+        })
+        .await
+    }
 }
 
 /// The router of this resource.
