@@ -295,14 +295,24 @@ async fn a_platoon_as_arrow_is_the_json_answer_in_long_form_bit_for_bit() {
             let col = col.as_any().downcast_ref::<Float64Array>().unwrap();
             for (k, e) in vehicle[name].as_array().unwrap().iter().enumerate() {
                 let got = col.value(rows.start + k);
-                assert_eq!(got.to_bits(), e.as_f64().unwrap().to_bits(), "{name}[{v}, {k}]");
+                assert_eq!(
+                    got.to_bits(),
+                    e.as_f64().unwrap().to_bits(),
+                    "{name}[{v}, {k}]"
+                );
             }
         }
         let times = column("t_s");
         let times = times.as_any().downcast_ref::<Float64Array>().unwrap();
-        assert!(t.iter().enumerate().all(|(k, e)| times.value(rows.start + k) == e.as_f64().unwrap()));
+        assert!(t
+            .iter()
+            .enumerate()
+            .all(|(k, e)| times.value(rows.start + k) == e.as_f64().unwrap()));
         let names = vehicle["constraint"].as_array().unwrap();
-        assert!(names.iter().enumerate().all(|(k, e)| constraint.value(rows.start + k) == e));
+        assert!(names
+            .iter()
+            .enumerate()
+            .all(|(k, e)| constraint.value(rows.start + k) == e));
         // The other fields, as the JSON answer has them.
         let mut rest = vehicle.clone();
         for c in ["x_m", "speed_kmh", "accel_mps2", "constraint"] {
@@ -310,7 +320,91 @@ async fn a_platoon_as_arrow_is_the_json_answer_in_long_form_bit_for_bit() {
         }
         assert_eq!(others[v], rest);
     }
-    assert_eq!(others[2]["steps_by_constraint"], vehicles[2]["steps_by_constraint"]);
+    assert_eq!(
+        others[2]["steps_by_constraint"],
+        vehicles[2]["steps_by_constraint"]
+    );
     let units: Value = serde_json::from_str(&meta["units"]).unwrap();
-    assert_eq!(units, json!({"vehicle": "", "t_s": "s", "x_m": "m", "speed_kmh": "km/h", "accel_mps2": "m/s²", "constraint": ""}));
+    assert_eq!(
+        units,
+        json!({"vehicle": "", "t_s": "s", "x_m": "m", "speed_kmh": "km/h", "accel_mps2": "m/s²", "constraint": ""})
+    );
+}
+
+#[tokio::test]
+async fn fleet_predictions_as_arrow_are_the_csv_answer_cell_for_cell() {
+    use arrow_array::{Array, Float64Array, StringArray};
+    // The development table eight times over: 608 rows, three record batches.
+    let table = include_str!("fleet/fleet-dev.csv");
+    let (head, rows) = table.split_once('\n').unwrap();
+    let body = format!("{head}\n{}", rows.repeat(8));
+    let request = |accept: &str| {
+        Request::post("/v1/fleet/predictions")
+            .header(header::CONTENT_TYPE, "text/csv")
+            .header(header::ACCEPT, accept)
+            .body(Body::from(body.clone()))
+            .unwrap()
+    };
+    let csv = send(request("text/csv")).await;
+    assert_eq!(csv.status, StatusCode::OK);
+    let csv = String::from_utf8(csv.body).unwrap();
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let names: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let records: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(records.len(), 608);
+
+    let r = send(request("application/vnd.apache.arrow.stream")).await;
+    assert_eq!(r.status, StatusCode::OK);
+    assert_eq!(r.content_type, "application/vnd.apache.arrow.stream");
+    let reader =
+        arrow_ipc::reader::StreamReader::try_new(std::io::Cursor::new(r.body), None).unwrap();
+    let batches: Vec<_> = reader.map(Result::unwrap).collect();
+    assert_eq!(batches.len(), 3, "a batch per 256 rows");
+    let mut k = 0;
+    let mut nulls = 0;
+    for batch in &batches {
+        let fields: Vec<&str> = batch
+            .schema_ref()
+            .fields()
+            .iter()
+            .map(|f| f.name().as_str())
+            .collect();
+        assert_eq!(fields, names);
+        for i in 0..batch.num_rows() {
+            for (c, name) in names.iter().enumerate() {
+                let cell = &records[k][c];
+                let col = batch.column(c);
+                if let Some(f) = col.as_any().downcast_ref::<Float64Array>() {
+                    if cell.is_empty() {
+                        assert!(f.is_null(i), "{name} of row {k}");
+                        nulls += 1;
+                    } else {
+                        assert_eq!(
+                            f.value(i).to_bits(),
+                            cell.parse::<f64>().unwrap().to_bits(),
+                            "{name} of row {k}"
+                        );
+                    }
+                } else {
+                    let s = col.as_any().downcast_ref::<StringArray>().unwrap();
+                    assert_eq!(
+                        if s.is_null(i) { "" } else { s.value(i) },
+                        cell,
+                        "{name} of row {k}"
+                    );
+                }
+            }
+            k += 1;
+        }
+    }
+    assert_eq!(k, 608);
+    assert!(
+        nulls > 0,
+        "cars without a crossover or a 0–100 time: nulls, as the CSV's empty cells"
+    );
 }

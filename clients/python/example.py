@@ -151,6 +151,13 @@ def main() -> None:
     # A fleet: the development table of real cars, the extended physics against the paper's.
     cars = pd.read_csv(pathlib.Path(__file__).resolve().parents[2] / "tests/fleet/fleet-dev.csv")
     ext, paper = fleet_predictions(cars), fleet_predictions(cars, "paper")
+    # The same rows as Arrow (a record batch per 256 rows): the CSV's very values.
+    r = session.post(f"{BASE}/v1/fleet/predictions", data=cars.to_csv(index=False).encode(),
+                     headers={"Content-Type": "text/csv", "Accept": "application/vnd.apache.arrow.stream"},
+                     timeout=120)
+    as_arrow = pa.ipc.open_stream(r.content).read_all().to_pandas()
+    for name in ("t0_100_s", "vmax_kmh", "mass_kg", "crossover_kmh"):
+        assert as_arrow[name].equals(ext[name]), name
     assert len(ext) == len(cars) and (ext["id"] == cars["db_id"]).all()
     err = lambda p: (p["t0_100_s"] - cars["t0_100_s"]).abs() / cars["t0_100_s"] * 100
     by_drive = pd.DataFrame({"extended": err(ext), "paper": err(paper), "drive": cars["wheel_drive"]})

@@ -26,6 +26,8 @@ pub fn unit_of(name: &str) -> &'static str {
         Some("mps2") => "m/s²",
         Some("percent") => "%",
         Some("n") => "N",
+        Some("kg") => "kg",
+        Some("m2") => "m²",
         _ => "",
     }
 }
@@ -96,15 +98,105 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
 pub enum Column<'a> {
     /// f64 values.
     Numbers(&'a str, Vec<f64>),
+    /// f64 values or none (null).
+    MaybeNumbers(&'a str, Vec<Option<f64>>),
     /// Non-negative integers (an index).
     Index(&'a str, Vec<u32>),
     /// Strings.
     Text(&'a str, Vec<&'a str>),
+    /// Strings or none (null).
+    MaybeText(&'a str, Vec<Option<&'a str>>),
 }
 
-/// The IPC stream of one record batch of `columns` (of one length), each column's unit (by
-/// its name, [`unit_of`]) in its field's metadata and all of them under `units`, with
-/// `metadata` (JSON texts) on the schema.
+impl Column<'_> {
+    /// Its name, Arrow type and whether it may hold nulls.
+    fn kind(&self) -> (&str, DataType, bool) {
+        match self {
+            Self::Numbers(n, _) => (n, DataType::Float64, false),
+            Self::MaybeNumbers(n, _) => (n, DataType::Float64, true),
+            Self::Index(n, _) => (n, DataType::UInt32, false),
+            Self::Text(n, _) => (n, DataType::Utf8, false),
+            Self::MaybeText(n, _) => (n, DataType::Utf8, true),
+        }
+    }
+
+    fn into_array(self) -> ArrayRef {
+        match self {
+            Self::Numbers(_, v) => Arc::new(Float64Array::from(v)),
+            Self::MaybeNumbers(_, v) => Arc::new(Float64Array::from(v)),
+            Self::Index(_, v) => Arc::new(UInt32Array::from(v)),
+            Self::Text(_, v) => Arc::new(StringArray::from(v)),
+            Self::MaybeText(_, v) => Arc::new(StringArray::from(v)),
+        }
+    }
+}
+
+/// An Arrow IPC stream written a record batch at a time (for answers streamed in chunks):
+/// the schema first, then each batch's bytes as it is written, then the end marker.
+pub struct TableStream {
+    schema: Arc<Schema>,
+    writer: StreamWriter<Vec<u8>>,
+}
+
+impl TableStream {
+    /// A stream of batches shaped as `columns` (their values are not written), each column's
+    /// unit (by its name, [`unit_of`]) in its field's metadata and all of them under `units`,
+    /// with `metadata` (JSON texts) on the schema; and the schema's bytes.
+    ///
+    /// # Errors
+    /// 500 if Arrow refuses the schema (it does not).
+    pub fn new(
+        columns: &[Column<'_>],
+        metadata: Vec<(&str, String)>,
+    ) -> Result<(Self, Vec<u8>), ApiError> {
+        let mut units = serde_json::Map::new();
+        let fields: Vec<Field> = columns
+            .iter()
+            .map(|c| {
+                let (name, data_type, nullable) = c.kind();
+                let unit = unit_of(name);
+                units.insert(name.into(), unit.into());
+                let meta = HashMap::from([("unit".to_owned(), unit.to_owned())]);
+                Field::new(name, data_type, nullable).with_metadata(meta)
+            })
+            .collect();
+        let mut meta: HashMap<String, String> = metadata
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect();
+        meta.insert(
+            "units".to_owned(),
+            serde_json::Value::Object(units).to_string(),
+        );
+        let schema = Arc::new(Schema::new_with_metadata(fields, meta));
+        let mut writer = StreamWriter::try_new(Vec::new(), &schema).map_err(internal)?;
+        let head = std::mem::take(writer.get_mut());
+        Ok((Self { schema, writer }, head))
+    }
+
+    /// The bytes of one record batch of `columns` (of one length, as the schema has them).
+    ///
+    /// # Errors
+    /// 500 if Arrow refuses the batch (columns of other kinds or lengths: a bug).
+    pub fn batch(&mut self, columns: Vec<Column<'_>>) -> Result<Vec<u8>, ApiError> {
+        let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::into_array).collect();
+        let batch = RecordBatch::try_new(self.schema.clone(), arrays).map_err(internal)?;
+        self.writer.write(&batch).map_err(internal)?;
+        Ok(std::mem::take(self.writer.get_mut()))
+    }
+
+    /// The end of the stream's bytes.
+    ///
+    /// # Errors
+    /// 500 if Arrow cannot end it (it can).
+    pub fn finish(mut self) -> Result<Vec<u8>, ApiError> {
+        self.writer.finish().map_err(internal)?;
+        Ok(std::mem::take(self.writer.get_mut()))
+    }
+}
+
+/// The IPC stream of one record batch of `columns` (of one length), as [`TableStream`] writes
+/// it.
 ///
 /// # Errors
 /// 500 if Arrow refuses the batch (columns of different lengths: a bug).
@@ -112,45 +204,8 @@ pub fn table_body(
     columns: Vec<Column<'_>>,
     metadata: Vec<(&str, String)>,
 ) -> Result<Vec<u8>, ApiError> {
-    let mut fields = Vec::with_capacity(columns.len());
-    let mut arrays: Vec<ArrayRef> = Vec::with_capacity(columns.len());
-    let mut units = serde_json::Map::new();
-    let mut bytes = 512;
-    for column in columns {
-        let (name, data_type, array): (&str, DataType, ArrayRef) = match column {
-            Column::Numbers(name, v) => {
-                bytes += v.len() * 8;
-                (name, DataType::Float64, Arc::new(Float64Array::from(v)))
-            }
-            Column::Index(name, v) => {
-                bytes += v.len() * 4;
-                (name, DataType::UInt32, Arc::new(UInt32Array::from(v)))
-            }
-            Column::Text(name, v) => {
-                bytes += v.iter().map(|s| s.len() + 4).sum::<usize>();
-                (name, DataType::Utf8, Arc::new(StringArray::from(v)))
-            }
-        };
-        let unit = unit_of(name);
-        units.insert(name.into(), unit.into());
-        let meta = HashMap::from([("unit".to_owned(), unit.to_owned())]);
-        fields.push(Field::new(name, data_type, false).with_metadata(meta));
-        arrays.push(array);
-    }
-    let mut meta: HashMap<String, String> = metadata
-        .into_iter()
-        .map(|(k, v)| (k.to_owned(), v))
-        .collect();
-    meta.insert(
-        "units".to_owned(),
-        serde_json::Value::Object(units).to_string(),
-    );
-    let schema = Arc::new(Schema::new_with_metadata(fields, meta));
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(internal)?;
-    let mut out = Vec::with_capacity(bytes);
-    let mut writer = StreamWriter::try_new(&mut out, &schema).map_err(internal)?;
-    writer.write(&batch).map_err(internal)?;
-    writer.finish().map_err(internal)?;
-    drop(writer);
+    let (mut stream, mut out) = TableStream::new(&columns, metadata)?;
+    out.extend_from_slice(&stream.batch(columns)?);
+    out.extend_from_slice(&stream.finish()?);
     Ok(out)
 }

@@ -17,7 +17,9 @@ use std::time::Duration;
 use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::fleet_rows::{columns, parse_row, OUTPUT_HEADER};
+use super::fleet_rows::{arrow_columns, columns, parse_row, PredictionRow, OUTPUT_HEADER};
+use crate::http::common::{Format, ARROW_STREAM};
+use crate::http::encode::arrow::TableStream;
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
 use crate::http::scenario::physics::SurfaceName;
@@ -68,7 +70,11 @@ pub struct FleetQuery {
     request_body(content = String, content_type = "text/csv",
         example = json!("db_id,fuel,power_kw,rpm_at_pmax,wheel_drive,transmission,carbody,width_m,height_m,empty_mass_kg,final_drive,gear_ratios,r_dyn_mm\n1,petrol,74,6000,front,manual,hatchback,1.76,1.51,1225,4.06,[3.55- 1.9- 1.31- 0.97- 0.82],306.7\n")),
     responses(
-        (status = 200, description = "One row per input row, in order", content_type = "text/csv", body = String),
+        (status = 200, description = "One row per input row, in order (CSV, or with `Accept: application/vnd.apache.arrow.stream` an Arrow IPC stream of the same columns, a record batch per chunk of rows)",
+            content(
+                (String = "text/csv"),
+                (String = "application/vnd.apache.arrow.stream")
+            )),
         crate::http::responses::BodyErrors,
     ))]
 async fn post_fleet_predictions(
@@ -77,6 +83,7 @@ async fn post_fleet_predictions(
     req: Request,
 ) -> Result<Response, ApiError> {
     let ctype = crate::http::extract::media_type(req.headers());
+    let arrow = Format::negotiate(req.headers()) == Format::Arrow;
     if ctype != "text/csv" {
         return Err(ApiError::UnsupportedMediaType(format!(
             "{ctype} (this endpoint takes text/csv)"
@@ -112,34 +119,58 @@ async fn post_fleet_predictions(
     // Pass 2: read the rows again and answer them a chunk at a time.
     let max_steps = settings.max_steps;
     let reader = csv_reader(body);
-    let head = Bytes::from(format!("{OUTPUT_HEADER}\n"));
-    let state0 = Some((reader, checked.columns.clone(), Some(head)));
+    let (encoder, head) = if arrow {
+        let (stream, head) = TableStream::new(&arrow_columns(&[]), Vec::new())?;
+        (Encoder::Arrow(stream), head)
+    } else {
+        (Encoder::Csv, format!("{OUTPUT_HEADER}\n").into_bytes())
+    };
+    let state0 = Some((
+        reader,
+        checked.columns.clone(),
+        Some(Bytes::from(head)),
+        encoder,
+    ));
     let chunks = stream::unfold(state0, move |st| {
         let road = road.clone();
         async move {
-            let (mut reader, cols, head) = st?;
+            let (mut reader, cols, head, mut encoder) = st?;
             if let Some(h) = head {
-                return Some((Ok::<_, std::io::Error>(h), Some((reader, cols, None))));
+                return Some((
+                    Ok::<_, std::io::Error>(h),
+                    Some((reader, cols, None, encoder)),
+                ));
             }
             let job = tokio::task::spawn_blocking(move || {
-                let mut out = String::new();
                 let mut record = csv::StringRecord::new();
+                let mut rows = Vec::with_capacity(CHUNK_ROWS);
                 let mut n = 0;
                 while n < CHUNK_ROWS && reader.read_record(&mut record).unwrap_or(false) {
                     let line = record.position().map_or(0, csv::Position::line);
                     if let Ok(row) = parse_row(&record, &cols, line, physics) {
-                        row.predict(&road, max_steps).write_csv(&mut out);
+                        rows.push(row);
                     }
                     n += 1;
                 }
-                (reader, cols, out, n)
+                let predicted: Vec<_> = rows.iter().map(|r| r.predict(&road, max_steps)).collect();
+                let out = encoder.rows(&predicted);
+                (reader, cols, encoder, out, n)
             });
-            let (reader, cols, out, n) = job.await.ok()?;
+            let (reader, cols, encoder, out, n) = job.await.ok()?;
             if n == 0 {
-                return None;
+                // The end: Arrow's end-of-stream marker, then nothing.
+                return match encoder {
+                    Encoder::Arrow(stream) => {
+                        Some((stream.finish().map(Bytes::from).map_err(io), None))
+                    }
+                    Encoder::Csv => None,
+                };
             }
             metrics::counter!("fleet_rows_total").increment(n as u64);
-            Some((Ok(Bytes::from(out)), Some((reader, cols, None))))
+            Some((
+                out.map(Bytes::from).map_err(io),
+                Some((reader, cols, None, encoder)),
+            ))
         }
     });
     // Fused: the compression layer polls once more after the end.
@@ -147,7 +178,11 @@ async fn post_fleet_predictions(
     let h = res.headers_mut();
     h.insert(
         header::CONTENT_TYPE,
-        HeaderValue::from_static("text/csv; charset=utf-8; header=present"),
+        if arrow {
+            HeaderValue::from_static(ARROW_STREAM)
+        } else {
+            HeaderValue::from_static("text/csv; charset=utf-8; header=present")
+        },
     );
     if !checked.ignored.is_empty() {
         if let Ok(v) = HeaderValue::from_str(&checked.ignored.join(",")) {
@@ -161,6 +196,35 @@ async fn post_fleet_predictions(
 }
 
 type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
+
+/// How answer rows are written: CSV lines, or Arrow record batches of one stream.
+enum Encoder {
+    Csv,
+    Arrow(TableStream),
+}
+
+impl Encoder {
+    /// The bytes of a chunk of answer rows.
+    fn rows(&mut self, rows: &[PredictionRow<'_>]) -> Result<Vec<u8>, ApiError> {
+        match self {
+            Self::Csv => {
+                let mut out = String::new();
+                for row in rows {
+                    row.write_csv(&mut out);
+                }
+                Ok(out.into_bytes())
+            }
+            Self::Arrow(stream) => {
+                let cells: Vec<_> = rows.iter().map(PredictionRow::cells).collect();
+                stream.batch(arrow_columns(&cells))
+            }
+        }
+    }
+}
+
+fn io(e: ApiError) -> std::io::Error {
+    std::io::Error::other(e.to_string())
+}
 
 fn csv_reader(body: Bytes) -> CsvReader {
     csv::ReaderBuilder::new()

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
+use crate::http::encode::arrow::Column;
 use crate::http::error::{ApiError, FieldError};
 use crate::model::dynamics::extended::DrivenAxle;
 use crate::model::dynamics::road::Road;
@@ -324,44 +325,80 @@ impl FleetRow {
     }
 }
 
+/// The values of an answer row, in the order of [`OUTPUT_HEADER`]; numbers to 4 decimals,
+/// none where there is no value.
+pub struct Cells<'a> {
+    /// The row's id.
+    pub id: &'a str,
+    /// `t0_100_s`, `vmax_kmh`, `t0_60mph_s`, `x0_100_m`, `crossover_kmh`.
+    pub predicted: [Option<f64>; 5],
+    /// `paper` or `extended`.
+    pub physics: &'static str,
+    /// `mass_kg`, `frontal_area_m2`, `drag_coefficient`, `tractive_axle_fraction`,
+    /// `efficiency`.
+    pub inputs: [f64; 5],
+    /// Where the gearing came from.
+    pub gearing: &'static str,
+    /// Why a value is missing.
+    pub note: Option<&'a str>,
+}
+
 impl PredictionRow<'_> {
+    /// The row's values.
+    pub fn cells(&self) -> Cells<'_> {
+        let four = |v: f64| (v * 1e4).round() / 1e4;
+        let p = self.prediction.as_ref().ok();
+        let s = self.row.vehicle.spec();
+        Cells {
+            id: &self.row.id,
+            predicted: [
+                p.and_then(|p| p.t0_100_s),
+                p.map(|p| p.vmax_kmh),
+                p.and_then(|p| p.t0_60mph_s),
+                p.and_then(|p| p.x0_100_m),
+                p.and_then(|p| p.crossover_kmh),
+            ]
+            .map(|v| v.map(four)),
+            physics: match self.row.physics {
+                Physics::Paper => "paper",
+                Physics::Extended => "extended",
+            },
+            inputs: [
+                s.mass_kg,
+                s.frontal_area_m2,
+                s.drag_coefficient,
+                s.tractive_axle_fraction,
+                s.efficiency,
+            ]
+            .map(four),
+            gearing: self.row.gearing,
+            note: match &self.prediction {
+                Err(e) => Some(e),
+                Ok(p) if p.t0_100_s.is_none() => Some("100 km/h is above the top speed"),
+                Ok(_) => None,
+            },
+        }
+    }
+
     /// Appends the answer row (numbers to 4 decimals; empty where there is no value).
     pub fn write_csv(&self, out: &mut String) {
-        let num = |out: &mut String, v: Option<f64>| {
+        let c = self.cells();
+        out.push_str(&csv_text(c.id));
+        for v in c.predicted {
             out.push(',');
             if let Some(v) = v {
-                let _ = write!(out, "{}", (v * 1e4).round() / 1e4);
+                let _ = write!(out, "{v}");
             }
-        };
-        out.push_str(&csv_text(&self.row.id));
-        let p = self.prediction.as_ref().ok();
-        num(out, p.and_then(|p| p.t0_100_s));
-        num(out, p.map(|p| p.vmax_kmh));
-        num(out, p.and_then(|p| p.t0_60mph_s));
-        num(out, p.and_then(|p| p.x0_100_m));
-        num(out, p.and_then(|p| p.crossover_kmh));
-        out.push_str(match self.row.physics {
-            Physics::Paper => ",paper",
-            Physics::Extended => ",extended",
-        });
-        let s = self.row.vehicle.spec();
-        for v in [
-            s.mass_kg,
-            s.frontal_area_m2,
-            s.drag_coefficient,
-            s.tractive_axle_fraction,
-            s.efficiency,
-        ] {
-            num(out, Some(v));
         }
         out.push(',');
-        out.push_str(self.row.gearing);
-        out.push(',');
-        match &self.prediction {
-            Err(e) => out.push_str(&csv_text(e)),
-            Ok(p) if p.t0_100_s.is_none() => out.push_str("100 km/h is above the top speed"),
-            Ok(_) => {}
+        out.push_str(c.physics);
+        for v in c.inputs {
+            let _ = write!(out, ",{v}");
         }
+        out.push(',');
+        out.push_str(c.gearing);
+        out.push(',');
+        out.push_str(&c.note.map(csv_text).unwrap_or_default());
         out.push('\n');
     }
 }
@@ -373,4 +410,36 @@ fn csv_text(s: &str) -> String {
     } else {
         s.to_owned()
     }
+}
+
+/// Answer rows as Arrow columns, named and ordered as [`OUTPUT_HEADER`]: text, numbers (null
+/// where the CSV cell is empty), the same values as the CSV's cells.
+pub fn arrow_columns<'a>(cells: &[Cells<'a>]) -> Vec<Column<'a>> {
+    let names: Vec<&'static str> = OUTPUT_HEADER.split(',').collect();
+    let mut columns = vec![Column::Text(names[0], cells.iter().map(|c| c.id).collect())];
+    for i in 0..5 {
+        columns.push(Column::MaybeNumbers(
+            names[1 + i],
+            cells.iter().map(|c| c.predicted[i]).collect(),
+        ));
+    }
+    columns.push(Column::Text(
+        names[6],
+        cells.iter().map(|c| c.physics).collect(),
+    ));
+    for i in 0..5 {
+        columns.push(Column::Numbers(
+            names[7 + i],
+            cells.iter().map(|c| c.inputs[i]).collect(),
+        ));
+    }
+    columns.push(Column::Text(
+        names[12],
+        cells.iter().map(|c| c.gearing).collect(),
+    ));
+    columns.push(Column::MaybeText(
+        names[13],
+        cells.iter().map(|c| c.note).collect(),
+    ));
+    columns
 }

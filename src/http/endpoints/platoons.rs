@@ -405,14 +405,24 @@ async fn post_platoon(
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
     if Format::negotiate(&headers) == Format::Arrow {
-        cached_request(&state, "platoon|Arrow", req, &headers, Hand::Pool, |state, req| {
-            Ok((platoon_arrow(&platoon(state, req)?)?, ARROW_STREAM))
-        })
+        cached_request(
+            &state,
+            "platoon|Arrow",
+            req,
+            &headers,
+            Hand::Pool,
+            |state, req| Ok((platoon_arrow(&platoon(state, req)?)?, ARROW_STREAM)),
+        )
         .await
     } else {
-        cached_request(&state, "platoon", req, &headers, Hand::Pool, |state, req| {
-            to_json(&platoon(state, req)?)
-        })
+        cached_request(
+            &state,
+            "platoon",
+            req,
+            &headers,
+            Hand::Pool,
+            |state, req| to_json(&platoon(state, req)?),
+        )
         .await
     }
 }
