@@ -93,7 +93,7 @@ def fleet_predictions(table: pd.DataFrame, physics: str = "extended") -> pd.Data
                      data=table.to_csv(index=False).encode(), headers={"Content-Type": "text/csv"}, timeout=120)
     if r.status_code != 200:
         raise ApiError(r.json())
-    return pd.read_csv(io.StringIO(r.text))
+    return pd.read_csv(io.StringIO(r.text), float_precision="round_trip")
 
 
 def main() -> None:

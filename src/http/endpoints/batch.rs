@@ -7,8 +7,10 @@
 //! its answer line `{"id": "1", "status": 200, "body": {…}}` carries the endpoint's own
 //! answer, a failing item its own problem+json: one bad item never spoils the others. Items
 //! run through the same router as single requests (same validation, cache and ETags), a few
-//! at a time; the answer streams with backpressure, so memory stays bounded however many
-//! items come, and a client that goes away stops the work (its computations are cancelled).
+//! at a time, but for calls of `POST /v1/equilibrium`, answered by the endpoint's code
+//! without the router (the same bytes); the answer streams with backpressure, so memory stays
+//! bounded however many items come, and a client that goes away stops the work (its
+//! computations are cancelled).
 
 use axum::body::Body;
 use axum::extract::{Request, State};
@@ -357,7 +359,9 @@ fn limit_error(max_items: usize) -> ApiError {
 /// each body the endpoint's own answer (a problem+json for a failing item). The body is
 /// `{"requests": [...]}` as JSON (within the body limit), or one item per line as NDJSON
 /// (streamed, up to the item limit, 100 000 by default). Items run through the same router
-/// (validation, cache, ETags), sixteen at a time; the answer streams with backpressure.
+/// (validation, cache, ETags; a call of `POST /v1/equilibrium` by the endpoint's own code
+/// directly, the same bytes), in chunks of 32, eight at a time; the answer streams with
+/// backpressure.
 #[utoipa::path(post, path = "/v1/batch", tag = "models",
     request_body(content(
         (BatchRequest = "application/json"),
