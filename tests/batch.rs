@@ -1,6 +1,6 @@
-//! `/v1/batch` answers its calls of `POST /v1/equilibrium` with the endpoint's code but not
-//! through the router; here every kind of such call, good and bad, against the endpoint
-//! itself: the same bytes on every line.
+//! `/v1/batch` answers its calls of `POST /v1/equilibrium` and of a trajectory's summary view
+//! with the endpoint's code but not through the router; here every kind of such call, good
+//! and bad, against the endpoint itself: the same bytes on every line.
 
 mod support;
 
@@ -49,13 +49,52 @@ fn direct_items(metrics: &str) -> u64 {
         .map_or(0, |v| v.trim().parse().unwrap())
 }
 
+/// Calls of `POST /v1/trajectories` with summary views, good and bad queries, and the
+/// full view (routed).
+fn trajectory_calls() -> Vec<(&'static str, Value)> {
+    let accord = json!({"vehicle": {"id": "honda-accord-1998"}});
+    vec![
+        ("/v1/trajectories?view=summary", accord.clone()),
+        (
+            "/v1/trajectories?view=summary&speeds_kmh=50,100,300",
+            json!({"vehicle": {"id": "bmw-740i-1995"}, "road": {"grade": {"kind": "smart_road"}}}),
+        ),
+        (
+            "/v1/trajectories?decimals=3&view=summary&speeds_kmh=60",
+            accord.clone(),
+        ),
+        (
+            "/v1/trajectories?view=summary&speeds_kmh=500",
+            accord.clone(),
+        ),
+        ("/v1/trajectories?view=summary&decimals=13", accord.clone()),
+        ("/v1/trajectories?view=summary&colour=red", accord.clone()),
+        (
+            "/v1/trajectories?view=summary",
+            json!({"vehicle": {"id": "honda-accord-1998", "mass_kg": "heavy"}}),
+        ),
+        (
+            "/v1/trajectories?view=full",
+            json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"until": {"time_s": 3}}}),
+        ),
+        (
+            "/v1/trajectories",
+            json!({"vehicle": {"id": "geo-metro-1996"}, "simulation": {"until": {"time_s": 2}}}),
+        ),
+    ]
+}
+
 #[tokio::test]
-async fn equilibrium_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
-    let bodies = bodies();
+async fn direct_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
+    let mut calls: Vec<(&str, Value)> = bodies()
+        .into_iter()
+        .map(|b| ("/v1/equilibrium", b))
+        .collect();
+    calls.extend(trajectory_calls());
     let mut expected = String::new();
     let mut statuses = Vec::new();
-    for (i, b) in bodies.iter().enumerate() {
-        let r = post("/v1/equilibrium", b).await;
+    for (i, (url, b)) in calls.iter().enumerate() {
+        let r = post(url, b).await;
         statuses.push(r.status);
         let mut body = String::from_utf8(r.body).unwrap();
         if b["vehicle"].is_array() {
@@ -69,18 +108,18 @@ async fn equilibrium_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() 
             r.status.as_u16()
         );
     }
-    // Answers and refusals both (400 for the body over the test service's 64 KiB is 413).
+    // Answers and refusals both (the body over the test service's 64 KiB is 413).
     let ok = statuses.iter().filter(|s| **s == StatusCode::OK).count();
-    assert_eq!(ok, 13, "{statuses:?}");
+    assert_eq!(ok, 13 + 5, "{statuses:?}");
     assert!(statuses.contains(&StatusCode::PAYLOAD_TOO_LARGE));
     assert!(statuses.contains(&StatusCode::UNPROCESSABLE_ENTITY));
     assert!(statuses.contains(&StatusCode::NOT_FOUND));
 
     let app = service();
     let before = direct_items(&get_from(&app, "/metrics").await);
-    let ndjson: String = bodies
+    let ndjson: String = calls
         .iter()
-        .map(|b| json!({"url": "/v1/equilibrium", "body": b}).to_string() + "\n")
+        .map(|(url, b)| json!({"url": url, "body": b}).to_string() + "\n")
         .collect();
     let r = app
         .clone()
@@ -92,10 +131,10 @@ async fn equilibrium_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() 
         .await
         .unwrap();
     assert_eq!(String::from_utf8(got.to_vec()).unwrap(), expected);
-    // The 12 short runs answered directly (the 13th, over 4 096 steps, on the pool), none of
-    // the refused calls; other tests of this binary do not batch.
+    // Answered directly: the 12 short equilibrium runs (the 13th, over 4 096 steps, on the
+    // pool) and the 3 good summary views; none of the refused calls, not the full views.
     let after = direct_items(&get_from(&app, "/metrics").await);
-    assert_eq!(after - before, 12);
+    assert_eq!(after - before, 12 + 3);
 }
 
 async fn get_from(app: &axum::Router, uri: &str) -> String {

@@ -122,7 +122,8 @@ async fn no_store_answers_are_computed_inline_and_not_kept() {
         let res = send("/v1/equilibrium", "application/json", eq.clone(), true).await;
         assert_eq!(res.unwrap().status(), 200);
     }
-    // A batch sends its items with no-store: two more.
+    // A batch stores none of its items' answers either: these two are answered by the
+    // endpoint's code directly (no cache, no router), counted on their own.
     let items = [1112, 1113]
         .map(|m| format!(r#"{{"url":"/v1/equilibrium","body":{{"vehicle":{{"id":"saturn-sl-1995","mass_kg":{m}}}}}}}"#))
         .join("\n");
@@ -156,6 +157,7 @@ async fn no_store_answers_are_computed_inline_and_not_kept() {
             .find_map(|l| l.strip_prefix(name)?.strip_prefix(' '))
             .map_or(0, |v| v.parse().unwrap())
     };
-    assert_eq!(counter("cache_not_stored_total"), 4, "{text}");
-    assert_eq!(counter("computations_inline_total"), 5, "{text}");
+    assert_eq!(counter("cache_not_stored_total"), 2, "{text}");
+    assert_eq!(counter("computations_inline_total"), 3, "{text}");
+    assert_eq!(counter("batch_items_direct_total"), 2, "{text}");
 }

@@ -282,25 +282,31 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequestParts<S> for ApiQuery<T> {
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, ApiError> {
-        let q = parts.uri.query().unwrap_or("");
-        let de = serde_urlencoded::Deserializer::new(form_urlencoded_parse(q));
-        serde_path_to_error::deserialize(de)
-            .map(ApiQuery)
-            .map_err(|e| {
-                let msg = e.inner().to_string();
-                let mut pointer = pointer_of(e.path(), "");
-                if let Some(name) = msg
-                    .strip_prefix("unknown field `")
-                    .and_then(|r| r.split('`').next())
-                {
-                    pointer = format!("/{name}");
-                }
-                ApiError::Invalid(vec![FieldError {
-                    pointer,
-                    detail: msg,
-                }])
-            })
+        parse_query(parts.uri.query().unwrap_or("")).map(ApiQuery)
     }
+}
+
+/// Parses a query string into `T` as [`ApiQuery`] does: unknown parameters refused, every
+/// failure a problem with the parameter's pointer.
+///
+/// # Errors
+/// 422 naming the parameter.
+pub fn parse_query<T: DeserializeOwned>(q: &str) -> Result<T, ApiError> {
+    let de = serde_urlencoded::Deserializer::new(form_urlencoded_parse(q));
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let msg = e.inner().to_string();
+        let mut pointer = pointer_of(e.path(), "");
+        if let Some(name) = msg
+            .strip_prefix("unknown field `")
+            .and_then(|r| r.split('`').next())
+        {
+            pointer = format!("/{name}");
+        }
+        ApiError::Invalid(vec![FieldError {
+            pointer,
+            detail: msg,
+        }])
+    })
 }
 
 fn form_urlencoded_parse(q: &str) -> form_urlencoded::Parse<'_> {

@@ -7,14 +7,14 @@
 //! its answer line `{"id": "1", "status": 200, "body": {…}}` carries the endpoint's own
 //! answer, a failing item its own problem+json: one bad item never spoils the others. Items
 //! run through the same router as single requests (same validation, cache and ETags), a few
-//! at a time, but for calls of `POST /v1/equilibrium`, answered by the endpoint's code
-//! without the router (the same bytes); the answer streams with backpressure, so memory stays
-//! bounded however many items come, and a client that goes away stops the work (its
-//! computations are cancelled).
+//! at a time, but for calls of `POST /v1/equilibrium` and of a trajectory's summary view,
+//! answered by the endpoint's code without the router (the same bytes); the answer streams
+//! with backpressure, so memory stays bounded however many items come, and a client that goes
+//! away stops the work (its computations are cancelled).
 
 use axum::body::Body;
 use axum::extract::{Request, State};
-use axum::http::{header, HeaderValue, Method, StatusCode};
+use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
 use axum::response::{IntoResponse, Response};
 use axum::{Extension, Router};
 use bytes::{Bytes, BytesMut};
@@ -25,7 +25,7 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::endpoints::equilibrium;
+use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{parse_json, parse_value};
 use crate::http::scenario::ScenarioRequest;
@@ -216,36 +216,69 @@ async fn route(router: Router, call: Call) -> Bytes {
     }
 }
 
-/// The scenario of a call of `POST /v1/equilibrium` that the router would take as it is: a
-/// body within `limit` bytes that reads as a scenario. Anything else goes through the router.
-fn equilibrium_call(call: &Call, limit: usize) -> Option<ScenarioRequest> {
-    struct Count(usize);
-    impl std::io::Write for Count {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0 += b.len();
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-    if call.method != Method::POST || call.url != "/v1/equilibrium" {
-        return None;
-    }
-    let body = call.body.as_ref()?;
-    let mut size = Count(0);
-    serde_json::to_writer(&mut size, body).ok()?;
-    if size.0 > limit {
-        return None;
-    }
-    parse_value(body).ok()
+/// A call answered by its endpoint's own code, without the router.
+enum Direct {
+    /// `POST /v1/equilibrium`.
+    Equilibrium(ScenarioRequest),
+    /// `POST /v1/trajectories?view=summary`: the speeds and decimals of the query.
+    Summary(ScenarioRequest, Vec<f64>, Option<u8>),
 }
 
-/// The lines of a chunk of items, in order. A call of `POST /v1/equilibrium` is answered
-/// here by the endpoint's own code ([`equilibrium::answer`], under the same checks: the same
-/// bytes, a test holds them equal) without the router's request, response and cache key; a
-/// call that fails there, or whose run is long, goes through the router as every other call
-/// does (so its error, or its run on the blocking pool, is the endpoint's).
+impl Direct {
+    /// The call as the router would take it, if it is one of these: a body within `limit`
+    /// bytes that reads as a scenario, a query that the endpoint accepts. Anything else goes
+    /// through the router.
+    fn of(call: &Call, limit: usize) -> Option<Self> {
+        struct Count(usize);
+        impl std::io::Write for Count {
+            fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+                self.0 += b.len();
+                Ok(b.len())
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        if call.method != Method::POST {
+            return None;
+        }
+        let uri: Uri = call.url.parse().ok()?;
+        let summary = match (uri.path(), uri.query()) {
+            ("/v1/equilibrium", None) => None,
+            ("/v1/trajectories", Some(q)) => Some(trajectories::summary_query(q)?),
+            _ => return None,
+        };
+        let body = call.body.as_ref()?;
+        let mut size = Count(0);
+        serde_json::to_writer(&mut size, body).ok()?;
+        if size.0 > limit {
+            return None;
+        }
+        let req = parse_value(body).ok()?;
+        Some(match summary {
+            None => Self::Equilibrium(req),
+            Some((speeds, decimals)) => Self::Summary(req, speeds, decimals),
+        })
+    }
+
+    /// The endpoint's body, as its handler computes it on a miss: a short run here, a long one
+    /// stops at its first check (and the call is routed, to the blocking pool).
+    fn answer(&self, state: &AppState) -> Result<(Vec<u8>, &'static str), ApiError> {
+        cancel::short_only(|| match self {
+            Self::Equilibrium(req) => equilibrium::answer(state, req),
+            Self::Summary(req, speeds, decimals) => {
+                trajectories::summary_answer(state, req, speeds, *decimals)
+            }
+        })
+    }
+}
+
+/// The lines of a chunk of items, in order. A call of `POST /v1/equilibrium` or of
+/// `POST /v1/trajectories?view=summary` is answered here by the endpoint's own code
+/// ([`Direct`], under the same checks: the same bytes, a test holds them equal) without the
+/// router's request, response and cache key; a call that fails there, or whose run is long,
+/// goes through the router as every other call does (so its error, or its run on the
+/// blocking pool, is the endpoint's).
 async fn answer_chunk(
     state: AppState,
     router: Router,
@@ -261,9 +294,7 @@ async fn answer_chunk(
                 continue;
             }
         };
-        // As the endpoint does: a short run here, a long one stops at its first check.
-        let direct = equilibrium_call(&call, limit)
-            .and_then(|req| cancel::short_only(|| equilibrium::answer(&state, &req)).ok());
+        let direct = Direct::of(&call, limit).and_then(|d| d.answer(&state).ok());
         let l = match direct {
             Some((body, ctype)) => {
                 metrics::counter!("batch_items_direct_total").increment(1);
@@ -359,9 +390,9 @@ fn limit_error(max_items: usize) -> ApiError {
 /// each body the endpoint's own answer (a problem+json for a failing item). The body is
 /// `{"requests": [...]}` as JSON (within the body limit), or one item per line as NDJSON
 /// (streamed, up to the item limit, 100 000 by default). Items run through the same router
-/// (validation, cache, ETags; a call of `POST /v1/equilibrium` by the endpoint's own code
-/// directly, the same bytes), in chunks of 32, eight at a time; the answer streams with
-/// backpressure.
+/// (validation, cache, ETags; a call of `POST /v1/equilibrium` or of a trajectory's summary
+/// view by the endpoint's own code directly, the same bytes), in chunks of 32, eight at a
+/// time; the answer streams with backpressure.
 #[utoipa::path(post, path = "/v1/batch", tag = "models",
     request_body(content(
         (BatchRequest = "application/json"),

@@ -17,7 +17,7 @@ use crate::http::common::{
 use crate::http::encode::trajectory::{summary_from, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
-use crate::http::extract::{ApiJson, ApiQuery};
+use crate::http::extract::{parse_query, ApiJson, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
@@ -46,30 +46,10 @@ async fn answer(
     };
     cached_request(state, &kind, req, headers, hand, move |state, req| {
         let body = (|| {
-            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
             if let Some(speeds) = &summary_of {
-                // No columns: the run's summary kept step by step.
-                let targets: Vec<f64> = speeds.iter().map(|&v| kmh_to_mps(v)).collect();
-                let (sum, tally) = simulate_summary(&resolved.scenario, &targets)
-                    .map_err(|e| ApiError::from_model_at("", e))?;
-                let to_speeds = speeds
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &v)| {
-                        let at = tally.reached(i);
-                        SpeedReached {
-                            speed_kmh: v,
-                            time_s: at.map(|a| round(a.0, decimals)),
-                            distance_m: at.map(|a| round(a.1, decimals)),
-                        }
-                    })
-                    .collect();
-                return to_json(&SummaryView {
-                    vehicle: VehicleRef::from(&resolved),
-                    summary: summary_from(&sum, decimals),
-                    to_speeds,
-                });
+                return summary_answer(state, req, speeds, decimals);
             }
+            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
             let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
             Ok(match format {
                 Format::Json => (
@@ -89,6 +69,49 @@ async fn answer(
         })
     })
     .await
+}
+
+/// The body of `view=summary`: the run without columns, its summary and the first time at
+/// each of `speeds` (km/h). What a miss computes; `/v1/batch` calls it directly.
+pub(crate) fn summary_answer(
+    state: &AppState,
+    req: &ScenarioRequest,
+    speeds: &[f64],
+    decimals: Option<u8>,
+) -> Result<(Vec<u8>, &'static str), ApiError> {
+    let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+    // No columns: the run's summary kept step by step.
+    let targets: Vec<f64> = speeds.iter().map(|&v| kmh_to_mps(v)).collect();
+    let (sum, tally) = simulate_summary(&resolved.scenario, &targets)
+        .map_err(|e| ApiError::from_model_at("", e))?;
+    let to_speeds = speeds
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let at = tally.reached(i);
+            SpeedReached {
+                speed_kmh: v,
+                time_s: at.map(|a| round(a.0, decimals)),
+                distance_m: at.map(|a| round(a.1, decimals)),
+            }
+        })
+        .collect();
+    to_json(&SummaryView {
+        vehicle: VehicleRef::from(&resolved),
+        summary: summary_from(&sum, decimals),
+        to_speeds,
+    })
+}
+
+/// The speeds and decimals of a `POST /v1/trajectories` query that asks for `view=summary`,
+/// checked as the endpoint checks them; none for any other query or a bad one.
+pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
+    let q: OutputQuery = parse_query(query).ok()?;
+    if q.view != Some(View::Summary) {
+        return None;
+    }
+    let speeds = speeds_of(q.speeds_kmh.as_deref()).ok()?;
+    Some((speeds, check_decimals(q.decimals).ok()?))
 }
 
 /// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a
