@@ -121,7 +121,7 @@ async fn post_fleet_predictions(
     let reader = csv_reader(body);
     let (encoder, head) = if arrow {
         let (stream, head) = TableStream::new(&arrow_columns(&[]), Vec::new())?;
-        (Encoder::Arrow(stream), head)
+        (Encoder::Arrow(Box::new(stream)), head)
     } else {
         (Encoder::Csv, format!("{OUTPUT_HEADER}\n").into_bytes())
     };
@@ -200,7 +200,7 @@ type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
 /// How answer rows are written: CSV lines, or Arrow record batches of one stream.
 enum Encoder {
     Csv,
-    Arrow(TableStream),
+    Arrow(Box<TableStream>),
 }
 
 impl Encoder {
