@@ -93,7 +93,7 @@ def fleet_predictions(table: pd.DataFrame, physics: str = "extended") -> pd.Data
                      data=table.to_csv(index=False).encode(), headers={"Content-Type": "text/csv"}, timeout=120)
     if r.status_code != 200:
         raise ApiError(r.json())
-    return pd.read_csv(io.StringIO(r.text), float_precision="round_trip")
+    return pd.read_csv(io.StringIO(r.text))
 
 
 def main() -> None:
@@ -157,7 +157,8 @@ def main() -> None:
                      timeout=120)
     as_arrow = pa.ipc.open_stream(r.content).read_all().to_pandas()
     for name in ("t0_100_s", "vmax_kmh", "mass_kg", "crossover_kmh"):
-        assert as_arrow[name].equals(ext[name]), name
+        # The CSV reader makes whole numbers int64; Arrow's column is float64, as typed.
+        pd.testing.assert_series_equal(as_arrow[name], ext[name].astype("float64"), check_exact=True)
     assert len(ext) == len(cars) and (ext["id"] == cars["db_id"]).all()
     err = lambda p: (p["t0_100_s"] - cars["t0_100_s"]).abs() / cars["t0_100_s"] * 100
     by_drive = pd.DataFrame({"extended": err(ext), "paper": err(paper), "drive": cars["wheel_drive"]})
