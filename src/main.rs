@@ -36,8 +36,14 @@ async fn main() -> ExitCode {
         .lossy(true)
         .finish(std::io::stdout());
     match config.log_format {
+        // Colours only for a terminal (and not under NO_COLOR): a log file or a collector gets
+        // plain text.
         LogFormat::Text => tracing_subscriber::fmt()
             .with_env_filter(filter)
+            .with_ansi(
+                std::io::IsTerminal::is_terminal(&std::io::stdout())
+                    && std::env::var_os("NO_COLOR").is_none(),
+            )
             .with_writer(writer)
             .init(),
         LogFormat::Json => tracing_subscriber::fmt()

@@ -18,7 +18,7 @@ async fn sigterm_lets_requests_in_flight_finish() {
     let base = format!("http://127.0.0.1:{port}");
     let mut child = Command::new(env!("CARGO_BIN_EXE_accel-profiles"))
         .args(["--bind", &format!("127.0.0.1:{port}")])
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
@@ -67,6 +67,18 @@ async fn sigterm_lets_requests_in_flight_finish() {
     assert!(code.success(), "exit status {code:?}");
     // Gone: new connections are refused.
     assert!(client.get(format!("{base}/healthz")).send().await.is_err());
+    // Its log, to a pipe: one line per request, no terminal colour codes.
+    let mut log = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut log).unwrap();
+    let requests = log
+        .lines()
+        .filter(|l| l.contains("route=/v1/trajectories") && l.contains("status=200"))
+        .count();
+    assert_eq!(requests, 6, "{log}");
+    assert!(
+        !log.contains('\u{1b}'),
+        "escape codes in a log that is not a terminal: {log:?}"
+    );
 }
 
 #[test]
