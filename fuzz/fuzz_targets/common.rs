@@ -65,6 +65,20 @@ pub fn check(req: Request<Body>) {
     if status.is_client_error() {
         assert_eq!(ctype, "application/problem+json", "{status}");
     }
+    if ctype == "application/x-ndjson" {
+        // A batch: one answer line per item, each with its own status and body.
+        for line in body.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
+            let v: serde_json::Value = serde_json::from_slice(line).expect("a line is JSON");
+            let status = v["status"].as_u64().expect("a line has a status");
+            assert!((200..500).contains(&status), "{v}");
+            if status >= 400 {
+                assert!(v["body"]["type"].is_string(), "a refused item's body is a problem: {v}");
+            } else if v["body"].is_object() {
+                no_nan(&v["body"]);
+            }
+        }
+        return;
+    }
     if ctype.contains("json") {
         let v: serde_json::Value = serde_json::from_slice(&body).expect("the answer is JSON");
         if status.is_success() {
