@@ -402,3 +402,18 @@ async fn every_error_class_is_problem_json() {
     let t = post("/v1/trajectories", &json!({"vehicle": {"id": "geo-metro-1996"}, "road": {"grade": {"kind": "constant", "grade_percent": 30}}})).await.json();
     assert_eq!(t["summary"]["stop_reason"], "cannot_move");
 }
+
+#[tokio::test]
+async fn a_path_parameter_that_does_not_decode_is_a_problem_too() {
+    // `%99` is no UTF-8: axum's own refusal was a plain-text 400 (found by the batch fuzz
+    // target through a routed item).
+    for uri in [
+        "/v1/vehicles/geo-metro-%99",
+        "/v1/vehicles/geo-metro-%99/trajectory",
+        "/v1/vehicles/geo-metro-%99/sumo-vtype",
+        "/static/app-%99.js",
+    ] {
+        let p = get(uri).await.problem(404, "not-found");
+        assert!(p["detail"].as_str().unwrap().contains("%99"), "{p}");
+    }
+}

@@ -312,3 +312,19 @@ pub fn parse_query<T: DeserializeOwned>(q: &str) -> Result<T, ApiError> {
 fn form_urlencoded_parse(q: &str) -> form_urlencoded::Parse<'_> {
     form_urlencoded::parse(q.as_bytes())
 }
+
+/// A path-parameter extractor whose refusal is problem+json (axum's own is plain text): a
+/// path whose parameter does not decode (`%99` is not UTF-8) names nothing here, 404.
+#[derive(Debug, Clone)]
+pub struct ApiPath<T>(pub T);
+
+impl<S: Send + Sync, T: DeserializeOwned + Send> FromRequestParts<S> for ApiPath<T> {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, state: &S) -> Result<Self, ApiError> {
+        axum::extract::Path::<T>::from_request_parts(parts, state)
+            .await
+            .map(|axum::extract::Path(v)| ApiPath(v))
+            .map_err(|_| ApiError::NotFound(parts.uri.path().to_owned()))
+    }
+}

@@ -1,7 +1,7 @@
 //! `GET /`: the dashboard page, its assets built into the binary (plain HTML, CSS and
 //! JavaScript, uPlot vendored with its licence). It calls only the public API.
 
-use axum::extract::Path;
+use crate::http::extract::ApiPath;
 use axum::http::{header, HeaderValue};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
@@ -57,7 +57,7 @@ async fn index() -> Response {
         .into_response()
 }
 
-async fn asset(Path(path): Path<String>) -> Result<Response, ApiError> {
+async fn asset(ApiPath(path): ApiPath<String>) -> Result<Response, ApiError> {
     let (_, content_type, body) = ASSETS
         .iter()
         .find(|(name, _, _)| *name == path)

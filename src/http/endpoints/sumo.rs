@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::http::HeaderMap;
 use axum::response::Response;
 use serde::{Deserialize, Serialize};
@@ -18,7 +18,7 @@ use crate::export::sumo::{
 };
 use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
-use crate::http::extract::{ApiJson, ApiQuery};
+use crate::http::extract::{ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{
     DriverRequest, GradeRequest, QueryPointers, RoadRequest, ScenarioRequest, VehicleRequest,
@@ -324,7 +324,7 @@ async fn post_vtype(
         (status = 304, description = "Not modified"), QueryErrors))]
 async fn get_vtype(
     State(state): State<AppState>,
-    Path(id): Path<String>,
+    ApiPath(id): ApiPath<String>,
     ApiQuery(q): ApiQuery<SumoQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {

@@ -1,7 +1,7 @@
 //! `POST /v1/trajectories` and `GET /v1/vehicles/{id}/trajectory`: the dynamics model's
 //! maximum-acceleration run, columnar JSON or CSV.
 
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::http::HeaderMap;
 use axum::response::Response;
 use utoipa_axum::{router::OpenApiRouter, routes};
@@ -17,7 +17,7 @@ use crate::http::common::{
 use crate::http::encode::trajectory::{summary_from, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
-use crate::http::extract::{parse_query, ApiJson, ApiQuery};
+use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
@@ -221,7 +221,7 @@ fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
     ))]
 async fn get_trajectory(
     State(state): State<AppState>,
-    Path(id): Path<String>,
+    ApiPath(id): ApiPath<String>,
     ApiQuery(q): ApiQuery<ScenarioQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {

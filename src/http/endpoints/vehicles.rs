@@ -1,6 +1,6 @@
 //! `GET /v1/vehicles` and `GET /v1/vehicles/{id}`: the catalogue.
 
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::Json;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -8,6 +8,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::catalogue::Entry;
 use crate::http::error::{ApiError, Problem};
+use crate::http::extract::ApiPath;
 use crate::http::state::AppState;
 use crate::model::dynamics::equilibrium_speed_mps;
 use crate::model::dynamics::road::Road;
@@ -126,7 +127,7 @@ async fn list(State(state): State<AppState>) -> Json<VehicleList> {
     ))]
 async fn detail(
     State(state): State<AppState>,
-    Path(id): Path<String>,
+    ApiPath(id): ApiPath<String>,
 ) -> Result<Json<VehicleDetail>, ApiError> {
     let e = state
         .catalogue
