@@ -36,62 +36,39 @@ fn internal(e: impl std::fmt::Display) -> ApiError {
     ApiError::Internal(e.to_string())
 }
 
-/// The IPC stream of a run.
+/// The IPC stream of a run: one record batch written by [`table_body`].
 ///
 /// # Errors
 /// 500 if Arrow refuses the batch (it does not: the columns are of one length).
 pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u8>, ApiError> {
     let t = &run.trajectory;
-    let mut fields = Vec::with_capacity(TRAJECTORY_COLUMNS.len());
-    let mut arrays: Vec<ArrayRef> = Vec::with_capacity(TRAJECTORY_COLUMNS.len());
-    let mut units = serde_json::Map::new();
-    for column in &TRAJECTORY_COLUMNS {
-        let unit = unit_of(column.name);
-        units.insert(column.name.into(), unit.into());
-        let meta = HashMap::from([("unit".to_owned(), unit.to_owned())]);
-        match column.values(t) {
+    let columns = TRAJECTORY_COLUMNS
+        .iter()
+        .map(|column| match column.values(t) {
             Values::Numbers { values, scale } => {
                 // As the JSON writer rounds: a column's own cap (times: 9 decimals) first.
                 let digits = match column.max_decimals {
                     Some(max) => Some(d.unwrap_or(max).min(max)),
                     None => d,
                 };
-                let col: Float64Array = values
-                    .iter()
-                    .map(|&v| Some(round(v * scale, digits)))
-                    .collect();
-                fields.push(Field::new(column.name, DataType::Float64, false).with_metadata(meta));
-                arrays.push(Arc::new(col));
+                let rounded = values.iter().map(|&v| round(v * scale, digits)).collect();
+                Column::Numbers(column.name, rounded)
             }
             Values::Limits(limits) => {
-                let col: StringArray = limits.iter().map(|&l| Some(limit_name(l))).collect();
-                fields.push(Field::new(column.name, DataType::Utf8, false).with_metadata(meta));
-                arrays.push(Arc::new(col));
+                Column::Text(column.name, limits.iter().map(|&l| limit_name(l)).collect())
             }
-        }
-    }
-    let metadata = HashMap::from([
-        (
-            "vehicle".to_owned(),
-            serde_json::to_string(vehicle).map_err(internal)?,
-        ),
-        (
-            "summary".to_owned(),
-            serde_json::to_string(&summary(run, d)).map_err(internal)?,
-        ),
-        (
-            "units".to_owned(),
-            serde_json::Value::Object(units).to_string(),
-        ),
-    ]);
-    let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(internal)?;
-    let mut out = Vec::with_capacity(512 + t.len() * TRAJECTORY_COLUMNS.len() * 8);
-    let mut writer = StreamWriter::try_new(&mut out, &schema).map_err(internal)?;
-    writer.write(&batch).map_err(internal)?;
-    writer.finish().map_err(internal)?;
-    drop(writer);
-    Ok(out)
+        })
+        .collect();
+    table_body(
+        columns,
+        vec![
+            ("vehicle", serde_json::to_string(vehicle).map_err(internal)?),
+            (
+                "summary",
+                serde_json::to_string(&summary(run, d)).map_err(internal)?,
+            ),
+        ],
+    )
 }
 
 /// A column of a table answered as Arrow.
@@ -180,7 +157,10 @@ impl TableStream {
     /// 500 if Arrow refuses the batch (columns of other kinds or lengths: a bug).
     pub fn batch(&mut self, columns: Vec<Column<'_>>) -> Result<Vec<u8>, ApiError> {
         let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::into_array).collect();
+        let bytes: usize = arrays.iter().map(|a| a.get_array_memory_size()).sum();
         let batch = RecordBatch::try_new(self.schema.clone(), arrays).map_err(internal)?;
+        // Room for the batch at once (no regrowth while it is written).
+        self.writer.get_mut().reserve(bytes + 512);
         self.writer.write(&batch).map_err(internal)?;
         Ok(std::mem::take(self.writer.get_mut()))
     }
@@ -204,8 +184,10 @@ pub fn table_body(
     columns: Vec<Column<'_>>,
     metadata: Vec<(&str, String)>,
 ) -> Result<Vec<u8>, ApiError> {
-    let (mut stream, mut out) = TableStream::new(&columns, metadata)?;
-    out.extend_from_slice(&stream.batch(columns)?);
+    let (mut stream, head) = TableStream::new(&columns, metadata)?;
+    // One buffer for the whole stream: the batch is written after the schema, not copied.
+    *stream.writer.get_mut() = head;
+    let mut out = stream.batch(columns)?;
     out.extend_from_slice(&stream.finish()?);
     Ok(out)
 }

@@ -404,27 +404,24 @@ async fn post_platoon(
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,
 ) -> Result<Response, ApiError> {
-    if Format::negotiate(&headers) == Format::Arrow {
-        cached_request(
-            &state,
-            "platoon|Arrow",
-            req,
-            &headers,
-            Hand::Pool,
-            |state, req| Ok((platoon_arrow(&platoon(state, req)?)?, ARROW_STREAM)),
-        )
-        .await
-    } else {
-        cached_request(
-            &state,
-            "platoon",
-            req,
-            &headers,
-            Hand::Pool,
-            |state, req| to_json(&platoon(state, req)?),
-        )
-        .await
-    }
+    let arrow = Format::negotiate(&headers) == Format::Arrow;
+    let kind = if arrow { "platoon|Arrow" } else { "platoon" };
+    cached_request(
+        &state,
+        kind,
+        req,
+        &headers,
+        Hand::Pool,
+        move |state, req| {
+            let p = platoon(state, req)?;
+            if arrow {
+                Ok((platoon_arrow(&p)?, ARROW_STREAM))
+            } else {
+                to_json(&p)
+            }
+        },
+    )
+    .await
 }
 
 /// The router of this resource.
