@@ -2,17 +2,16 @@
 
 use super::driver::{alpha_for_step, Driver};
 use super::equilibrium::equilibrium_speed_mps;
-use super::extended::{traction, ShiftState};
+use super::extended::{traction, Extension, ShiftState};
 use super::forces::forces;
 use super::grade::GradeProfile;
 use super::road::Road;
-use super::run::{Record, Run, StopReason, Summary, Trajectory};
+use super::run::{step_time, Record, Run, StopReason, Summary, Trajectory};
 use super::simulation::{steps_for_time, Simulation, StopCondition};
 use super::tally::Tally;
 use super::vehicle::Vehicle;
 use crate::model::cancel;
 use crate::model::error::ModelError;
-use crate::model::numeric::round_half_away;
 use crate::model::units::{kmh_to_mps, mps_to_kmh};
 
 /// A vehicle on a road with a driver, integrated as the simulation says.
@@ -81,7 +80,6 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
     let gamma = s.driver.acceleration_factor();
     let gamma_over_m = gamma / vehicle.spec().mass_kg;
     let extension = vehicle.extension();
-    let mut shift = ShiftState::default();
     let alpha = s.driver.smoothing_alpha().map(|a| alpha_for_step(a, dt));
     // u_f where the profile ends (§3): the summary reports it, and the speed-based criteria
     // and targets need it.
@@ -130,94 +128,154 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
         time_steps + 1
     }
     .min(sim.max_steps() + 1);
-    out.reserve(capacity);
-    let finish = |out: &R, stop: StopReason| {
-        let crossover = match extension {
-            None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
-            // Extended physics (docs/model.md §10): where the run first turns from the
-            // friction limit to the engine's.
-            Some(_) => out.friction_to_power_mps(),
-        };
-        Ok(out.summary(stop, crossover, end_equilibrium.ok()))
+    out.start(capacity, dt, extension.is_some());
+    let steps = Steps {
+        vehicle,
+        road,
+        grade_profile,
+        dt,
+        gamma,
+        gamma_over_m,
+        extension,
+        alpha,
+        initial_speed_mps: sim.initial_speed_mps(),
+        max_steps: sim.max_steps(),
     };
-
-    let (mut t, mut x, mut v) = (0.0_f64, 0.0_f64, sim.initial_speed_mps());
-    let mut smoothed = 0.0_f64;
-    let mut checked_end = false;
-    // The grade of a constant profile, read once (the lookup was not inlined: 3 % of a run).
-    let constant_grade = match grade_profile {
-        GradeProfile::Constant(g) => Some(*g),
-        _ => None,
+    // The stop condition chosen once, not matched at each step: a loop for each.
+    let no_check = |_: f64| Ok(());
+    let stop = match sim.until() {
+        StopCondition::Time { .. } => {
+            steps.run(out, |k, _, _, _, _| k >= time_steps, StopReason::Time, no_check)
+        }
+        StopCondition::Distance { .. } => {
+            steps.run(out, |_, x, _, _, _| x >= target, StopReason::Distance, no_check)
+        }
+        StopCondition::Speed { speed_kmh } => {
+            let mut checked_end = false;
+            steps.run(
+                out,
+                |_, _, v, _, _| v >= target,
+                StopReason::Speed,
+                |x| {
+                    if !checked_end && x >= end_x {
+                        // Beyond the profile's end the grade is constant: the speed tends
+                        // monotonically to that grade's equilibrium, which must exceed the
+                        // target.
+                        checked_end = true;
+                        let uf = end_equilibrium
+                            .map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
+                        if uf <= target {
+                            return Err(unreachable(
+                                UNTIL_SPEED,
+                                format!(
+                                    "{speed_kmh} km/h is not below {:.3} km/h, the equilibrium speed on the grade where the profile ends",
+                                    mps_to_kmh(uf)
+                                ),
+                            ));
+                        }
+                    }
+                    Ok(())
+                },
+            )
+        }
+        // Not during a shift: the engine is off, not in balance.
+        StopCondition::Equilibrium(c) => steps.run(
+            out,
+            |_, _, v, a, shifting| !shifting && c.is_met(a, v, criterion_equilibrium_mps),
+            StopReason::Equilibrium,
+            no_check,
+        ),
+    }?;
+    let crossover = match extension {
+        None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
+        // Extended physics (docs/model.md §10): where the run first turns from the friction
+        // limit to the engine's.
+        Some(_) => out.friction_to_power_mps(),
     };
-    for k in 0..=sim.max_steps() {
-        if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
-            return Err(ModelError::Cancelled);
-        }
-        let grade = match constant_grade {
-            Some(g) => g,
-            None => grade_profile.grade_at(x),
-        };
-        let (f, raw, shifting) = match extension {
-            None => {
-                let f = forces(vehicle, road, v, grade);
-                (f, gamma_over_m * f.net_n(), false)
-            }
-            Some(e) => {
-                shift.select(e, vehicle.spec().power_kw, v, t);
-                let shifting = shift.is_shifting(t);
-                let step = traction::traction(vehicle, road, e, &shift, shifting, v, grade);
-                (step.forces, gamma * step.accel_mps2, shifting)
-            }
-        };
-        let a = match alpha {
-            Some(alpha) => {
-                smoothed = alpha * raw + (1.0 - alpha) * smoothed;
-                smoothed
-            }
-            None => raw,
-        };
-        out.push(t, x, v, a, grade, &f);
+    Ok(out.summary(stop, crossover, end_equilibrium.ok()))
+}
 
-        let stop = if v <= 0.0 && raw <= 0.0 && a <= 0.0 {
-            Some(StopReason::CannotMove)
-        } else {
-            match sim.until() {
-                StopCondition::Time { .. } => (k >= time_steps).then_some(StopReason::Time),
-                StopCondition::Distance { .. } => (x >= target).then_some(StopReason::Distance),
-                StopCondition::Speed { .. } => (v >= target).then_some(StopReason::Speed),
-                // Not during a shift: the engine is off, not in balance.
-                StopCondition::Equilibrium(c) => (!shifting
-                    && c.is_met(a, v, criterion_equilibrium_mps))
-                .then_some(StopReason::Equilibrium),
-            }
+/// What each step of a run reads.
+struct Steps<'a> {
+    vehicle: &'a Vehicle,
+    road: &'a Road,
+    grade_profile: &'a GradeProfile,
+    dt: f64,
+    gamma: f64,
+    gamma_over_m: f64,
+    extension: Option<&'a Extension>,
+    alpha: Option<f64>,
+    initial_speed_mps: f64,
+    max_steps: usize,
+}
+
+impl Steps<'_> {
+    /// The steps, each row given to `out`, until `met(k, x, v, a, shifting)` holds (then
+    /// `reason`) or the vehicle cannot move; `after(x)` checks each row that does not stop.
+    #[inline(always)]
+    fn run<R: Record>(
+        &self,
+        out: &mut R,
+        met: impl Fn(usize, f64, f64, f64, bool) -> bool,
+        reason: StopReason,
+        mut after: impl FnMut(f64) -> Result<(), ModelError>,
+    ) -> Result<StopReason, ModelError> {
+        let (vehicle, road, dt) = (self.vehicle, self.road, self.dt);
+        let mut shift = ShiftState::default();
+        let (mut x, mut v) = (0.0_f64, self.initial_speed_mps);
+        let mut smoothed = 0.0_f64;
+        // The grade of a constant profile, read once (the lookup was not inlined: 3 % of a run).
+        let constant_grade = match self.grade_profile {
+            GradeProfile::Constant(g) => Some(*g),
+            _ => None,
         };
-        if let Some(reason) = stop {
-            return finish(out, reason);
-        }
-        if let StopCondition::Speed { speed_kmh } = sim.until() {
-            if !checked_end && x >= end_x {
-                // Beyond the profile's end the grade is constant: the speed tends
-                // monotonically to that grade's equilibrium, which must exceed the target.
-                checked_end = true;
-                let uf = end_equilibrium.map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
-                if uf <= target {
-                    return Err(unreachable(
-                        UNTIL_SPEED,
-                        format!(
-                            "{speed_kmh} km/h is not below {:.3} km/h, the equilibrium speed on the grade where the profile ends",
-                            mps_to_kmh(uf)
-                        ),
-                    ));
+        for k in 0..=self.max_steps {
+            if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
+                return Err(ModelError::Cancelled);
+            }
+            // Only a record of every row and the shifts read each step's time.
+            let t = if R::TIMES || self.extension.is_some() {
+                step_time(k, dt)
+            } else {
+                0.0
+            };
+            let grade = match constant_grade {
+                Some(g) => g,
+                None => self.grade_profile.grade_at(x),
+            };
+            let (f, raw, shifting) = match self.extension {
+                None => {
+                    let f = forces(vehicle, road, v, grade);
+                    (f, self.gamma_over_m * f.net_n(), false)
                 }
+                Some(e) => {
+                    shift.select(e, vehicle.spec().power_kw, v, t);
+                    let shifting = shift.is_shifting(t);
+                    let step = traction::traction(vehicle, road, e, &shift, shifting, v, grade);
+                    (step.forces, self.gamma * step.accel_mps2, shifting)
+                }
+            };
+            let a = match self.alpha {
+                Some(alpha) => {
+                    smoothed = alpha * raw + (1.0 - alpha) * smoothed;
+                    smoothed
+                }
+                None => raw,
+            };
+            out.push(k, t, x, v, a, grade, &f);
+            if v <= 0.0 && raw <= 0.0 && a <= 0.0 {
+                return Ok(StopReason::CannotMove);
             }
+            if met(k, x, v, a, shifting) {
+                return Ok(reason);
+            }
+            after(x)?;
+            v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
+            x += v * dt; // Eq 25, with the new speed.
         }
-        v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
-        x += v * dt; // Eq 25, with the new speed.
-                     // Rounded to the nanosecond so that 3·0.1 s reads 0.3 s, not 0.30000000000000004 s.
-        t = round_half_away((k + 1) as f64 * dt * 1e9) / 1e9;
+        Err(ModelError::StepLimit {
+            limit: self.max_steps,
+            detail: "the stop condition was not met".into(),
+        })
     }
-    Err(ModelError::StepLimit {
-        limit: sim.max_steps(),
-        detail: "the stop condition was not met".into(),
-    })
 }

@@ -1,6 +1,7 @@
 //! What a run produces: the columns of each step, why it stopped, and its summary.
 
 use super::forces::{Forces, Limit};
+use crate::model::numeric::round_half_away;
 use crate::model::units::kmh_to_mps;
 
 /// Why a run stopped.
@@ -91,10 +92,15 @@ impl Trajectory {
 /// Where a run's rows go: every column ([`Trajectory`]) or only what its summary needs
 /// ([`super::tally::Tally`]).
 pub(super) trait Record {
-    /// Room for `rows` rows.
-    fn reserve(&mut self, rows: usize);
-    /// One row: the state, its acceleration and grade, the forces at it.
-    fn push(&mut self, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces);
+    /// Whether each row's time is wanted as it is pushed (else only its index is read).
+    const TIMES: bool;
+    /// A run of about `rows` rows at a step of `dt` s begins; `track_limits`: the turn from
+    /// the friction limit to the engine's is wanted.
+    fn start(&mut self, rows: usize, dt: f64, track_limits: bool);
+    /// Row `k`: its time (if [`Record::TIMES`]), the state, its acceleration and grade, the
+    /// forces at it.
+    #[allow(clippy::too_many_arguments)]
+    fn push(&mut self, k: usize, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces);
     /// The speed of the first row whose limit turned from friction to the engine's.
     fn friction_to_power_mps(&self) -> Option<f64>;
     /// The summary of the rows given, for a run that stopped for `stop`.
@@ -104,6 +110,17 @@ pub(super) trait Record {
         crossover_speed_mps: Option<f64>,
         equilibrium_speed_mps: Option<f64>,
     ) -> Summary;
+}
+
+/// The time of row `k` of a run at a step of `dt_s`, s: `k·Δt` rounded to the nanosecond, so
+/// that 3·0.1 s reads 0.3 s, not 0.30000000000000004 s.
+#[inline]
+pub(super) fn step_time(k: usize, dt_s: f64) -> f64 {
+    if k == 0 {
+        0.0
+    } else {
+        round_half_away(k as f64 * dt_s * 1e9) / 1e9
+    }
 }
 
 /// What a run amounts to: top speed, time and distance to 60 and 100 km/h, peak
