@@ -6,8 +6,8 @@
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::model::dynamics::road::Road;
 use accel_profiles::model::dynamics::{
-    equilibrium, equilibrium_speed_mps, simulate, Driver, EquilibriumCriterion, Scenario,
-    Simulation,
+    equilibria, equilibrium, equilibrium_speed_mps, simulate, Driver, EquilibriumCriterion,
+    Scenario, Simulation,
 };
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
@@ -36,6 +36,42 @@ fn model(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // A batch's equilibria: 32 masses (1500–2400 kg, as benches/load.sh sends), one by one and
+    // stepped side by side (the same results).
+    let batch: Vec<Scenario> = (0..32)
+        .map(|i| {
+            let spec = accel_profiles::model::dynamics::vehicle::VehicleSpec {
+                mass_kg: 1500.0 + 900.0 * f64::from(i) / 32.0,
+                ..vehicle.spec().clone()
+            };
+            Scenario {
+                vehicle: accel_profiles::model::dynamics::vehicle::Vehicle::new(spec).unwrap(),
+                ..scenario.clone()
+            }
+        })
+        .collect();
+    let items: Vec<_> = batch
+        .iter()
+        .map(|s| (s, EquilibriumCriterion::default()))
+        .collect();
+    let mut g = c.benchmark_group("equilibrium/32_masses");
+    g.bench_function("one_by_one", |b| {
+        b.iter(|| {
+            items
+                .iter()
+                .map(|(s, c)| equilibrium(black_box(s), *c).unwrap().time_s)
+                .sum::<f64>()
+        })
+    });
+    g.bench_function("side_by_side", |b| {
+        b.iter(|| {
+            equilibria(black_box(&items))
+                .into_iter()
+                .map(|r| r.unwrap().time_s)
+                .sum::<f64>()
+        })
+    });
+    g.finish();
     let road = Road::flat();
     c.bench_function("equilibrium_speed/intrepid_flat", |b| {
         b.iter(|| {

@@ -78,7 +78,7 @@ fn grades_smoothing_a_rolling_start_and_each_stop_condition() {
     for road in [Road::flat(), smart, steep] {
         for &stop in &until {
             for initial_kmh in [0.0, 80.0] {
-                let sim = Simulation::new(0.1, kmh_to_mps(initial_kmh), stop, 100_000).unwrap();
+                let sim = Simulation::new(0.1, initial_kmh, stop, 100_000).unwrap();
                 let mut s = scenario(intrepid(), road.clone(), sim);
                 same_as_the_full_run(&s);
                 s.driver = Driver::new(0.8, Some(0.08)).unwrap();
@@ -118,5 +118,113 @@ fn the_extended_physics_with_gears_shifts_and_weight_transfer() {
     assert!(
         turned >= 1,
         "runs that turn from friction to the engine: {turned}"
+    );
+}
+
+/// The equilibria stepped side by side (what `/v1/batch` uses) against [`equilibrium`] one
+/// at a time: the same results, bit for bit and error for error, whatever the mix of runs
+/// that share the lanes (long and short, stopping, not moving, over the step bound, extended).
+#[test]
+fn equilibria_side_by_side_are_those_of_single_runs() {
+    use accel_profiles::model::dynamics::side_by_side::LANES;
+    use accel_profiles::model::dynamics::vehicle::Vehicle;
+    use accel_profiles::model::dynamics::{equilibria, equilibrium};
+    let catalogue = Catalogue::builtin();
+    let grade = |percent: f64| {
+        Road::new(RoadSpec::with_grade(
+            GradeProfile::constant_percent(percent).unwrap(),
+        ))
+        .unwrap()
+    };
+    let smart = Road::new(RoadSpec::with_grade(GradeProfile::smart_road())).unwrap();
+    // The Intrepid on 30 % cannot climb: an error from the root finding, before any run.
+    let roads = [Road::flat(), grade(4.0), grade(-3.0), smart, grade(30.0)];
+    let criteria = [
+        EquilibriumCriterion::default(),
+        EquilibriumCriterion::WithinKmh { speed_kmh: 1.0 },
+        EquilibriumCriterion::FractionOfSpeed { fraction: 0.99 },
+    ];
+    let mut scenarios = Vec::new();
+    for (n, entry) in catalogue.entries().iter().enumerate() {
+        let spec = entry.vehicle.spec();
+        let heavier = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
+            mass_kg: spec.mass_kg * 1.37,
+            ..spec.clone()
+        })
+        .unwrap();
+        for vehicle in [entry.vehicle.clone(), heavier] {
+            let road = roads[n % roads.len()].clone();
+            // Rest, a rolling start, a start above the top speed (the run slows to it), and a
+            // bound of 300 steps that the run to the default criterion does not meet.
+            for (initial_kmh, max_steps) in [
+                (0.0, 100_000),
+                (80.0, 100_000),
+                (260.0, 100_000),
+                (0.0, 300),
+            ] {
+                let sim = Simulation::new(
+                    0.1,
+                    initial_kmh,
+                    StopCondition::Time { t_s: 1.0 },
+                    max_steps,
+                );
+                let Ok(sim) = sim else { continue };
+                let mut s = scenario(vehicle.clone(), road.clone(), sim);
+                if n % 3 == 0 {
+                    s.driver = Driver::new(0.8, Some(0.08)).unwrap();
+                }
+                // Mostly the default criterion (the runs that go side by side), some others.
+                let c = scenarios.len() % 4;
+                scenarios.push((s, criteria[if c == 3 { 1 + n % 2 } else { 0 }]));
+            }
+        }
+    }
+    // A vehicle that cannot move on its grade (too little friction), and the extended physics.
+    let slippery = Road::new(RoadSpec {
+        friction_coefficient: 0.05,
+        ..RoadSpec::with_grade(GradeProfile::constant_percent(8.0).unwrap())
+    })
+    .unwrap();
+    scenarios.push((
+        scenario(intrepid(), slippery, Simulation::paper_default()),
+        criteria[0],
+    ));
+    let extended = intrepid().with_extension(
+        Extension::new(ExtensionSpec {
+            gearing: Some(gearing(6300.0)),
+            ..ExtensionSpec::neutral(DrivenAxle::Front)
+        })
+        .unwrap(),
+    );
+    scenarios.push((
+        scenario(extended, Road::flat(), Simulation::paper_default()),
+        criteria[0],
+    ));
+
+    let items: Vec<_> = scenarios.iter().map(|(s, c)| (s, *c)).collect();
+    let side_by_side = equilibria(&items);
+    let (mut ok, mut failed) = (0, 0);
+    for ((s, c), got) in items.iter().zip(&side_by_side) {
+        let one = equilibrium(s, *c);
+        assert_eq!(got, &one, "{:?}", s.vehicle.spec());
+        if one.is_ok() {
+            ok += 1
+        } else {
+            failed += 1
+        }
+    }
+    // Every kind of end is there, and more runs than lanes.
+    let kinds = |f: fn(&accel_profiles::model::error::ModelError) -> bool| {
+        side_by_side
+            .iter()
+            .filter(|r| r.as_ref().err().is_some_and(f))
+            .count()
+    };
+    use accel_profiles::model::error::ModelError;
+    assert!(ok > 4 * LANES, "{ok} equilibria");
+    assert!(kinds(|e| matches!(e, ModelError::StepLimit { .. })) > 0);
+    assert!(
+        kinds(|e| matches!(e, ModelError::Unreachable { .. })) >= 2,
+        "{failed} failed"
     );
 }

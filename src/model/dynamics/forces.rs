@@ -93,3 +93,88 @@ pub fn resistances(vehicle: &Vehicle, road: &Road, speed_mps: f64, grade: f64) -
         G_MPS2 * v.mass_kg * grade,
     )
 }
+
+/// The net force of [`forces`] with its constant factors multiplied out once, for a vehicle of
+/// constant β on a constant grade: `F − R` from the same products in the same order, so the
+/// same bits (a test holds them equal), at a fraction of the operations per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct NetForce {
+    /// `1000·η·β·P`, so that the power limit is this over the speed in m/s (Eq 26).
+    pub power_n_mps: f64,
+    /// `9.8066·M_ta·μ` (Eq 26).
+    pub friction_n: f64,
+    /// `c1·C_d·C_h·A_f`, times `u²` in km/h (Eq 29).
+    pub aero: f64,
+    /// `9.8066·M·C_r/1000`, times `c2·u + c3` (Eq 29).
+    pub rolling: f64,
+    /// `c2`, `c3` (Eq 29).
+    pub c2: f64,
+    pub c3: f64,
+    /// `9.8066·M·G` (Eq 29).
+    pub grade_n: f64,
+}
+
+impl NetForce {
+    /// The factors for `vehicle` on `road` at `grade`; none for a β that varies with speed.
+    pub(super) fn of(vehicle: &Vehicle, road: &Road, grade: f64) -> Option<Self> {
+        let super::vehicle::PowerFactor::Constant { beta } = vehicle.spec().power_factor else {
+            return None;
+        };
+        let (v, r) = (vehicle.spec(), road.spec());
+        Some(Self {
+            power_n_mps: 1000.0 * v.efficiency * beta * v.power_kw,
+            friction_n: vehicle.friction_limit_n(r.friction_coefficient),
+            aero: C1 * v.drag_coefficient * r.altitude_coefficient * v.frontal_area_m2,
+            rolling: G_MPS2 * v.mass_kg * (r.rolling_cr / 1000.0),
+            c2: r.rolling_c2,
+            c3: r.rolling_c3,
+            grade_n: G_MPS2 * v.mass_kg * grade,
+        })
+    }
+
+    /// `F − R` at `speed_mps` (≥ 0), N: [`Forces::net_n`] of [`forces`]. At rest the power
+    /// term is `+∞` (or NaN for no power), never below the friction limit, as in [`forces`].
+    #[inline(always)]
+    pub(super) fn net_n(&self, speed_mps: f64) -> f64 {
+        let power = self.power_n_mps / speed_mps;
+        let tractive = if power < self.friction_n {
+            power
+        } else {
+            self.friction_n
+        };
+        let u = mps_to_kmh(speed_mps);
+        tractive - (self.aero * u * u + self.rolling * (self.c2 * u + self.c3) + self.grade_n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::Catalogue;
+    use crate::model::dynamics::grade::GradeProfile;
+    use crate::model::dynamics::road::RoadSpec;
+
+    #[test]
+    fn the_net_force_multiplied_out_is_that_of_forces_bit_for_bit() {
+        let road = Road::new(RoadSpec {
+            friction_coefficient: 0.7,
+            altitude_coefficient: 0.93,
+            ..RoadSpec::with_grade(GradeProfile::flat())
+        })
+        .unwrap();
+        let mut checked = 0;
+        for entry in Catalogue::builtin().entries() {
+            for grade in [0.0, 0.042, -0.03] {
+                let net = NetForce::of(&entry.vehicle, &road, grade).unwrap();
+                // Rest, crawling, the crossover's neighbourhood, top speeds.
+                for i in 0..=4000 {
+                    let v = f64::from(i) * 0.0173;
+                    let f = forces(&entry.vehicle, &road, v, grade);
+                    assert_eq!(net.net_n(v).to_bits(), f.net_n().to_bits(), "{v} m/s");
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 13 * 3 * 4001);
+    }
+}

@@ -3,7 +3,7 @@
 use super::driver::{alpha_for_step, Driver};
 use super::equilibrium::equilibrium_speed_mps;
 use super::extended::{traction, Extension, ShiftState};
-use super::forces::forces;
+use super::forces::{forces, Forces};
 use super::grade::GradeProfile;
 use super::road::Road;
 use super::run::{step_time, Record, Run, StopReason, Summary, Trajectory};
@@ -144,12 +144,18 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
     // The stop condition chosen once, not matched at each step: a loop for each.
     let no_check = |_: f64| Ok(());
     let stop = match sim.until() {
-        StopCondition::Time { .. } => {
-            steps.run(out, |k, _, _, _, _| k >= time_steps, StopReason::Time, no_check)
-        }
-        StopCondition::Distance { .. } => {
-            steps.run(out, |_, x, _, _, _| x >= target, StopReason::Distance, no_check)
-        }
+        StopCondition::Time { .. } => steps.run(
+            out,
+            |k, _, _, _, _| k >= time_steps,
+            StopReason::Time,
+            no_check,
+        ),
+        StopCondition::Distance { .. } => steps.run(
+            out,
+            |_, x, _, _, _| x >= target,
+            StopReason::Distance,
+            no_check,
+        ),
         StopCondition::Speed { speed_kmh } => {
             let mut checked_end = false;
             steps.run(
@@ -245,8 +251,8 @@ impl Steps<'_> {
             };
             let (f, raw, shifting) = match self.extension {
                 None => {
-                    let f = forces(vehicle, road, v, grade);
-                    (f, self.gamma_over_m * f.net_n(), false)
+                    let (f, raw) = paper_accel(vehicle, road, v, grade, self.gamma_over_m);
+                    (f, raw, false)
                 }
                 Some(e) => {
                     shift.select(e, vehicle.spec().power_kw, v, t);
@@ -255,13 +261,7 @@ impl Steps<'_> {
                     (step.forces, self.gamma * step.accel_mps2, shifting)
                 }
             };
-            let a = match self.alpha {
-                Some(alpha) => {
-                    smoothed = alpha * raw + (1.0 - alpha) * smoothed;
-                    smoothed
-                }
-                None => raw,
-            };
+            let a = smooth(self.alpha, raw, &mut smoothed);
             out.push(k, t, x, v, a, grade, &f);
             if v <= 0.0 && raw <= 0.0 && a <= 0.0 {
                 return Ok(StopReason::CannotMove);
@@ -273,9 +273,41 @@ impl Steps<'_> {
             v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
             x += v * dt; // Eq 25, with the new speed.
         }
-        Err(ModelError::StepLimit {
-            limit: self.max_steps,
-            detail: "the stop condition was not met".into(),
-        })
+        Err(step_limit(self.max_steps))
+    }
+}
+
+/// The forces at a state of the paper's model and the acceleration `γ·(F − R)/M` they give
+/// (Eq 26, 29, 33), `gamma_over_m` being `γ/M`.
+#[inline(always)]
+pub(super) fn paper_accel(
+    vehicle: &Vehicle,
+    road: &Road,
+    v: f64,
+    grade: f64,
+    gamma_over_m: f64,
+) -> (Forces, f64) {
+    let f = forces(vehicle, road, v, grade);
+    (f, gamma_over_m * f.net_n())
+}
+
+/// The acceleration that drives the step: `raw`, or with smoothing `α·raw + (1 − α)·ã`
+/// (Eq 35), `smoothed` (ã, 0 at the start) carried from step to step.
+#[inline(always)]
+pub(super) fn smooth(alpha: Option<f64>, raw: f64, smoothed: &mut f64) -> f64 {
+    match alpha {
+        Some(alpha) => {
+            *smoothed = alpha * raw + (1.0 - alpha) * *smoothed;
+            *smoothed
+        }
+        None => raw,
+    }
+}
+
+/// The error of a run whose stop condition is not met within `max_steps` steps.
+pub(super) fn step_limit(max_steps: usize) -> ModelError {
+    ModelError::StepLimit {
+        limit: max_steps,
+        detail: "the stop condition was not met".into(),
     }
 }

@@ -12,7 +12,8 @@
 //! - [`run`]: what a run holds: its columns and its summary;
 //! - [`tally`]: a run's summary kept step by step, without its columns;
 //! - [`extended`]: physics beyond the paper, opt-in (docs/model.md §10);
-//! - [`time_to_equilibrium`]: `t_f` and `x_f`, the run until the criterion is met.
+//! - [`time_to_equilibrium`]: `t_f` and `x_f`, the run until the criterion is met;
+//! - [`side_by_side`]: many such runs stepped at once, for batches.
 
 pub mod driver;
 pub mod equilibrium;
@@ -22,6 +23,7 @@ pub mod grade;
 pub mod integrate;
 pub mod road;
 pub mod run;
+pub mod side_by_side;
 pub mod simulation;
 pub mod spline;
 pub mod tally;
@@ -33,5 +35,6 @@ pub use equilibrium::{equilibrium_speed_mps, CannotClimb, EquilibriumCriterion};
 pub use forces::{forces, Forces, Limit};
 pub use integrate::{simulate, simulate_summary, Scenario};
 pub use run::{Run, StopReason, Summary, Trajectory};
+pub use side_by_side::equilibria;
 pub use simulation::{Simulation, StopCondition, DEFAULT_MAX_STEPS};
 pub use time_to_equilibrium::{equilibrium, Equilibrium};
