@@ -129,6 +129,7 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
     use accel_profiles::model::dynamics::side_by_side::LANES;
     use accel_profiles::model::dynamics::vehicle::Vehicle;
     use accel_profiles::model::dynamics::{equilibria, equilibrium};
+    use accel_profiles::model::error::ModelError;
     let catalogue = Catalogue::builtin();
     let grade = |percent: f64| {
         Road::new(RoadSpec::with_grade(
@@ -201,7 +202,31 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         criteria[0],
     ));
 
+    // Long runs (Δt = 0.01 s, ~15 000 rows) among short ones, where only short runs may
+    // finish: both stop at the first cancellation check, at row 4 095.
+    for mass in [1500.0, 1900.0] {
+        let fine = Simulation::new(0.01, 0.0, StopCondition::Time { t_s: 1.0 }, 100_000).unwrap();
+        let mut s = scenario(intrepid(), Road::flat(), fine);
+        s.vehicle = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
+            mass_kg: mass,
+            ..s.vehicle.spec().clone()
+        })
+        .unwrap();
+        scenarios.push((s, criteria[0]));
+    }
     let items: Vec<_> = scenarios.iter().map(|(s, c)| (s, *c)).collect();
+    let short = accel_profiles::model::cancel::short_only(|| equilibria(&items));
+    for ((s, c), got) in items.iter().zip(&short) {
+        let one = accel_profiles::model::cancel::short_only(|| equilibrium(s, *c));
+        assert_eq!(got, &one);
+    }
+    assert_eq!(
+        short
+            .iter()
+            .filter(|r| matches!(r, Err(ModelError::Cancelled)))
+            .count(),
+        2
+    );
     let side_by_side = equilibria(&items);
     let (mut ok, mut failed) = (0, 0);
     for ((s, c), got) in items.iter().zip(&side_by_side) {
@@ -214,13 +239,12 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         }
     }
     // Every kind of end is there, and more runs than lanes.
-    let kinds = |f: fn(&accel_profiles::model::error::ModelError) -> bool| {
+    let kinds = |f: fn(&ModelError) -> bool| {
         side_by_side
             .iter()
             .filter(|r| r.as_ref().err().is_some_and(f))
             .count()
     };
-    use accel_profiles::model::error::ModelError;
     assert!(ok > 4 * LANES, "{ok} equilibria");
     assert!(kinds(|e| matches!(e, ModelError::StepLimit { .. })) > 0);
     assert!(

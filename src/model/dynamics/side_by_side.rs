@@ -52,34 +52,74 @@ fn factors(start: &Start) -> Option<Factors> {
     })
 }
 
-/// [`LANES`] runs, a column each: their factors, their state (row `k` at `x`, `v`).
+/// [`LANES`] runs, a column each: their factors and state (`x`, `v` of the current row).
 struct Lanes {
     f: [Factors; LANES],
-    /// The run in each lane (an index into the caller's items), none for an idle lane.
-    item: [Option<usize>; LANES],
-    k: [usize; LANES],
+    /// Whether a lane holds a run (an idle lane's columns are not read).
+    active: [bool; LANES],
     x: [f64; LANES],
     v: [f64; LANES],
+    /// Rows are stepped in rounds, one row of every lane a round: a lane's row is the round
+    /// less the round its run began (`begun`); `due` is the round of its next bound to check.
+    item: [usize; LANES],
+    begun: [usize; LANES],
+    due: [usize; LANES],
 }
 
 impl Lanes {
-    /// Every lane's step of row `k` (Eq 24–26, 29, 33) without the bounds: the new state
-    /// where it goes on, and whether the row stops the run, where it does.
+    /// Lane `i` given run `n` (its factors, its initial speed) from the next round on, or
+    /// left idle.
+    fn fill(&mut self, i: usize, round: usize, run: Option<(usize, Factors, f64)>) {
+        self.active[i] = false;
+        self.due[i] = usize::MAX;
+        let Some((n, f, v0)) = run else { return };
+        (self.f[i], self.active[i]) = (f, true);
+        (self.x[i], self.v[i]) = (0.0, v0);
+        self.item[i] = n;
+        self.begun[i] = round;
+        self.due[i] = round + next_check(0, f.max_steps);
+    }
+
+    /// Every lane's step (Eq 24–26, 29, 33): the state of the next row, and whether a lane's
+    /// row stops its run (cannot move, or the criterion is met).
     #[inline(always)]
-    fn step(&self) -> ([f64; LANES], [f64; LANES], [bool; LANES], [bool; LANES]) {
+    fn step(&self) -> ([f64; LANES], [f64; LANES], bool) {
         let (mut x, mut v) = (self.x, self.v);
-        let (mut cannot, mut met) = ([false; LANES], [false; LANES]);
+        let mut stop = false;
         for i in 0..LANES {
             let f = &self.f[i];
             let a = f.gamma_over_m * f.net.net_n(self.v[i]);
-            cannot[i] = self.v[i] <= 0.0 && a <= 0.0;
-            met[i] = a.abs() < f.below;
             let next = (self.v[i] + a * f.dt).max(0.0); // Eq 24
             v[i] = next;
             x[i] = self.x[i] + next * f.dt; // Eq 25
+            stop |= self.active[i] & (((self.v[i] <= 0.0) & (a <= 0.0)) | (a.abs() < f.below));
         }
-        (x, v, cannot, met)
+        (x, v, stop)
     }
+
+    /// Why lane `i`'s run stops at its current row, if it does: what [`Lanes::step`] found.
+    fn stop_of(&self, i: usize) -> Option<StopReason> {
+        let f = &self.f[i];
+        let v = self.v[i];
+        let a = f.gamma_over_m * f.net.net_n(v);
+        if v <= 0.0 && a <= 0.0 {
+            Some(StopReason::CannotMove)
+        } else if a.abs() < f.below {
+            Some(StopReason::Equilibrium)
+        } else {
+            None
+        }
+    }
+}
+
+/// The next row after `k` where a run of at most `max_steps` steps has a bound to check: a
+/// cancellation check (every [`cancel::CHECK_EVERY`] rows, as a single run checks) or the row
+/// past the step bound.
+fn next_check(k: usize, max_steps: usize) -> usize {
+    let c = cancel::CHECK_EVERY;
+    let check = k - k % c + c - 1;
+    let check = if check > k { check } else { check + c };
+    check.min(max_steps + 1)
 }
 
 /// What [`equilibrium`] gives for each of `items` (a scenario and its criterion), in order:
@@ -100,73 +140,64 @@ pub fn equilibria(
             _ => out.push(Some(equilibrium(scenario, *criterion))),
         }
     }
-    let mut queue = starts.iter().enumerate();
-    let idle = starts.first().map(|(_, f, _)| *f);
-    let Some(idle) = idle else {
+    let Some(&(_, idle, _)) = starts.first() else {
         return out.into_iter().flatten().collect();
     };
     let mut lanes = Lanes {
         f: [idle; LANES],
-        item: [None; LANES],
-        k: [0; LANES],
+        active: [false; LANES],
         x: [0.0; LANES],
         v: [0.0; LANES],
+        item: [0; LANES],
+        begun: [0; LANES],
+        due: [usize::MAX; LANES],
     };
-    let fill = |lanes: &mut Lanes, i: usize, queue: &mut dyn Iterator<Item = _>| {
-        let next: Option<(usize, &(usize, Factors, Start))> = queue.next();
-        lanes.item[i] = next.map(|(n, _)| n);
-        if let Some((_, (_, f, start))) = next {
-            lanes.f[i] = *f;
-            (lanes.k[i], lanes.x[i]) = (0, 0.0);
-            lanes.v[i] = start.scenario.simulation.initial_speed_mps();
-        }
-    };
+    let mut queue = starts
+        .iter()
+        .enumerate()
+        .map(|(n, (_, f, s))| (n, *f, s.scenario.simulation.initial_speed_mps()));
     for i in 0..LANES {
-        fill(&mut lanes, i, &mut queue);
+        lanes.fill(i, 0, queue.next());
     }
-    while lanes.item.iter().any(Option::is_some) {
-        let (x, v, cannot, met) = lanes.step();
-        // The bounds of each row: the step bound, a cancellation check every CHECK_EVERY rows.
-        let checks = std::array::from_fn::<bool, LANES, _>(|i| {
-            lanes.k[i] > lanes.f[i].max_steps
-                || lanes.k[i] % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1
-        });
-        let stops =
-            (0..LANES).any(|i| lanes.item[i].is_some() && (cannot[i] || met[i] || checks[i]));
-        if !stops {
+    let mut round = 0;
+    let mut first_due = lanes.due.iter().copied().min().unwrap_or(usize::MAX);
+    while lanes.active.iter().any(|&a| a) {
+        let (x, v, stop) = lanes.step();
+        if !stop && round != first_due {
             (lanes.x, lanes.v) = (x, v);
-            for k in &mut lanes.k {
-                *k += 1;
-            }
+            round += 1;
             continue;
         }
         for i in 0..LANES {
-            let Some(n) = lanes.item[i] else { continue };
-            let (k, f) = (lanes.k[i], lanes.f[i]);
-            let stop = if k > f.max_steps {
-                Some(Err(step_limit(f.max_steps)))
-            } else if checks[i] && cancel::is_cancelled() {
-                Some(Err(ModelError::Cancelled))
-            } else if cannot[i] {
-                Some(Ok(StopReason::CannotMove))
-            } else if met[i] {
-                Some(Ok(StopReason::Equilibrium))
-            } else {
-                None
-            };
-            match stop {
-                None => {
-                    (lanes.x[i], lanes.v[i], lanes.k[i]) = (x[i], v[i], k + 1);
+            if !lanes.active[i] {
+                continue;
+            }
+            let (n, k) = (lanes.item[i], round - lanes.begun[i]);
+            let f = lanes.f[i];
+            // The bounds first, as a single run checks them before its row's step.
+            let mut end = None;
+            if round == lanes.due[i] {
+                if k > f.max_steps {
+                    end = Some(Err(step_limit(f.max_steps)));
+                } else if cancel::is_cancelled() {
+                    end = Some(Err(ModelError::Cancelled));
                 }
-                Some(stop) => {
-                    let (item, _, start) = &starts[n];
-                    out[*item] = Some(stop.and_then(|stop| {
-                        start.finish(stop, step_time(k, f.dt), lanes.x[i], lanes.v[i])
+                lanes.due[i] = lanes.begun[i] + next_check(k, f.max_steps);
+            }
+            let end = end.or_else(|| lanes.stop_of(i).map(Ok));
+            match end {
+                None => (lanes.x[i], lanes.v[i]) = (x[i], v[i]),
+                Some(end) => {
+                    let (at, _, start) = &starts[n];
+                    out[*at] = Some(end.and_then(|end| {
+                        start.finish(end, step_time(k, f.dt), lanes.x[i], lanes.v[i])
                     }));
-                    fill(&mut lanes, i, &mut queue);
+                    lanes.fill(i, round + 1, queue.next());
                 }
             }
         }
+        first_due = lanes.due.iter().copied().min().unwrap_or(usize::MAX);
+        round += 1;
     }
     // Every item has its result: the lanes ran until the queue was empty.
     out.into_iter().flatten().collect()
