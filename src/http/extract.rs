@@ -103,7 +103,12 @@ fn misplaced_array(
             for (k, item) in map {
                 let len = pointer.len();
                 pointer.push('/');
-                pointer.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                // RFC 6901 escapes, for the rare key that needs them.
+                if k.contains(['~', '/']) {
+                    pointer.push_str(&k.replace('~', "~0").replace('/', "~1"));
+                } else {
+                    pointer.push_str(k);
+                }
                 let found = misplaced_array(item, Some(k), pointer);
                 pointer.truncate(len);
                 if found.is_some() {

@@ -31,6 +31,7 @@ use crate::http::extract::{parse_json, parse_value};
 use crate::http::scenario::ScenarioRequest;
 use crate::http::state::AppState;
 use crate::model::cancel;
+use crate::model::dynamics::equilibria;
 
 /// The router items are sent to: every endpoint but this one.
 #[derive(Clone)]
@@ -261,49 +262,100 @@ impl Direct {
         })
     }
 
-    /// The endpoint's body, as its handler computes it on a miss: a short run here, a long one
-    /// stops at its first check (and the call is routed, to the blocking pool).
-    fn answer(&self, state: &AppState) -> Result<(Vec<u8>, &'static str), ApiError> {
-        cancel::short_only(|| match self {
-            Self::Equilibrium(req) => equilibrium::answer(state, req),
-            Self::Summary(req, speeds, decimals) => {
-                trajectories::summary_answer(state, req, speeds, *decimals)
-            }
-        })
+    /// The summary view's body, as its handler computes it on a miss: a short run here, a
+    /// long one stops at its first check (and the call is routed, to the blocking pool).
+    fn summary(
+        state: &AppState,
+        req: &ScenarioRequest,
+        speeds: &[f64],
+        decimals: Option<u8>,
+    ) -> Result<(Vec<u8>, &'static str), ApiError> {
+        cancel::short_only(|| trajectories::summary_answer(state, req, speeds, decimals))
     }
+}
+
+/// An item of a chunk on its way to its line.
+enum Slot {
+    /// Its line.
+    Line(Bytes),
+    /// Its body, computed directly.
+    Body(String, (Vec<u8>, &'static str)),
+    /// The `n`-th equilibrium of the chunk, to be run side by side with the others.
+    Equilibrium(Call, usize),
+    /// Through the router.
+    Route(Call),
 }
 
 /// The lines of a chunk of items, in order. A call of `POST /v1/equilibrium` or of
 /// `POST /v1/trajectories?view=summary` is answered here by the endpoint's own code
 /// ([`Direct`], under the same checks: the same bytes, a test holds them equal) without the
-/// router's request, response and cache key; a call that fails there, or whose run is long,
-/// goes through the router as every other call does (so its error, or its run on the
-/// blocking pool, is the endpoint's).
+/// router's request, response and cache key, the chunk's equilibria stepped side by side
+/// ([`equilibria`]); a call that fails there, or whose run is long, goes through the router as
+/// every other call does (so its error, or its run on the blocking pool, is the endpoint's).
 async fn answer_chunk(
     state: AppState,
     router: Router,
     chunk: Vec<(usize, Result<BatchItem, ApiError>)>,
 ) -> Bytes {
     let limit = state.settings.body_limit;
-    let mut out = BytesMut::new();
+    let mut slots = Vec::with_capacity(chunk.len());
+    let mut runs = Vec::new();
     for (i, item) in chunk {
         let call = match check(i + 1, item) {
             Ok(call) => call,
             Err(l) => {
-                out.extend_from_slice(&l);
+                slots.push(Slot::Line(l));
                 continue;
             }
         };
-        let direct = Direct::of(&call, limit).and_then(|d| d.answer(&state).ok());
-        let l = match direct {
-            Some((body, ctype)) => {
-                metrics::counter!("batch_items_direct_total").increment(1);
-                line(&call.id, 200, ctype, &body)
+        let slot = match Direct::of(&call, limit) {
+            Some(Direct::Equilibrium(req)) => match equilibrium::prepare(&state, &req) {
+                Ok(run) => {
+                    runs.push(run);
+                    Slot::Equilibrium(call, runs.len() - 1)
+                }
+                Err(_) => Slot::Route(call),
+            },
+            Some(Direct::Summary(req, speeds, decimals)) => {
+                match Direct::summary(&state, &req, &speeds, decimals) {
+                    Ok(body) => Slot::Body(call.id, body),
+                    Err(_) => Slot::Route(call),
+                }
             }
-            None => route(router.clone(), call).await,
+            None => Slot::Route(call),
+        };
+        slots.push(slot);
+    }
+    // Short runs only, as a single request answers them on its worker.
+    let scenarios: Vec<_> = runs.iter().map(|(r, c)| (&r.scenario, *c)).collect();
+    let equilibria = cancel::short_only(|| equilibria(&scenarios));
+    let mut out = BytesMut::new();
+    let mut direct = 0;
+    for slot in slots {
+        let l = match slot {
+            Slot::Line(l) => l,
+            Slot::Body(id, (body, ctype)) => {
+                direct += 1;
+                line(&id, 200, ctype, &body)
+            }
+            Slot::Equilibrium(call, n) => {
+                let body = match (equilibria.get(n), runs.get(n)) {
+                    (Some(Ok(e)), Some((resolved, _))) => equilibrium::render(resolved, e).ok(),
+                    _ => None,
+                };
+                match body {
+                    Some((body, ctype)) => {
+                        direct += 1;
+                        line(&call.id, 200, ctype, &body)
+                    }
+                    None => route(router.clone(), call).await,
+                }
+            }
+            Slot::Route(call) => route(router.clone(), call).await,
         };
         out.extend_from_slice(&l);
     }
+    metrics::counter!("batch_items_direct_total").increment(direct);
     out.freeze()
 }
 

@@ -12,9 +12,9 @@ use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
-use crate::http::scenario::ScenarioRequest;
+use crate::http::scenario::{Resolved, ScenarioRequest};
 use crate::http::state::AppState;
-use crate::model::dynamics::{equilibrium, EquilibriumCriterion};
+use crate::model::dynamics::{equilibrium, Equilibrium, EquilibriumCriterion};
 use crate::model::units::mps_to_kmh;
 
 /// The stopping criterion used for `t_f` and `x_f`.
@@ -91,17 +91,35 @@ async fn post_equilibrium(
     .await
 }
 
-/// The body of the answer to `req` (what a miss computes; `/v1/batch` calls it directly).
+/// The body of the answer to `req` (what a miss computes).
 pub(crate) fn answer(
     state: &AppState,
     req: &ScenarioRequest,
 ) -> Result<(Vec<u8>, &'static str), ApiError> {
-    let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-    let criterion = resolved.equilibrium_criterion()?;
+    let (resolved, criterion) = prepare(state, req)?;
     let e =
         equilibrium(&resolved.scenario, criterion).map_err(|e| ApiError::from_model_at("", e))?;
+    render(&resolved, &e)
+}
+
+/// The scenario of `req` and its criterion, checked: what [`answer`] runs (`/v1/batch` runs
+/// many side by side, then renders each with [`render`]).
+pub(crate) fn prepare(
+    state: &AppState,
+    req: &ScenarioRequest,
+) -> Result<(Resolved, EquilibriumCriterion), ApiError> {
+    let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
+    let criterion = resolved.equilibrium_criterion()?;
+    Ok((resolved, criterion))
+}
+
+/// The body of the answer for the equilibrium `e` of `resolved`.
+pub(crate) fn render(
+    resolved: &Resolved,
+    e: &Equilibrium,
+) -> Result<(Vec<u8>, &'static str), ApiError> {
     to_json(&EquilibriumResponse {
-        vehicle: VehicleRef::from(&resolved),
+        vehicle: VehicleRef::from(resolved),
         equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
         grade_percent: e.grade * 100.0,
         time_s: e.time_s,
