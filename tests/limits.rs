@@ -21,6 +21,9 @@ async fn overload_sheds_with_retry_after() {
         Settings {
             concurrency_limit: 1,
             max_steps: 1_000_000,
+            // The long request must end 200, not by the request timeout, on a slow machine
+            // with an unoptimised build (its 999 000 rows of JSON take seconds there).
+            request_timeout: std::time::Duration::from_secs(300),
             ..Settings::default()
         },
     );

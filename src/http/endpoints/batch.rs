@@ -25,6 +25,7 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
+use crate::http::endpoints::batch_lines::ndjson_items;
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{parse_json, parse_value};
@@ -73,9 +74,6 @@ const IN_FLIGHT: usize = 8;
 /// Most items of a chunk: those already read, up to this many, are answered by one task and
 /// sent as one piece (one task and one write per item measured at half the rate).
 const CHUNK: usize = 32;
-
-/// Longest NDJSON line, bytes.
-const MAX_LINE: usize = 1 << 20;
 
 /// A spawned item, aborted when dropped unfinished.
 struct AbortOnDrop(tokio::task::JoinHandle<Bytes>);
@@ -357,84 +355,6 @@ async fn answer_chunk(
     }
     metrics::counter!("batch_items_direct_total").increment(direct);
     out.freeze()
-}
-
-/// The NDJSON lines of a streamed body, each parsed as an item; a line over [`MAX_LINE`] or
-/// past the item limit is an error item (and the last).
-fn ndjson_items(
-    first: BytesMut,
-    body: axum::body::BodyDataStream,
-    max_items: usize,
-) -> impl Stream<Item = Result<BatchItem, ApiError>> + Send {
-    struct Lines {
-        body: axum::body::BodyDataStream,
-        buf: BytesMut,
-        done: bool,
-        seen: usize,
-    }
-    let state = Lines {
-        body,
-        buf: first,
-        done: false,
-        seen: 0,
-    };
-    stream::unfold(state, move |mut s| async move {
-        loop {
-            if s.seen > max_items {
-                return None;
-            }
-            if let Some(pos) = s.buf.iter().position(|&b| b == b'\n') {
-                let raw = s.buf.split_to(pos + 1);
-                let text = raw[..pos].trim_ascii();
-                if text.is_empty() {
-                    continue;
-                }
-                s.seen += 1;
-                if s.seen > max_items {
-                    return Some((Err(limit_error(max_items)), s));
-                }
-                return Some((parse_json::<BatchItem>(text), s));
-            }
-            if s.buf.len() > MAX_LINE {
-                s.seen = max_items + 1; // the rest of an endless line is not read
-                let e = ApiError::Invalid(vec![FieldError::new(
-                    "",
-                    &format!("a line is longer than {MAX_LINE} bytes"),
-                )]);
-                return Some((Err(e), s));
-            }
-            if s.done {
-                let text = s.buf.split().freeze();
-                let text = text.trim_ascii();
-                if text.is_empty() {
-                    return None;
-                }
-                s.seen += 1;
-                return Some((parse_json::<BatchItem>(text), s));
-            }
-            match s.body.next().await {
-                Some(Ok(chunk)) => s.buf.extend_from_slice(&chunk),
-                Some(Err(e)) => {
-                    s.done = true;
-                    s.seen = max_items + 1;
-                    return Some((
-                        Err(ApiError::MalformedJson(format!(
-                            "the body could not be read: {e}"
-                        ))),
-                        s,
-                    ));
-                }
-                None => s.done = true,
-            }
-        }
-    })
-}
-
-fn limit_error(max_items: usize) -> ApiError {
-    ApiError::Invalid(vec![FieldError::new(
-        "",
-        &format!("more than {max_items} items: the batch limit (ACCEL_BATCH_MAX_ITEMS); the rest was not read"),
-    )])
 }
 
 /// Many calls of the other endpoints in one request; answered as NDJSON

@@ -1,0 +1,90 @@
+//! The items of an NDJSON batch body (`POST /v1/batch`), read line by line as the body
+//! streams in, each line parsed as an item, up to the item limit.
+
+use bytes::BytesMut;
+use futures_util::stream::{self, Stream, StreamExt};
+use serde::de::DeserializeOwned;
+
+use crate::http::error::{ApiError, FieldError};
+use crate::http::extract::parse_json;
+
+/// Longest NDJSON line, bytes.
+const MAX_LINE: usize = 1 << 20;
+
+/// The NDJSON lines of a streamed body, each parsed as an item (`T`); a line over [`MAX_LINE`] or
+/// past the item limit is an error item (and the last).
+pub(super) fn ndjson_items<T: DeserializeOwned + Send>(
+    first: BytesMut,
+    body: axum::body::BodyDataStream,
+    max_items: usize,
+) -> impl Stream<Item = Result<T, ApiError>> + Send {
+    struct Lines {
+        body: axum::body::BodyDataStream,
+        buf: BytesMut,
+        done: bool,
+        seen: usize,
+    }
+    let state = Lines {
+        body,
+        buf: first,
+        done: false,
+        seen: 0,
+    };
+    stream::unfold(state, move |mut s| async move {
+        loop {
+            if s.seen > max_items {
+                return None;
+            }
+            if let Some(pos) = s.buf.iter().position(|&b| b == b'\n') {
+                let raw = s.buf.split_to(pos + 1);
+                let text = raw[..pos].trim_ascii();
+                if text.is_empty() {
+                    continue;
+                }
+                s.seen += 1;
+                if s.seen > max_items {
+                    return Some((Err(limit_error(max_items)), s));
+                }
+                return Some((parse_json::<T>(text), s));
+            }
+            if s.buf.len() > MAX_LINE {
+                s.seen = max_items + 1; // the rest of an endless line is not read
+                let e = ApiError::Invalid(vec![FieldError::new(
+                    "",
+                    &format!("a line is longer than {MAX_LINE} bytes"),
+                )]);
+                return Some((Err(e), s));
+            }
+            if s.done {
+                let text = s.buf.split().freeze();
+                let text = text.trim_ascii();
+                if text.is_empty() {
+                    return None;
+                }
+                s.seen += 1;
+                return Some((parse_json::<T>(text), s));
+            }
+            match s.body.next().await {
+                Some(Ok(chunk)) => s.buf.extend_from_slice(&chunk),
+                Some(Err(e)) => {
+                    s.done = true;
+                    s.seen = max_items + 1;
+                    return Some((
+                        Err(ApiError::MalformedJson(format!(
+                            "the body could not be read: {e}"
+                        ))),
+                        s,
+                    ));
+                }
+                None => s.done = true,
+            }
+        }
+    })
+}
+
+fn limit_error(max_items: usize) -> ApiError {
+    ApiError::Invalid(vec![FieldError::new(
+        "",
+        &format!("more than {max_items} items: the batch limit (ACCEL_BATCH_MAX_ITEMS); the rest was not read"),
+    )])
+}
