@@ -107,19 +107,27 @@ fn problem_line(id: &str, e: &ApiError) -> Bytes {
 /// `{"id":…,"status":…,"body":…}\n`: a JSON body as it is (no parse), any other as a string.
 fn line(id: &str, status: u16, content_type: &str, body: &[u8]) -> Bytes {
     let mut out = BytesMut::with_capacity(body.len() + id.len() + 48);
+    write_line(&mut out, id, status, content_type, body);
+    out.freeze()
+}
+
+/// [`line`], written at the end of `out`.
+fn write_line(out: &mut BytesMut, id: &str, status: u16, content_type: &str, body: &[u8]) {
+    use std::fmt::Write as _;
+    out.reserve(body.len() + id.len() + 48);
     out.extend_from_slice(b"{\"id\":");
-    out.extend_from_slice(serde_json::to_string(id).unwrap_or_default().as_bytes());
-    out.extend_from_slice(format!(",\"status\":{status},\"body\":").as_bytes());
+    // A string serialises without fail.
+    let _ = serde_json::to_writer(bytes::BufMut::writer(&mut *out), id);
+    let _ = write!(out, ",\"status\":{status},\"body\":");
     if content_type.contains("json") && !body.is_empty() {
         out.extend_from_slice(body);
     } else if body.is_empty() {
         out.extend_from_slice(b"null");
     } else {
         let text = String::from_utf8_lossy(body);
-        out.extend_from_slice(serde_json::to_string(&text).unwrap_or_default().as_bytes());
+        let _ = serde_json::to_writer(bytes::BufMut::writer(&mut *out), &text);
     }
     out.extend_from_slice(b"}\n");
-    out.freeze()
 }
 
 /// An item checked: its id, method and path; its body as sent.
@@ -334,7 +342,8 @@ async fn answer_chunk(
             Slot::Line(l) => l,
             Slot::Body(id, (body, ctype)) => {
                 direct += 1;
-                line(&id, 200, ctype, &body)
+                write_line(&mut out, &id, 200, ctype, &body);
+                continue;
             }
             Slot::Equilibrium(call, n) => {
                 let body = match (equilibria.get(n), runs.get(n)) {
@@ -344,7 +353,8 @@ async fn answer_chunk(
                 match body {
                     Some((body, ctype)) => {
                         direct += 1;
-                        line(&call.id, 200, ctype, &body)
+                        write_line(&mut out, &call.id, 200, ctype, &body);
+                        continue;
                     }
                     None => route(router.clone(), call).await,
                 }
