@@ -25,7 +25,7 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::endpoints::batch_lines::ndjson_items;
+use crate::http::endpoints::batch_lines::ndjson_lines;
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{parse_json, parse_value};
@@ -128,6 +128,12 @@ fn write_line(out: &mut BytesMut, id: &str, status: u16, content_type: &str, bod
         let _ = serde_json::to_writer(bytes::BufMut::writer(&mut *out), &text);
     }
     out.extend_from_slice(b"}\n");
+}
+
+/// An item as read: an NDJSON line, parsed where it is answered, or an item of a JSON body.
+enum Read {
+    Line(Bytes),
+    Item(BatchItem),
 }
 
 /// An item checked: its id, method and path; its body as sent.
@@ -301,12 +307,16 @@ enum Slot {
 async fn answer_chunk(
     state: AppState,
     router: Router,
-    chunk: Vec<(usize, Result<BatchItem, ApiError>)>,
+    chunk: Vec<(usize, Result<Read, ApiError>)>,
 ) -> Bytes {
     let limit = state.settings.body_limit;
     let mut slots = Vec::with_capacity(chunk.len());
     let mut runs = Vec::new();
     for (i, item) in chunk {
+        let item = item.and_then(|r| match r {
+            Read::Line(text) => parse_json::<BatchItem>(&text),
+            Read::Item(item) => Ok(item),
+        });
         let call = match check(i + 1, item) {
             Ok(call) => call,
             Err(l) => {
@@ -391,7 +401,7 @@ async fn post_batch(
 ) -> Result<Response, ApiError> {
     let ctype = crate::http::extract::media_type(req.headers());
     let max_items = state.settings.batch_max_items;
-    let items: std::pin::Pin<Box<dyn Stream<Item = Result<BatchItem, ApiError>> + Send>> =
+    let items: std::pin::Pin<Box<dyn Stream<Item = Result<Read, ApiError>> + Send>> =
         match ctype.as_str() {
             "application/x-ndjson" | "application/jsonl" => {
                 // Read the first chunk before answering: a client that sent `Expect:
@@ -408,7 +418,7 @@ async fn post_batch(
                     }
                     None => {}
                 }
-                Box::pin(ndjson_items(first, data, max_items))
+                Box::pin(ndjson_lines(first, data, max_items).map(|l| l.map(Read::Line)))
             }
             "application/json" => {
                 let policy = req
@@ -426,7 +436,9 @@ async fn post_batch(
                         ),
                     )]));
                 }
-                Box::pin(stream::iter(batch.requests.into_iter().map(Ok)))
+                Box::pin(stream::iter(
+                    batch.requests.into_iter().map(|i| Ok(Read::Item(i))),
+                ))
             }
             other => return Err(ApiError::UnsupportedMediaType(other.to_owned())),
         };

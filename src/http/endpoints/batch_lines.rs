@@ -1,23 +1,22 @@
 //! The items of an NDJSON batch body (`POST /v1/batch`), read line by line as the body
-//! streams in, each line parsed as an item, up to the item limit.
+//! streams in, up to the item limit. The lines are parsed where they are answered (a chunk's
+//! task): the memory of a parsed item is then taken and given back by one thread.
 
-use bytes::BytesMut;
+use bytes::{Bytes, BytesMut};
 use futures_util::stream::{self, Stream, StreamExt};
-use serde::de::DeserializeOwned;
 
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::parse_json;
 
 /// Longest NDJSON line, bytes.
 const MAX_LINE: usize = 1 << 20;
 
-/// The NDJSON lines of a streamed body, each parsed as an item (`T`); a line over [`MAX_LINE`] or
-/// past the item limit is an error item (and the last).
-pub(super) fn ndjson_items<T: DeserializeOwned + Send>(
+/// The NDJSON lines of a streamed body (trimmed, the empty ones skipped); a line over
+/// [`MAX_LINE`] or past the item limit is an error item (and the last).
+pub(super) fn ndjson_lines(
     first: BytesMut,
     body: axum::body::BodyDataStream,
     max_items: usize,
-) -> impl Stream<Item = Result<T, ApiError>> + Send {
+) -> impl Stream<Item = Result<Bytes, ApiError>> + Send {
     struct Lines {
         body: axum::body::BodyDataStream,
         buf: BytesMut,
@@ -36,8 +35,8 @@ pub(super) fn ndjson_items<T: DeserializeOwned + Send>(
                 return None;
             }
             if let Some(pos) = s.buf.iter().position(|&b| b == b'\n') {
-                let raw = s.buf.split_to(pos + 1);
-                let text = raw[..pos].trim_ascii();
+                let raw = s.buf.split_to(pos + 1).freeze();
+                let text = raw.slice_ref(raw[..pos].trim_ascii());
                 if text.is_empty() {
                     continue;
                 }
@@ -45,7 +44,7 @@ pub(super) fn ndjson_items<T: DeserializeOwned + Send>(
                 if s.seen > max_items {
                     return Some((Err(limit_error(max_items)), s));
                 }
-                return Some((parse_json::<T>(text), s));
+                return Some((Ok(text), s));
             }
             if s.buf.len() > MAX_LINE {
                 s.seen = max_items + 1; // the rest of an endless line is not read
@@ -56,13 +55,13 @@ pub(super) fn ndjson_items<T: DeserializeOwned + Send>(
                 return Some((Err(e), s));
             }
             if s.done {
-                let text = s.buf.split().freeze();
-                let text = text.trim_ascii();
+                let raw = s.buf.split().freeze();
+                let text = raw.slice_ref(raw.trim_ascii());
                 if text.is_empty() {
                     return None;
                 }
                 s.seen += 1;
-                return Some((parse_json::<T>(text), s));
+                return Some((Ok(text), s));
             }
             match s.body.next().await {
                 Some(Ok(chunk)) => s.buf.extend_from_slice(&chunk),
