@@ -73,7 +73,7 @@ const IN_FLIGHT: usize = 8;
 
 /// Most items of a chunk: those already read, up to this many, are answered by one task and
 /// sent as one piece (one task and one write per item measured at half the rate).
-const CHUNK: usize = 32;
+const CHUNK: usize = 64;
 
 /// A spawned item, aborted when dropped unfinished.
 struct AbortOnDrop(tokio::task::JoinHandle<Bytes>);
@@ -383,7 +383,7 @@ async fn answer_chunk(
 /// `{"requests": [...]}` as JSON (within the body limit), or one item per line as NDJSON
 /// (streamed, up to the item limit, 100 000 by default). Items run through the same router
 /// (validation, cache, ETags; a call of `POST /v1/equilibrium` or of a trajectory's summary
-/// view by the endpoint's own code directly, the same bytes), in chunks of 32, eight at a
+/// view by the endpoint's own code directly, the same bytes), in chunks of 64, eight at a
 /// time; the answer streams with backpressure.
 #[utoipa::path(post, path = "/v1/batch", tag = "models",
     request_body(content(
