@@ -72,7 +72,10 @@ pub fn check(req: Request<Body>) {
             let status = v["status"].as_u64().expect("a line has a status");
             assert!((200..500).contains(&status), "{v}");
             if status >= 400 {
-                assert!(v["body"]["type"].is_string(), "a refused item's body is a problem: {v}");
+                assert!(
+                    v["body"]["type"].is_string(),
+                    "a refused item's body is a problem: {v}"
+                );
             } else if v["body"].is_object() {
                 no_nan(&v["body"]);
             }

@@ -1,13 +1,14 @@
 //! The model on any scenario the validators accept: arbitrary numbers for every field,
-//! kept when `resolve` accepts them, then the run, the equilibrium and the five-model
-//! comparison. Never a panic, a non-finite number in a trajectory or summary, or a run
-//! longer than its step bound.
+//! kept when `resolve` accepts them, then the run, the equilibrium (also side by side, as a
+//! batch runs it) and the five-model comparison. Never a panic, a non-finite number in a
+//! trajectory or summary, a run longer than its step bound, or an equilibrium side by side
+//! that differs from the one run alone.
 #![no_main]
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::http::scenario::{Limits, ScenarioRequest};
 use accel_profiles::model::comparison::compare::compare;
-use accel_profiles::model::dynamics::{equilibrium, simulate};
+use accel_profiles::model::dynamics::{equilibria, equilibrium, simulate};
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use serde_json::json;
@@ -138,8 +139,15 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(m.rows, t.len());
     }
     let criterion = resolved.criterion_or_default();
-    if let Ok(e) = equilibrium(s, criterion) {
+    let one = equilibrium(s, criterion);
+    if let Ok(e) = &one {
         finite("equilibrium", &[e.speed_mps, e.time_s, e.distance_m]);
+    }
+    // Side by side, as a batch runs them (alone, and two at once): the very same result.
+    // Compared as text, so that the same bits compare equal even where a value is NaN.
+    let both = equilibria(&[(s, criterion), (s, criterion)]);
+    for got in &both {
+        assert_eq!(format!("{got:?}"), format!("{one:?}"));
     }
     if let Ok(c) = compare(s, criterion, None) {
         for m in &c.models {
