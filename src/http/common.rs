@@ -123,13 +123,14 @@ impl Format {
     }
 }
 
-/// JSON bytes of `v`.
+/// JSON bytes of `v`, with room for a small answer (an equilibrium's ~340 bytes) at once.
 ///
 /// # Errors
 /// 500 if serialisation fails (it does not for these types).
 pub fn to_json<T: Serialize>(v: &T) -> Result<(Vec<u8>, &'static str), ApiError> {
-    serde_json::to_vec(v)
-        .map(|b| (b, APPLICATION_JSON))
+    let mut body = Vec::with_capacity(512);
+    serde_json::to_writer(&mut body, v)
+        .map(|()| (body, APPLICATION_JSON))
         .map_err(|e| ApiError::Internal(e.to_string()))
 }
 

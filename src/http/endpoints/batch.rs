@@ -348,30 +348,32 @@ async fn answer_chunk(
     let mut out = BytesMut::new();
     let mut direct = 0;
     for slot in slots {
-        let l = match slot {
-            Slot::Line(l) => l,
-            Slot::Body(id, (body, ctype)) => {
-                direct += 1;
-                write_line(&mut out, &id, 200, ctype, &body);
-                continue;
-            }
+        let (id, (body, ctype)) = match slot {
+            Slot::Body(id, body) => (id, body),
             Slot::Equilibrium(call, n) => {
                 let body = match (equilibria.get(n), runs.get(n)) {
                     (Some(Ok(e)), Some((resolved, _))) => equilibrium::render(resolved, e).ok(),
                     _ => None,
                 };
                 match body {
-                    Some((body, ctype)) => {
-                        direct += 1;
-                        write_line(&mut out, &call.id, 200, ctype, &body);
+                    Some(body) => (call.id, body),
+                    None => {
+                        out.extend_from_slice(&route(router.clone(), call).await);
                         continue;
                     }
-                    None => route(router.clone(), call).await,
                 }
             }
-            Slot::Route(call) => route(router.clone(), call).await,
+            Slot::Route(call) => {
+                out.extend_from_slice(&route(router.clone(), call).await);
+                continue;
+            }
+            Slot::Line(l) => {
+                out.extend_from_slice(&l);
+                continue;
+            }
         };
-        out.extend_from_slice(&l);
+        direct += 1;
+        write_line(&mut out, &id, 200, ctype, &body);
     }
     metrics::counter!("batch_items_direct_total").increment(direct);
     out.freeze()

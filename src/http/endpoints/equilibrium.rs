@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{VehicleRef, APPLICATION_JSON};
+use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
@@ -118,7 +118,7 @@ pub(crate) fn render(
     resolved: &Resolved,
     e: &Equilibrium,
 ) -> Result<(Vec<u8>, &'static str), ApiError> {
-    let answer = EquilibriumResponse {
+    to_json(&EquilibriumResponse {
         vehicle: VehicleRef::from(resolved),
         equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
         grade_percent: e.grade * 100.0,
@@ -126,11 +126,7 @@ pub(crate) fn render(
         distance_m: e.distance_m,
         reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
         criterion: e.criterion.into(),
-    };
-    // Room for the usual answer (~340 bytes) at once.
-    let mut body = Vec::with_capacity(512);
-    serde_json::to_writer(&mut body, &answer).map_err(|e| ApiError::Internal(e.to_string()))?;
-    Ok((body, APPLICATION_JSON))
+    })
 }
 
 /// The router of this resource.

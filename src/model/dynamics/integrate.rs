@@ -280,7 +280,7 @@ impl Steps<'_> {
 /// The forces at a state of the paper's model and the acceleration `γ·(F − R)/M` they give
 /// (Eq 26, 29, 33), `gamma_over_m` being `γ/M`.
 #[inline(always)]
-pub(super) fn paper_accel(
+fn paper_accel(
     vehicle: &Vehicle,
     road: &Road,
     v: f64,
@@ -294,7 +294,7 @@ pub(super) fn paper_accel(
 /// The acceleration that drives the step: `raw`, or with smoothing `α·raw + (1 − α)·ã`
 /// (Eq 35), `smoothed` (ã, 0 at the start) carried from step to step.
 #[inline(always)]
-pub(super) fn smooth(alpha: Option<f64>, raw: f64, smoothed: &mut f64) -> f64 {
+fn smooth(alpha: Option<f64>, raw: f64, smoothed: &mut f64) -> f64 {
     match alpha {
         Some(alpha) => {
             *smoothed = alpha * raw + (1.0 - alpha) * *smoothed;

@@ -80,35 +80,29 @@ impl Lanes {
         self.due[i] = round + next_check(0, f.max_steps);
     }
 
-    /// Every lane's step (Eq 24–26, 29, 33): the state of the next row, and whether a lane's
-    /// row stops its run (cannot move, or the criterion is met).
+    /// Every lane's step (Eq 24–26, 29, 33): the state of the next row, each lane's
+    /// acceleration at its current row, and whether a lane's row stops its run.
     #[inline(always)]
-    fn step(&self) -> ([f64; LANES], [f64; LANES], bool) {
-        let (mut x, mut v) = (self.x, self.v);
+    fn step(&self) -> ([f64; LANES], [f64; LANES], [f64; LANES], bool) {
+        let (mut x, mut v, mut a) = (self.x, self.v, [0.0; LANES]);
         let mut stop = false;
         for i in 0..LANES {
             let f = &self.f[i];
-            let a = f.gamma_over_m * f.net.net_n(self.v[i]);
-            let next = (self.v[i] + a * f.dt).max(0.0); // Eq 24
+            a[i] = f.gamma_over_m * f.net.net_n(self.v[i]);
+            let next = (self.v[i] + a[i] * f.dt).max(0.0); // Eq 24
             v[i] = next;
             x[i] = self.x[i] + next * f.dt; // Eq 25
-            stop |= self.active[i] & (((self.v[i] <= 0.0) & (a <= 0.0)) | (a.abs() < f.below));
+            let (cannot, met) = Self::ends(self.v[i], a[i], f.below);
+            stop |= self.active[i] & (cannot | met);
         }
-        (x, v, stop)
+        (x, v, a, stop)
     }
 
-    /// Why lane `i`'s run stops at its current row, if it does: what [`Lanes::step`] found.
-    fn stop_of(&self, i: usize) -> Option<StopReason> {
-        let f = &self.f[i];
-        let v = self.v[i];
-        let a = f.gamma_over_m * f.net.net_n(v);
-        if v <= 0.0 && a <= 0.0 {
-            Some(StopReason::CannotMove)
-        } else if a.abs() < f.below {
-            Some(StopReason::Equilibrium)
-        } else {
-            None
-        }
+    /// Whether a row at speed `v` with acceleration `a` cannot move on, and whether it meets
+    /// the criterion (|a| below `below`).
+    #[inline(always)]
+    fn ends(v: f64, a: f64, below: f64) -> (bool, bool) {
+        ((v <= 0.0) & (a <= 0.0), a.abs() < below)
     }
 }
 
@@ -162,7 +156,7 @@ pub fn equilibria(
     let mut round = 0;
     let mut first_due = lanes.due.iter().copied().min().unwrap_or(usize::MAX);
     while lanes.active.iter().any(|&a| a) {
-        let (x, v, stop) = lanes.step();
+        let (x, v, a, stop) = lanes.step();
         if !stop && round != first_due {
             (lanes.x, lanes.v) = (x, v);
             round += 1;
@@ -184,7 +178,11 @@ pub fn equilibria(
                 }
                 lanes.due[i] = lanes.begun[i] + next_check(k, f.max_steps);
             }
-            let end = end.or_else(|| lanes.stop_of(i).map(Ok));
+            let end = end.or_else(|| match Lanes::ends(lanes.v[i], a[i], f.below) {
+                (true, _) => Some(Ok(StopReason::CannotMove)),
+                (false, true) => Some(Ok(StopReason::Equilibrium)),
+                (false, false) => None,
+            });
             match end {
                 None => (lanes.x[i], lanes.v[i]) = (x[i], v[i]),
                 Some(end) => {
