@@ -1,6 +1,6 @@
 //! In-process cost of the model: the default trajectory (Intrepid, flat, Δt = 0.1 s, to the
 //! equilibrium criterion, about 1500 steps), the same run without columns as POST
-//! /v1/equilibrium makes it, the equilibrium speed alone, the served answer,
+//! /v1/equilibrium makes it, the equilibrium speed alone, the served answer (JSON, Arrow),
 //! and car following (a 20-vehicle platoon for 60 s, a 20-vehicle queue discharge).
 
 use accel_profiles::catalogue::Catalogue;
@@ -82,6 +82,7 @@ fn model(c: &mut Criterion) {
 
 fn served(c: &mut Criterion) {
     use accel_profiles::http::common::VehicleRef;
+    use accel_profiles::http::encode::arrow::arrow_body;
     use accel_profiles::http::encode::json::json_body;
     use accel_profiles::http::encode::trajectory::respond;
     use accel_profiles::http::scenario::{Limits, ScenarioRequest, VehicleRequest};
@@ -107,6 +108,9 @@ fn served(c: &mut Criterion) {
     });
     g.bench_function("one_buffer_decimals_3", |b| {
         b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), Some(3)).unwrap())
+    });
+    g.bench_function("arrow", |b| {
+        b.iter(|| arrow_body(&vehicle, &run(black_box(&resolved)), None).unwrap())
     });
     g.finish();
 }

@@ -155,3 +155,34 @@ async fn get_from(app: &axum::Router, uri: &str) -> String {
     )
     .unwrap()
 }
+
+/// A batch does not count the bytes of a short line's body before answering it directly
+/// (http/endpoints/batch.rs, `Direct::of`): written compactly, as the router would be sent
+/// it, a parsed body takes at most 24 bytes for each byte of its text. The worst tokens are
+/// numbers written short that read as floats (`1e15` is written `1000000000000000.0`).
+#[test]
+fn a_body_written_compactly_takes_at_most_24_bytes_per_byte_read() {
+    for text in [
+        "1e15",
+        "-0",
+        "0e0",
+        "1E1",
+        "-1e-7",
+        "5e-324",
+        "-2.2250738585072014e-308",
+        "123456789012345678901234567890",
+        "{\"a\" : [ 1e15 , -0, 9e15 ] }",
+        "\"\\u00e9\\/\\ud83d\\ude00\"",
+    ] {
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        let out = serde_json::to_string(&v).unwrap();
+        assert!(out.len() <= 24 * text.len(), "{text} → {out}");
+    }
+    // The longest a number is written: 24 bytes.
+    let longest = serde_json::to_string(&-2.225_073_858_507_201_4e-308_f64).unwrap();
+    assert_eq!(longest.len(), 24, "{longest}");
+    assert_eq!(
+        serde_json::to_string(&1e15_f64).unwrap(),
+        "1000000000000000.0"
+    );
+}

@@ -144,7 +144,17 @@ pub fn parse_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, 
     if let Some(e) = misplaced_array(value, None, &mut String::new()) {
         return Err(ApiError::Invalid(vec![e]));
     }
-    serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
+    from_value(value)
+}
+
+/// `T` read from a parsed document: at once, and only when that fails once more with its
+/// path tracked, to name the field in the refusal (the tracking is most of the reading's
+/// cost; the reading is deterministic, so a value that fits gives the same `T` either way).
+fn from_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, ApiError> {
+    T::deserialize(value).or_else(|_| {
+        serde_path_to_error::deserialize(value)
+            .map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
+    })
 }
 
 /// A JSON body extractor that checks the content type and answers in problem+json.

@@ -142,10 +142,12 @@ struct Call {
     method: Method,
     url: String,
     body: Option<serde_json::Value>,
+    /// The length of the item's text, when it came as a line of its own.
+    sent: Option<usize>,
 }
 
 /// The item's call, or the line that answers a bad method or path.
-fn check(n: usize, item: Result<BatchItem, ApiError>) -> Result<Call, Bytes> {
+fn check(n: usize, item: Result<BatchItem, ApiError>, sent: Option<usize>) -> Result<Call, Bytes> {
     let default_id = n.to_string();
     let item = match item {
         Ok(i) => i,
@@ -179,6 +181,7 @@ fn check(n: usize, item: Result<BatchItem, ApiError>) -> Result<Call, Bytes> {
         method,
         url: item.url,
         body: item.body,
+        sent,
     })
 }
 
@@ -189,6 +192,7 @@ async fn route(router: Router, call: Call) -> Bytes {
         method,
         url,
         body,
+        ..
     } = call;
     // The answers of one-off items are not stored: a batch of 100 000 would push out the
     // answers that are asked for again (an answer already stored is still served).
@@ -262,10 +266,16 @@ impl Direct {
             _ => return None,
         };
         let body = call.body.as_ref()?;
-        let mut size = Count(0);
-        serde_json::to_writer(&mut size, body).ok()?;
-        if size.0 > limit {
-            return None;
+        // The router is sent the body written compactly: no longer than 24 bytes for each
+        // byte of the text it was read from (a number token of n ≥ 1 bytes is written in at
+        // most 24, `-2.2250738585072014e-308`; strings, keys and punctuation in no more than
+        // they were read from; spaces not at all), so a short line needs no count.
+        if call.sent.is_none_or(|n| n.saturating_mul(24) > limit) {
+            let mut size = Count(0);
+            serde_json::to_writer(&mut size, body).ok()?;
+            if size.0 > limit {
+                return None;
+            }
         }
         let req = parse_value(body).ok()?;
         Some(match summary {
@@ -313,11 +323,15 @@ async fn answer_chunk(
     let mut slots = Vec::with_capacity(chunk.len());
     let mut runs = Vec::new();
     for (i, item) in chunk {
+        let sent = match &item {
+            Ok(Read::Line(text)) => Some(text.len()),
+            _ => None,
+        };
         let item = item.and_then(|r| match r {
             Read::Line(text) => parse_json::<BatchItem>(&text),
             Read::Item(item) => Ok(item),
         });
-        let call = match check(i + 1, item) {
+        let call = match check(i + 1, item, sent) {
             Ok(call) => call,
             Err(l) => {
                 slots.push(Slot::Line(l));
