@@ -146,7 +146,8 @@ done
 
 # /v1/batch (when the build has it): N equilibrium items of varied mass as NDJSON, one
 # request; items/s against the single requests of varied mass above (64 connections).
-batch() { # N
+batch() { # N RUNS: the median of RUNS timed batches (a 10 000-item batch lasts ~0.15 s,
+  # so one run of it is at the mercy of the shared machine: 44 000-90 000 items/s seen in a row)
   python3 - "$1" > "$WORK/batch-$1.ndjson" <<'PY'
 import sys
 n = int(sys.argv[1])
@@ -154,16 +155,21 @@ for i in range(n):
     # The masses of post_eq_vary.lua's range (1500–2400 kg), each once.
     print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
 PY
-  local t0 t1 lines
-  t0=$(date +%s.%N)
-  lines=$(curl -fs "$BASE/v1/batch" -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson" | grep -c '"status":200')
-  t1=$(date +%s.%N)
-  awk -v n="$1" -v ok="$lines" -v a="$t0" -v b="$t1" 'BEGIN { printf "%d|%d|%.0f\n", n, ok, n / (b - a) }' >> "$WORK/batch"
+  local t0 t1 lines runs=""
+  for _ in $(seq 1 "$2"); do
+    t0=$(date +%s.%N)
+    lines=$(curl -fs "$BASE/v1/batch" -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson" | grep -c '"status":200')
+    t1=$(date +%s.%N)
+    runs+="$(awk -v n="$1" -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", n / (b - a) }') "
+  done
+  # items|answered 200 (the last run)|median items/s|every run
+  printf '%s\n' $runs | sort -n | awk -v n="$1" -v ok="$lines" -v all="$runs" \
+    '{ v[NR] = $1 } END { printf "%d|%d|%d|%s\n", n, ok, v[int((NR + 1) / 2)], all }' >> "$WORK/batch"
 }
 : > "$WORK/batch"
 if [ "$(curl -s -o /dev/null -w '%{http_code}' "$BASE/v1/batch" -H 'content-type: application/json' -d '{"requests":[]}')" = 200 ]; then
-  batch 10000
-  batch 100000
+  batch 10000 5
+  batch 100000 3
 fi
 
 served=$(curl -fs "$BASE/metrics" | awk '/^http_requests_total/ {s += $2} END {printf "%d", s}')
@@ -184,10 +190,10 @@ done < "$WORK/results"
 if [ -s "$WORK/batch" ]; then
   single=$(awk -F'|' '$1 ~ /POST equilibrium, varied/ && $2 == 64 {print $3}' "$WORK/results")
   echo
-  echo "| batch (NDJSON, equilibrium, varied mass) | items | answered 200 | items/s | ratio to single requests at 64 |"
-  echo "|---|---|---|---|---|"
-  while IFS='|' read -r n ok ips; do
-    echo "| /v1/batch | $n | $ok | $ips | $(awk -v a="$ips" -v b="$single" 'BEGIN { printf "%.1f×", a / b }') |"
+  echo "| batch (NDJSON, equilibrium, varied mass) | items | answered 200 | items/s (median) | ratio to single requests at 64 | every run |"
+  echo "|---|---|---|---|---|---|"
+  while IFS='|' read -r n ok ips all; do
+    echo "| /v1/batch | $n | $ok | $ips | $(awk -v a="$ips" -v b="$single" 'BEGIN { printf "%.1f×", a / b }') | $all|"
   done < "$WORK/batch"
 fi
 echo
