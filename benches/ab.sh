@@ -11,6 +11,8 @@ OLD=$1
 NEW=$2
 ROUNDS=${3:-5}
 N=${4:-100000}
+PORT=18095 # the old build's; the new one's is the next
+command -v curl > /dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq curl > /dev/null; }
 WORK=$(mktemp -d)
 pids=()
 cleanup() {
@@ -24,7 +26,7 @@ n = int(sys.argv[1])
 for i in range(n):
     print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
 PY
-port=18095
+port=$PORT
 for bin in "$OLD" "$NEW"; do
   RUST_LOG=warn "$bin" --bind "127.0.0.1:$port" > "$WORK/$port.log" 2>&1 &
   pids+=($!)
@@ -38,7 +40,7 @@ for r in $(seq 1 "$ROUNDS"); do
     pid=${pids[$i]}
     c0=$(cpu "$pid")
     t0=$(date +%s.%N)
-    sum=$(curl -fs "http://127.0.0.1:$((18095 + i))/v1/batch" -H 'content-type: application/x-ndjson' \
+    sum=$(curl -fs "http://127.0.0.1:$((PORT + i))/v1/batch" -H 'content-type: application/x-ndjson' \
       --data-binary @"$WORK/batch.ndjson" | md5sum | cut -c1-8)
     t1=$(date +%s.%N)
     c1=$(cpu "$pid")
