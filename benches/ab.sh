@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# Two builds side by side on this shared machine: each answers the same batches in turn, and
-# the server's own CPU time per item (utime + stime from /proc/<pid>/stat) is reported with
-# the rate (steadier than the rate alone when the machine is busy) and the answer's md5.
+# Builds side by side on this shared machine: each answers the same batches in turn, round
+# after round, and the server's own CPU time per item (utime + stime from /proc/<pid>/stat) is
+# reported with the rate and the answer's md5; then, per build, the least and the median CPU
+# per item over the rounds. The same build run twice moved 19–25 µs per item from round to
+# round here: compare the least (what a round undisturbed by the machine's other work costs)
+# and the medians, over many rounds.
 #
-#   bash benches/ab.sh OLD_BINARY NEW_BINARY [ROUNDS] [ITEMS]    (default 5 rounds, 100 000)
+#   bash benches/ab.sh BINARY BINARY [BINARY ...]
+#   ROUNDS=15 ITEMS=20000 bash benches/ab.sh ...     (default 9 rounds of 100 000 items)
 #
 # The items are benches/load.sh's: POST /v1/equilibrium of varied mass, as NDJSON.
 set -euo pipefail
-OLD=$1
-NEW=$2
-ROUNDS=${3:-5}
-N=${4:-100000}
-PORT=18095 # the old build's; the new one's is the next
+[ "$#" -ge 2 ] || { echo "usage: bash benches/ab.sh BINARY BINARY [BINARY ...]" >&2; exit 2; }
+BINS=("$@")
+ROUNDS=${ROUNDS:-9}
+N=${ITEMS:-100000}
+PORT=18095 # the first build's; the next ones' follow
 command -v curl > /dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq curl > /dev/null; }
 WORK=$(mktemp -d)
 pids=()
@@ -26,26 +30,32 @@ n = int(sys.argv[1])
 for i in range(n):
     print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
 PY
-port=$PORT
-for bin in "$OLD" "$NEW"; do
-  RUST_LOG=warn "$bin" --bind "127.0.0.1:$port" > "$WORK/$port.log" 2>&1 &
+for i in "${!BINS[@]}"; do
+  RUST_LOG=warn "${BINS[$i]}" --bind "127.0.0.1:$((PORT + i))" > "$WORK/$i.log" 2>&1 &
   pids+=($!)
-  for _ in $(seq 1 100); do curl -fs "http://127.0.0.1:$port/readyz" > /dev/null 2>&1 && break; sleep 0.1; done
-  port=$((port + 1))
+  for _ in $(seq 1 100); do curl -fs "http://127.0.0.1:$((PORT + i))/readyz" > /dev/null 2>&1 && break; sleep 0.1; done
 done
 tck=$(getconf CLK_TCK)
 cpu() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 for r in $(seq 1 "$ROUNDS"); do
-  for i in 0 1; do
+  # Each round in another order, so that no build always follows the same one.
+  for k in "${!BINS[@]}"; do
+    i=$(((k + r) % ${#BINS[@]}))
     pid=${pids[$i]}
     c0=$(cpu "$pid")
-    t0=$(date +%s.%N)
-    sum=$(curl -fs "http://127.0.0.1:$((PORT + i))/v1/batch" -H 'content-type: application/x-ndjson' \
-      --data-binary @"$WORK/batch.ndjson" | md5sum | cut -c1-8)
-    t1=$(date +%s.%N)
+    t=$(curl -fs -o "$WORK/answer" -w '%{time_total}' "http://127.0.0.1:$((PORT + i))/v1/batch" \
+      -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch.ndjson")
     c1=$(cpu "$pid")
-    awk -v r="$r" -v who="$([ "$i" = 0 ] && echo old || echo new)" -v n="$N" -v a="$t0" -v b="$t1" \
-      -v c="$((c1 - c0))" -v t="$tck" -v m="$sum" \
-      'BEGIN { printf "round %d %s: %.0f items/s, %.1f µs of server CPU per item, md5 %s\n", r, who, n / (b - a), c / t * 1e6 / n, m }'
+    sum=$(md5sum < "$WORK/answer" | cut -c1-8)
+    awk -v r="$r" -v who="$i" -v n="$N" -v t="$t" -v c="$((c1 - c0))" -v k="$tck" -v m="$sum" \
+      'BEGIN { printf "round %d build %d: %.0f items/s, %.1f µs of server CPU per item, md5 %s\n", r, who, n / t, c / k * 1e6 / n, m }' |
+      tee -a "$WORK/rounds"
   done
+done
+echo
+med() { sort -n | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+for i in "${!BINS[@]}"; do
+  mine=$(awk -v who="$i" '$4 == who ":" { print $5, $7 }' "$WORK/rounds")
+  least=$(cut -d' ' -f2 <<< "$mine" | sort -n | head -1)
+  echo "build $i (${BINS[$i]}): CPU per item least $least µs, median $(cut -d' ' -f2 <<< "$mine" | med) µs; items/s median $(cut -d' ' -f1 <<< "$mine" | med)"
 done

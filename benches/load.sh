@@ -155,13 +155,16 @@ for i in range(n):
     # The masses of post_eq_vary.lua's range (1500–2400 kg), each once.
     print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
 PY
-  local t0 t1 lines runs=""
+  # Timed by curl itself, from its connect to the answer's last byte: neither curl's start
+  # nor the count of the answer's lines (wrk's rates above leave out its own work the same
+  # way); the answer is written to a file and its lines counted after.
+  local t lines runs=""
   for _ in $(seq 1 "$2"); do
-    t0=$(date +%s.%N)
-    lines=$(curl -fs "$BASE/v1/batch" -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson" | grep -c '"status":200')
-    t1=$(date +%s.%N)
-    runs+="$(awk -v n="$1" -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", n / (b - a) }') "
+    t=$(curl -fs -o "$WORK/batch-answer" -w '%{time_total}' "$BASE/v1/batch" \
+      -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson")
+    runs+="$(awk -v n="$1" -v t="$t" 'BEGIN { printf "%.0f", n / t }') "
   done
+  lines=$(grep -c '"status":200' "$WORK/batch-answer")
   # items|answered 200 (the last run)|median items/s|every run
   printf '%s\n' $runs | sort -n | awk -v n="$1" -v ok="$lines" -v all="$runs" \
     '{ v[NR] = $1 } END { printf "%d|%d|%d|%s\n", n, ok, v[int((NR + 1) / 2)], all }' >> "$WORK/batch"

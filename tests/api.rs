@@ -4,6 +4,7 @@
 
 mod support;
 
+use accel_profiles::http::endpoints::equilibrium::EquilibriumResponse;
 use accel_profiles::http::openapi;
 use axum::body::Body;
 use axum::http::{header, Request, StatusCode};
@@ -159,6 +160,10 @@ async fn equilibrium_endpoint() {
     )
     .await;
     assert_eq!(e.status, 200);
+    // The answer is its schema's type written out (the endpoint writes it from borrowed
+    // parts): read into that type and written again, the very bytes.
+    let typed: EquilibriumResponse = serde_json::from_slice(&e.body).unwrap();
+    assert_eq!(serde_json::to_vec(&typed).unwrap(), e.body);
     let e = e.json();
     // docs/model.md §9: 195.7 km/h at C_h = 0.95.
     assert!((e["equilibrium_speed_kmh"].as_f64().unwrap() - 195.7).abs() < 0.05);

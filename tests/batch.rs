@@ -18,6 +18,8 @@ fn bodies() -> Vec<Value> {
         "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"});
     let mut all = vec![
         json!({"vehicle": {"id": "dodge-intrepid-1995"}}),
+        // The same vehicle named otherwise: its own name on its line.
+        json!({"vehicle": {"id": "dodge-intrepid-1995", "name": "Our Intrepid"}}),
         json!({"vehicle": {"id": "geo-metro-1996", "mass_kg": 900}}),
         json!({"vehicle": {"id": "ford-windstar-1998"}, "road": {"grade": {"kind": "constant", "grade_percent": 6}}}),
         json!({"vehicle": {"id": "dodge-intrepid-1995"}, "road": {"altitude_coefficient": 0.95, "surface": "wet"}}),
@@ -110,7 +112,7 @@ async fn direct_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
     }
     // Answers and refusals both (the body over the test service's 64 KiB is 413).
     let ok = statuses.iter().filter(|s| **s == StatusCode::OK).count();
-    assert_eq!(ok, 13 + 5, "{statuses:?}");
+    assert_eq!(ok, 14 + 5, "{statuses:?}");
     assert!(statuses.contains(&StatusCode::PAYLOAD_TOO_LARGE));
     assert!(statuses.contains(&StatusCode::UNPROCESSABLE_ENTITY));
     assert!(statuses.contains(&StatusCode::NOT_FOUND));
@@ -131,10 +133,10 @@ async fn direct_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
         .await
         .unwrap();
     assert_eq!(String::from_utf8(got.to_vec()).unwrap(), expected);
-    // Answered directly: the 12 short equilibrium runs (the 13th, over 4 096 steps, on the
+    // Answered directly: the 13 short equilibrium runs (the 14th, over 4 096 steps, on the
     // pool) and the 3 good summary views; none of the refused calls, not the full views.
     let after = direct_items(&get_from(&app, "/metrics").await);
-    assert_eq!(after - before, 12 + 3);
+    assert_eq!(after - before, 13 + 3);
 }
 
 async fn get_from(app: &axum::Router, uri: &str) -> String {
@@ -185,4 +187,69 @@ fn a_body_written_compactly_takes_at_most_24_bytes_per_byte_read() {
         serde_json::to_string(&1e15_f64).unwrap(),
         "1000000000000000.0"
     );
+}
+
+/// An NDJSON line is read as the item at once when it can be (http/endpoints/batch_lines.rs,
+/// `parse_item`), and otherwise as every body is read (a tree first, the last of duplicate
+/// members kept, arrays where objects belong refused, the field named): either way the item
+/// of the second reading. Lines of each kind, each answer as the second reading gives it.
+#[tokio::test]
+async fn a_batch_line_is_read_as_the_document_it_is() {
+    let metro = r#"{"vehicle":{"id":"geo-metro-1996"}}"#;
+    let lines = [
+        // An item written as an array of its fields (serde would take it).
+        format!(r#"["x","POST","/v1/equilibrium",{metro}]"#),
+        // Duplicate members: the last one counts, in the item and in its body.
+        format!(r#"{{"id":"a","id":"b","url":"/v1/equilibrium","body":{metro}}}"#),
+        r#"{"id":"c","url":"/v1/equilibrium","body":{"vehicle":{"id":"geo-metro-1996","id":"dodge-intrepid-1995"}}}"#.to_owned(),
+        format!(r#"{{"id":"d","url":"/v1/equilibrium","body":{metro},"body":{{"vehicle":{{"id":"dodge-intrepid-1995"}}}}}}"#),
+        // Arrays where objects belong, a misspelt member, a wrong type.
+        format!(r#"{{"id":["a"],"url":"/v1/equilibrium","body":{metro}}}"#),
+        format!(r#"{{"id":"e","url":"/v1/equilibrium","body":[{metro}]}}"#),
+        format!(r#"{{"id":"f","url":"/v1/equilibrium","body":{metro},"bdoy":1}}"#),
+        r#"{"id":7,"url":"/v1/equilibrium"}"#.to_owned(),
+        // Padded with spaces; nulls for absent members (a POST without a body: 415).
+        format!(r#"  {{"id":"g","url":"/v1/equilibrium","body":{metro}}}  "#),
+        r#"{"id":"h","method":null,"url":"/v1/equilibrium","body":null}"#.to_owned(),
+    ];
+    let ndjson: String = lines.iter().map(|l| l.clone() + "\n").collect();
+    let r = service()
+        .oneshot(body_request("/v1/batch", "application/x-ndjson", ndjson))
+        .await
+        .unwrap();
+    let got = axum::body::to_bytes(r.into_body(), usize::MAX)
+        .await
+        .unwrap();
+    let answers: Vec<Value> = String::from_utf8(got.to_vec())
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // (id, status, the vehicle answered or the pointer refused)
+    let expected = [
+        ("1", 422, ""),
+        ("b", 200, "geo-metro-1996"),
+        ("c", 200, "dodge-intrepid-1995"),
+        ("d", 200, "dodge-intrepid-1995"),
+        ("5", 422, "/id"),
+        ("6", 422, "/body"),
+        ("7", 422, "/bdoy"),
+        ("8", 422, "/id"),
+        ("g", 200, "geo-metro-1996"),
+        ("h", 415, ""),
+    ];
+    assert_eq!(answers.len(), expected.len());
+    for (a, (id, status, what)) in answers.iter().zip(expected) {
+        assert_eq!(
+            (a["id"].as_str(), a["status"].as_u64()),
+            (Some(id), Some(status)),
+            "{a}"
+        );
+        let b = &a["body"];
+        match status {
+            200 => assert_eq!(b["vehicle"]["id"], what, "{a}"),
+            422 => assert_eq!(b["errors"][0]["pointer"], what, "{a}"),
+            _ => assert_eq!(b["status"], status, "{a}"),
+        }
+    }
 }

@@ -135,22 +135,22 @@ pub fn parse_json<T: DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
     serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
 }
 
-/// [`parse_json`] of a body already parsed, read in place: the same checks (the wording of
-/// an error may differ; `/v1/batch` sends an item that fails here through the router).
+/// The first array where the document has an object, in `value` read as the member `key`
+/// of a document's root object: what [`parse_json`] finds there, its pointer below `/key`.
+pub fn misplaced_array_in(value: &serde_json::Value, key: &str) -> Option<FieldError> {
+    let mut pointer = format!("/{key}");
+    misplaced_array(value, Some(key), &mut pointer)
+}
+
+/// `T` read from a parsed document, as [`parse_json`] reads it once its arrays are checked
+/// ([`misplaced_array_in`]; `/v1/batch` sends an item that fails here through the router):
+/// at once, and only when that fails once more with its path tracked, to name the field in
+/// the refusal (the tracking is most of the reading's cost; the reading is deterministic, so
+/// a value that fits gives the same `T` either way).
 ///
 /// # Errors
 /// [`ApiError::Invalid`] naming the field for data that does not fit `T`.
-pub fn parse_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, ApiError> {
-    if let Some(e) = misplaced_array(value, None, &mut String::new()) {
-        return Err(ApiError::Invalid(vec![e]));
-    }
-    from_value(value)
-}
-
-/// `T` read from a parsed document: at once, and only when that fails once more with its
-/// path tracked, to name the field in the refusal (the tracking is most of the reading's
-/// cost; the reading is deterministic, so a value that fits gives the same `T` either way).
-fn from_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, ApiError> {
+pub fn from_value<T: DeserializeOwned>(value: &serde_json::Value) -> Result<T, ApiError> {
     T::deserialize(value).or_else(|_| {
         serde_path_to_error::deserialize(value)
             .map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))

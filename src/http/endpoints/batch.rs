@@ -25,10 +25,10 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::endpoints::batch_lines::ndjson_lines;
+use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item};
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::{parse_json, parse_value};
+use crate::http::extract::{from_value, parse_json};
 use crate::http::scenario::ScenarioRequest;
 use crate::http::state::AppState;
 use crate::model::cancel;
@@ -277,7 +277,8 @@ impl Direct {
                 return None;
             }
         }
-        let req = parse_value(body).ok()?;
+        // Its arrays were checked with the item's (`parse_item`, or the batch's `parse_json`).
+        let req = from_value(body).ok()?;
         Some(match summary {
             None => Self::Equilibrium(req),
             Some((speeds, decimals)) => Self::Summary(req, speeds, decimals),
@@ -328,7 +329,7 @@ async fn answer_chunk(
             _ => None,
         };
         let item = item.and_then(|r| match r {
-            Read::Line(text) => parse_json::<BatchItem>(&text),
+            Read::Line(text) => parse_item(&text),
             Read::Item(item) => Ok(item),
         });
         let call = match check(i + 1, item, sent) {
@@ -361,12 +362,13 @@ async fn answer_chunk(
     let equilibria = cancel::short_only(|| equilibria(&scenarios));
     let mut out = BytesMut::new();
     let mut direct = 0;
+    let mut renderer = equilibrium::Renderer::default();
     for slot in slots {
         let (id, (body, ctype)) = match slot {
             Slot::Body(id, body) => (id, body),
             Slot::Equilibrium(call, n) => {
                 let body = match (equilibria.get(n), runs.get(n)) {
-                    (Some(Ok(e)), Some((resolved, _))) => equilibrium::render(resolved, e).ok(),
+                    (Some(Ok(e)), Some((resolved, _))) => renderer.render(resolved, e).ok(),
                     _ => None,
                 };
                 match body {

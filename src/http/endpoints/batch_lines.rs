@@ -5,7 +5,9 @@
 use bytes::{Bytes, BytesMut};
 use futures_util::stream::{self, Stream, StreamExt};
 
+use super::batch::BatchItem;
 use crate::http::error::{ApiError, FieldError};
+use crate::http::extract::{misplaced_array_in, parse_json};
 
 /// Longest NDJSON line, bytes.
 const MAX_LINE: usize = 1 << 20;
@@ -79,6 +81,30 @@ pub(super) fn ndjson_lines(
             }
         }
     })
+}
+
+/// An NDJSON line's item, as [`parse_json`] reads it, at less cost: a line that is an object
+/// is read as the item at once (no tree of the whole line, no path tracking), then its body
+/// is checked for arrays where the document has objects, as `parse_json` checks the whole
+/// line (the item's other members are strings: only the body can hold an array). A line
+/// read that way has no duplicate member and the types of the item, so `parse_json` would
+/// read the same item from it; any line it refuses is read by `parse_json`, for the same
+/// problem as before.
+pub(super) fn parse_item(text: &[u8]) -> Result<BatchItem, ApiError> {
+    // serde reads a struct from an array of its fields too; `parse_json` refuses that.
+    if text.first() == Some(&b'{') {
+        if let Ok(item) = serde_json::from_slice::<BatchItem>(text) {
+            return match item
+                .body
+                .as_ref()
+                .and_then(|b| misplaced_array_in(b, "body"))
+            {
+                Some(e) => Err(ApiError::Invalid(vec![e])),
+                None => Ok(item),
+            };
+        }
+    }
+    parse_json(text)
 }
 
 fn limit_error(max_items: usize) -> ApiError {

@@ -15,6 +15,7 @@ use crate::http::responses::BodyErrors;
 use crate::http::scenario::{Resolved, ScenarioRequest};
 use crate::http::state::AppState;
 use crate::model::dynamics::{equilibrium, Equilibrium, EquilibriumCriterion};
+use crate::model::specs::Physics;
 use crate::model::units::mps_to_kmh;
 
 /// The stopping criterion used for `t_f` and `x_f`.
@@ -118,15 +119,61 @@ pub(crate) fn render(
     resolved: &Resolved,
     e: &Equilibrium,
 ) -> Result<(Vec<u8>, &'static str), ApiError> {
-    to_json(&EquilibriumResponse {
-        vehicle: VehicleRef::from(resolved),
-        equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
-        grade_percent: e.grade * 100.0,
-        time_s: e.time_s,
-        distance_m: e.distance_m,
-        reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
-        criterion: e.criterion.into(),
-    })
+    Renderer::default().render(resolved, e)
+}
+
+/// [`EquilibriumResponse`] as it is written, its vehicle and criterion borrowed.
+#[derive(Serialize)]
+struct ResponseView<'a> {
+    vehicle: &'a VehicleRef,
+    equilibrium_speed_kmh: f64,
+    grade_percent: f64,
+    time_s: f64,
+    distance_m: f64,
+    reached_speed_kmh: f64,
+    criterion: &'a CriterionUsed,
+}
+
+/// Writes answers one after the other ([`render`] each), the vehicle and criterion of an
+/// answer kept for the next while they are the same: a batch's equilibria are mostly of one
+/// vehicle under one criterion, and those parts cost more to build than the numbers.
+#[derive(Default)]
+pub(crate) struct Renderer {
+    last: Option<(VehicleRef, EquilibriumCriterion, CriterionUsed)>,
+}
+
+impl Renderer {
+    /// [`render`], with the parts of the previous answer when they are this one's.
+    pub(crate) fn render(
+        &mut self,
+        resolved: &Resolved,
+        e: &Equilibrium,
+    ) -> Result<(Vec<u8>, &'static str), ApiError> {
+        let same = self.last.as_ref().is_some_and(|(v, c, _)| {
+            *c == e.criterion
+                && v.id == resolved.vehicle_id
+                && v.name == resolved.vehicle_name
+                && v.physics.is_some() == (resolved.physics == Physics::Extended)
+                // A vehicle with estimates (published specs) is written anew.
+                && v.estimated.is_none()
+                && resolved.estimated.is_empty()
+        });
+        if !same {
+            self.last = None;
+        }
+        let (vehicle, _, criterion) = self
+            .last
+            .get_or_insert_with(|| (VehicleRef::from(resolved), e.criterion, e.criterion.into()));
+        to_json(&ResponseView {
+            vehicle: &*vehicle,
+            equilibrium_speed_kmh: mps_to_kmh(e.speed_mps),
+            grade_percent: e.grade * 100.0,
+            time_s: e.time_s,
+            distance_m: e.distance_m,
+            reached_speed_kmh: mps_to_kmh(e.reached_speed_mps),
+            criterion: &*criterion,
+        })
+    }
 }
 
 /// The router of this resource.

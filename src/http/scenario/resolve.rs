@@ -79,6 +79,16 @@ impl Resolved {
     }
 }
 
+/// The pointer `{base}{path}`: `path` itself below a body's root (`""`), the usual case, so
+/// that resolving a valid scenario writes no pointer out (only an error reads them).
+fn below(base: &str, path: &'static str) -> std::borrow::Cow<'static, str> {
+    if base.is_empty() {
+        path.into()
+    } else {
+        format!("{base}{path}").into()
+    }
+}
+
 /// Limits the HTTP layer puts on scenarios.
 #[derive(Debug, Clone, Copy)]
 pub struct Limits {
@@ -99,7 +109,7 @@ impl ScenarioRequest {
         base: &str,
     ) -> Result<Resolved, ApiError> {
         let mut errors = Vec::new();
-        let vehicle = match self.vehicle.resolve(catalogue, &format!("{base}/vehicle")) {
+        let vehicle = match self.vehicle.resolve(catalogue, &below(base, "/vehicle")) {
             Ok(v) => Some(v),
             Err(VehicleError::Unknown(e)) => return Err(e),
             Err(VehicleError::Invalid(e)) => {
@@ -110,7 +120,7 @@ impl ScenarioRequest {
         let extended = phys::variant(self.vehicle.physics.as_ref()) == Physics::Extended;
         let road = self
             .road
-            .to_model(&format!("{base}/road"), extended)
+            .to_model(&below(base, "/road"), extended)
             .map_err(|e| errors.push(e))
             .ok();
         let driver = Driver::new(
@@ -121,7 +131,7 @@ impl ScenarioRequest {
         .ok();
         let simulation = match self
             .simulation
-            .to_model(limits, &format!("{base}/simulation"))
+            .to_model(limits, &below(base, "/simulation"))
         {
             Ok(s) => Some(s),
             Err(SimulationError::Steps(e)) => return Err(e),
@@ -370,7 +380,7 @@ impl RoadRequest {
     /// The road; under the extended physics with neither μ nor a surface given, on dry
     /// asphalt (reported as estimated).
     fn to_model(&self, base: &str, extended: bool) -> Result<(Road, Option<Estimate>), FieldError> {
-        let grade_base = format!("{base}/grade");
+        let grade_base = below(base, "/grade");
         let grade = match &self.grade {
             GradeRequest::Constant { grade_percent } => {
                 GradeProfile::constant_percent(*grade_percent)
