@@ -111,10 +111,20 @@ LUA
 sed 's|{\["Content-Type"\] = "application/json"}|{["Content-Type"] = "application/json", ["Accept"] = "application/vnd.apache.arrow.stream"}|' "$WORK/post_vary.lua" > "$WORK/post_vary_arrow.lua"
 printf 'wrk.headers["If-None-Match"] = %s\n' "$(printf '%s' "$ETAG" | jq -Rs .)" > "$WORK/get_inm.lua"
 
+# The machine's CPU time and the part of it the hypervisor gave to other guests (steal), from
+# /proc/stat: a run with much stolen time ran on less than its two cores.
+ticks() { awk '/^cpu / { print $9, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9 }' /proc/stat; }
+stolen() { # TICKS_BEFORE: the percentage stolen since
+  local before=$1
+  awk -v b="$before" '/^cpu / { split(b, t, " "); s = $9 - t[1]; a = $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9 - t[2]
+    printf "%.0f %%", (a > 0 ? 100 * s / a : 0) }' /proc/stat
+}
+
 # The non-2xx check: a 304 is the expected answer to If-None-Match.
 run() { # NAME CONNECTIONS URL [LUA]
   local name=$1 c=$2 url=$3 lua=${4:-}
-  local out
+  local out t0
+  t0=$(ticks)
   out=$(wrk -t2 -c"$c" -d"${DUR}s" --latency ${lua:+-s "$lua"} "$url" 2>&1)
   local rps p50 p99 errors non2xx
   rps=$(awk '/^Requests\/sec/ {print $2}' <<< "$out")
@@ -123,7 +133,7 @@ run() { # NAME CONNECTIONS URL [LUA]
   errors=$(awk '/Socket errors/ {gsub(",", ""); print $4 + $6 + $8 + $10}' <<< "$out")
   non2xx=$(awk '/Non-2xx/ {print $5}' <<< "$out")
   case "$name" in *if-none-match*) non2xx=0 ;; esac
-  echo "$name|$c|$rps|$p50|$p99|$(( ${errors:-0} + ${non2xx:-0} ))" >> "$WORK/results"
+  echo "$name|$c|$rps|$p50|$p99|$(( ${errors:-0} + ${non2xx:-0} ))|$(stolen "$t0")" >> "$WORK/results"
 }
 
 : > "$WORK/results"
@@ -158,16 +168,17 @@ PY
   # Timed by curl itself, from its connect to the answer's last byte: neither curl's start
   # nor the count of the answer's lines (wrk's rates above leave out its own work the same
   # way); the answer is written to a file and its lines counted after.
-  local t lines runs=""
+  local t lines runs="" t0
+  t0=$(ticks)
   for _ in $(seq 1 "$2"); do
     t=$(curl -fs -o "$WORK/batch-answer" -w '%{time_total}' "$BASE/v1/batch" \
       -H 'content-type: application/x-ndjson' --data-binary @"$WORK/batch-$1.ndjson")
     runs+="$(awk -v n="$1" -v t="$t" 'BEGIN { printf "%.0f", n / t }') "
   done
   lines=$(grep -c '"status":200' "$WORK/batch-answer")
-  # items|answered 200 (the last run)|median items/s|every run
-  printf '%s\n' $runs | sort -n | awk -v n="$1" -v ok="$lines" -v all="$runs" \
-    '{ v[NR] = $1 } END { printf "%d|%d|%d|%s\n", n, ok, v[int((NR + 1) / 2)], all }' >> "$WORK/batch"
+  # items|answered 200 (the last run)|median items/s|every run|stolen
+  printf '%s\n' $runs | sort -n | awk -v n="$1" -v ok="$lines" -v all="$runs" -v st="$(stolen "$t0")" \
+    '{ v[NR] = $1 } END { printf "%d|%d|%d|%s|%s\n", n, ok, v[int((NR + 1) / 2)], all, st }' >> "$WORK/batch"
 }
 : > "$WORK/batch"
 if [ "$(curl -s -o /dev/null -w '%{http_code}' "$BASE/v1/batch" -H 'content-type: application/json' -d '{"requests":[]}')" = 200 ]; then
@@ -180,23 +191,23 @@ peak=$(awk '/VmHWM/ {printf "%.1f MB", $2 / 1024}' "/proc/$svc/status")
 echo
 echo "accel-profiles load benchmark, $(date -u +%Y-%m-%d), $(nproc) cores, wrk -t2, ${DUR} s per run"
 echo
-printf '| %-40s | %5s | %10s | %9s | %9s | %6s | %14s |\n' run conns "req/s" p50 p99 errors "ratio to bound"
-printf '|%s|%s|%s|%s|%s|%s|%s|\n' "$(printf -- '-%.0s' {1..42})" "-------" "------------" "-----------" "-----------" "--------" "----------------"
-while IFS='|' read -r name c rps p50 p99 err; do
+printf '| %-40s | %5s | %10s | %9s | %9s | %6s | %14s | %7s |\n' run conns "req/s" p50 p99 errors "ratio to bound" stolen
+printf '|%s|%s|%s|%s|%s|%s|%s|%s|\n' "$(printf -- '-%.0s' {1..42})" "-------" "------------" "-----------" "-----------" "--------" "----------------" "---------"
+while IFS='|' read -r name c rps p50 p99 err st; do
   case "$name" in
     static\ trajectory*) bound=$rps; ratio="(bound)" ;;
     static\ equilibrium*) bound=$rps; ratio="(bound)" ;;
     *) ratio=$(awk -v a="$rps" -v b="$bound" 'BEGIN { printf "%.0f %%", 100 * a / b }') ;;
   esac
-  printf '| %-40s | %5s | %10s | %9s | %9s | %6s | %14s |\n' "$name" "$c" "$rps" "$p50" "$p99" "$err" "$ratio"
+  printf '| %-40s | %5s | %10s | %9s | %9s | %6s | %14s | %7s |\n' "$name" "$c" "$rps" "$p50" "$p99" "$err" "$ratio" "$st"
 done < "$WORK/results"
 if [ -s "$WORK/batch" ]; then
   single=$(awk -F'|' '$1 ~ /POST equilibrium, varied/ && $2 == 64 {print $3}' "$WORK/results")
   echo
-  echo "| batch (NDJSON, equilibrium, varied mass) | items | answered 200 | items/s (median) | ratio to single requests at 64 | every run |"
-  echo "|---|---|---|---|---|---|"
-  while IFS='|' read -r n ok ips all; do
-    echo "| /v1/batch | $n | $ok | $ips | $(awk -v a="$ips" -v b="$single" 'BEGIN { printf "%.1f×", a / b }') | $all|"
+  echo "| batch (NDJSON, equilibrium, varied mass) | items | answered 200 | items/s (median) | ratio to single requests at 64 | every run | stolen |"
+  echo "|---|---|---|---|---|---|---|"
+  while IFS='|' read -r n ok ips all st; do
+    echo "| /v1/batch | $n | $ok | $ips | $(awk -v a="$ips" -v b="$single" 'BEGIN { printf "%.1f×", a / b }') | $all| $st |"
   done < "$WORK/batch"
 fi
 echo
