@@ -25,6 +25,7 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
+pub use crate::http::endpoints::batch_lines::BatchItem;
 use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item};
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
@@ -37,23 +38,6 @@ use crate::model::dynamics::equilibria;
 /// The router items are sent to: every endpoint but this one.
 #[derive(Clone)]
 pub struct Inner(pub Router);
-
-/// One call.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct BatchItem {
-    /// Echoed on the answer line (default: the item's position from 1).
-    #[serde(default)]
-    pub id: Option<String>,
-    /// `GET` or `POST` (default `POST`).
-    #[serde(default)]
-    pub method: Option<String>,
-    /// The path, with its query string (`/v1/trajectories?view=summary`).
-    pub url: String,
-    /// The JSON body of a POST.
-    #[serde(default)]
-    pub body: Option<serde_json::Value>,
-}
 
 /// Many calls.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]

@@ -1,13 +1,32 @@
-//! The items of an NDJSON batch body (`POST /v1/batch`), read line by line as the body
-//! streams in, up to the item limit. The lines are parsed where they are answered (a chunk's
-//! task): the memory of a parsed item is then taken and given back by one thread.
+//! The items of a batch (`POST /v1/batch`): an NDJSON body read line by line as it streams
+//! in, up to the item limit, and each line read as its item. The lines are parsed where they
+//! are answered (a chunk's task): the memory of a parsed item is then taken and given back
+//! by one thread.
 
 use bytes::{Bytes, BytesMut};
 use futures_util::stream::{self, Stream, StreamExt};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
-use super::batch::BatchItem;
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{misplaced_array_in, parse_json};
+
+/// One call.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BatchItem {
+    /// Echoed on the answer line (default: the item's position from 1).
+    #[serde(default)]
+    pub id: Option<String>,
+    /// `GET` or `POST` (default `POST`).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// The path, with its query string (`/v1/trajectories?view=summary`).
+    pub url: String,
+    /// The JSON body of a POST.
+    #[serde(default)]
+    pub body: Option<serde_json::Value>,
+}
 
 /// Longest NDJSON line, bytes.
 const MAX_LINE: usize = 1 << 20;
