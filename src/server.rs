@@ -95,12 +95,6 @@ pub async fn serve(
             continue;
         };
         metrics::gauge!("connections_open").increment(1.0);
-        // Each write goes out at once: with Nagle's algorithm a write shorter than a segment
-        // (a streamed batch's chunk, the end of a long answer) waits for the client's
-        // acknowledgement of the one before, which a client may delay.
-        if let Err(e) = stream.set_nodelay(true) {
-            tracing::debug!(error = %e, "TCP_NODELAY not set");
-        }
         let activity = Arc::new(Activity {
             start,
             last_ms: AtomicU64::new(0),
