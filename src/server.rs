@@ -16,10 +16,12 @@
 //!   canned 503 problem+json and closed at once, without reading it, so a flood costs a write.
 //! - **Graceful shutdown**: on the signal, stop accepting, let each connection finish the
 //!   request it is on, then return.
+//! - **Streamed answers** (marked [`Streamed`]) go out with TCP_NODELAY, each write at once;
+//!   other answers, written whole, keep Nagle's algorithm (measured in docs/performance.md).
 
 use std::future::Future;
 use std::pin::Pin;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::task::{Context, Poll};
 use std::time::{Duration, Instant};
@@ -31,6 +33,8 @@ use hyper_util::service::TowerToHyperService;
 use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Semaphore;
+
+use crate::http::common::Streamed;
 
 /// Bounds on connections; every one configurable (see `config`).
 #[derive(Debug, Clone)]
@@ -99,11 +103,13 @@ pub async fn serve(
             start,
             last_ms: AtomicU64::new(0),
             in_flight: AtomicUsize::new(0),
+            nodelay: AtomicBool::new(false),
         });
         activity.touch();
         let io = TokioIo::new(Watched {
             inner: stream,
             activity: activity.clone(),
+            nodelay: false,
         });
         let service = TowerToHyperService::new(InFlight {
             inner: app.clone(),
@@ -163,6 +169,8 @@ struct Activity {
     start: Instant,
     last_ms: AtomicU64,
     in_flight: AtomicUsize,
+    /// Whether the answer being written is [`Streamed`] (TCP_NODELAY wanted).
+    nodelay: AtomicBool,
 }
 
 impl Activity {
@@ -185,10 +193,27 @@ impl Activity {
     }
 }
 
-/// The socket, noting each read and write in its [`Activity`].
+/// The socket, noting each read and write in its [`Activity`], and setting TCP_NODELAY as the
+/// answer being written wants it.
 struct Watched {
     inner: TcpStream,
     activity: Arc<Activity>,
+    /// TCP_NODELAY as last set.
+    nodelay: bool,
+}
+
+impl Watched {
+    /// TCP_NODELAY as the activity wants it (a system call only when that changes).
+    fn sync_nodelay(&mut self) {
+        let wanted = self.activity.nodelay.load(Ordering::Relaxed);
+        if wanted != self.nodelay {
+            // A socket that refuses keeps its setting: only the timing of writes is at stake.
+            if let Err(e) = self.inner.set_nodelay(wanted) {
+                tracing::debug!(error = %e, "TCP_NODELAY not changed");
+            }
+            self.nodelay = wanted;
+        }
+    }
 }
 
 impl AsyncRead for Watched {
@@ -212,6 +237,7 @@ impl AsyncWrite for Watched {
         cx: &mut Context<'_>,
         buf: &[u8],
     ) -> Poll<std::io::Result<usize>> {
+        self.sync_nodelay();
         let res = Pin::new(&mut self.inner).poll_write(cx, buf);
         if matches!(res, Poll::Ready(Ok(n)) if n > 0) {
             self.activity.touch();
@@ -224,6 +250,7 @@ impl AsyncWrite for Watched {
         cx: &mut Context<'_>,
         bufs: &[std::io::IoSlice<'_>],
     ) -> Poll<std::io::Result<usize>> {
+        self.sync_nodelay();
         let res = Pin::new(&mut self.inner).poll_write_vectored(cx, bufs);
         if matches!(res, Poll::Ready(Ok(n)) if n > 0) {
             self.activity.touch();
@@ -266,6 +293,11 @@ impl tower::Service<hyper::Request<Incoming>> for InFlight {
         let fut = tower::Service::call(&mut self.inner, req.map(axum::body::Body::new));
         Box::pin(async move {
             let res = fut.await;
+            // Before hyper writes the answer: HTTP/1.1 writes one answer at a time.
+            if let Ok(r) = &res {
+                let streamed = r.extensions().get::<Streamed>().is_some();
+                guard.0.nodelay.store(streamed, Ordering::Relaxed);
+            }
             drop(guard);
             res
         })
@@ -286,5 +318,40 @@ impl Drop for InFlightGuard {
     fn drop(&mut self) {
         self.0.in_flight.fetch_sub(1, Ordering::Relaxed);
         self.0.touch();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A connection's TCP_NODELAY follows the answer being written: set for a streamed one,
+    /// cleared for the next answer written whole.
+    #[tokio::test]
+    async fn tcp_nodelay_follows_the_answer_being_written() {
+        let listener = TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let client = TcpStream::connect(listener.local_addr().unwrap());
+        let ((server, _), _client) =
+            tokio::join!(async { listener.accept().await.unwrap() }, async {
+                client.await.unwrap()
+            });
+        let activity = Arc::new(Activity {
+            start: Instant::now(),
+            last_ms: AtomicU64::new(0),
+            in_flight: AtomicUsize::new(0),
+            nodelay: AtomicBool::new(false),
+        });
+        let mut w = Watched {
+            inner: server,
+            activity: activity.clone(),
+            nodelay: false,
+        };
+        assert!(!w.inner.nodelay().unwrap());
+        for streamed in [true, true, false] {
+            activity.nodelay.store(streamed, Ordering::Relaxed);
+            let n = std::future::poll_fn(|cx| Pin::new(&mut w).poll_write(cx, b"x")).await;
+            assert_eq!(n.unwrap(), 1);
+            assert_eq!(w.inner.nodelay().unwrap(), streamed);
+        }
     }
 }

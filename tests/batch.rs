@@ -217,6 +217,11 @@ async fn a_batch_line_is_read_as_the_document_it_is() {
         .oneshot(body_request("/v1/batch", "application/x-ndjson", ndjson))
         .await
         .unwrap();
+    // Marked as streamed, through every layer: its connection sends each write at once.
+    assert!(r
+        .extensions()
+        .get::<accel_profiles::http::common::Streamed>()
+        .is_some());
     let got = axum::body::to_bytes(r.into_body(), usize::MAX)
         .await
         .unwrap();

@@ -259,3 +259,11 @@ impl From<&Kinematics> for KinematicsColumns {
         }
     }
 }
+
+/// Marks an answer streamed as it is computed (`/v1/batch`): the connection then sends each
+/// write at once (TCP_NODELAY, see `server`). With Nagle's algorithm a write shorter than a
+/// segment waits for the client's acknowledgement of the one before, which a client may delay
+/// (tens of milliseconds); a whole answer written at once loses nothing to it and gains full
+/// segments, so the others keep the algorithm.
+#[derive(Debug, Clone, Copy)]
+pub struct Streamed;

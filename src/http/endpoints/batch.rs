@@ -25,6 +25,7 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
+use crate::http::common::Streamed;
 pub use crate::http::endpoints::batch_lines::BatchItem;
 use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item};
 use crate::http::endpoints::{equilibrium, trajectories};
@@ -465,6 +466,7 @@ async fn post_batch(
         header::CONTENT_TYPE,
         HeaderValue::from_static("application/x-ndjson"),
     );
+    res.extensions_mut().insert(Streamed);
     Ok(res)
 }
 
