@@ -210,6 +210,8 @@ pub struct EstimatedValue {
 }
 
 impl From<&Resolved> for VehicleRef {
+    /// Read from `vehicle_id`, `vehicle_name`, `physics` and `estimated` only: the equilibrium
+    /// `Renderer` reuses one while those are equal (a field read here is compared there).
     fn from(r: &Resolved) -> Self {
         Self {
             id: r.vehicle_id.clone(),

@@ -149,6 +149,7 @@ impl Renderer {
         resolved: &Resolved,
         e: &Equilibrium,
     ) -> Result<(Vec<u8>, &'static str), ApiError> {
+        // What `VehicleRef::from` reads, and the criterion.
         let same = self.last.as_ref().is_some_and(|(v, c, _)| {
             *c == e.criterion
                 && v.id == resolved.vehicle_id
