@@ -24,12 +24,7 @@ cleanup() {
   rm -rf "$WORK"
 }
 trap cleanup EXIT
-python3 - "$N" > "$WORK/batch.ndjson" <<'PY'
-import sys
-n = int(sys.argv[1])
-for i in range(n):
-    print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
-PY
+python3 "$(dirname "$0")/batch_items.py" "$N" > "$WORK/batch.ndjson"
 for i in "${!BINS[@]}"; do
   RUST_LOG=warn "${BINS[$i]}" --bind "127.0.0.1:$((PORT + i))" > "$WORK/$i.log" 2>&1 &
   pids+=($!)

@@ -158,13 +158,7 @@ done
 # request; items/s against the single requests of varied mass above (64 connections).
 batch() { # N RUNS: the median of RUNS timed batches (a 10 000-item batch lasts ~0.15 s,
   # so one run of it is at the mercy of the shared machine: 44 000-90 000 items/s seen in a row)
-  python3 - "$1" > "$WORK/batch-$1.ndjson" <<'PY'
-import sys
-n = int(sys.argv[1])
-for i in range(n):
-    # The masses of post_eq_vary.lua's range (1500–2400 kg), each once.
-    print('{"id":"%d","url":"/v1/equilibrium","body":{"vehicle":{"id":"dodge-intrepid-1995","mass_kg":%.4f}}}' % (i, 1500 + 900 * i / n))
-PY
+  python3 benches/batch_items.py "$1" > "$WORK/batch-$1.ndjson"
   # Timed by curl itself, from its connect to the answer's last byte: neither curl's start
   # nor the count of the answer's lines (wrk's rates above leave out its own work the same
   # way); the answer is written to a file and its lines counted after.
