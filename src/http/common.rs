@@ -8,6 +8,7 @@ use utoipa::{IntoParams, ToSchema};
 use super::error::{ApiError, FieldError};
 use super::scenario::Resolved;
 use crate::model::dynamics::{Limit, StopReason};
+use crate::model::numeric::round_half_away;
 use crate::model::units::mps_to_kmh;
 use crate::model::Kinematics;
 
@@ -62,18 +63,36 @@ pub fn check_decimals(d: Option<u8>) -> Result<Option<u8>, ApiError> {
     }
 }
 
-/// Rounds `v` to `decimals` places (none: unchanged).
+/// Rounds `v` to `decimals` places (none: unchanged), as [`Rounding::of`] does.
 #[inline]
 pub fn round(v: f64, decimals: Option<u8>) -> f64 {
-    match decimals {
-        None => v,
-        Some(d) => {
-            let p = 10f64.powi(i32::from(d));
-            let r = (v * p).round() / p;
-            if r.is_finite() {
-                r
-            } else {
-                v
+    Rounding::to(decimals).of(v)
+}
+
+/// Rounding to a number of decimal places, its power of ten computed once for a column.
+#[derive(Debug, Clone, Copy)]
+pub struct Rounding(Option<f64>);
+
+impl Rounding {
+    /// To `decimals` places (none: values unchanged).
+    #[inline]
+    pub fn to(decimals: Option<u8>) -> Self {
+        Self(decimals.map(|d| 10f64.powi(i32::from(d))))
+    }
+
+    /// `v` rounded, half away from zero (`f64::round` without its library call:
+    /// [`round_half_away`], the same bits); `v` itself where the scaled value overflows.
+    #[inline]
+    pub fn of(self, v: f64) -> f64 {
+        match self.0 {
+            None => v,
+            Some(p) => {
+                let r = round_half_away(v * p) / p;
+                if r.is_finite() {
+                    r
+                } else {
+                    v
+                }
             }
         }
     }

@@ -5,15 +5,16 @@
 //! polars and DuckDB read it in one call.
 
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, LazyLock};
 
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array};
 use arrow_ipc::writer::StreamWriter;
-use arrow_schema::{DataType, Field, Schema};
+use arrow_schema::{DataType, Field, Fields, Schema};
 
+use super::ipc::{schema_message, BatchWriter, Shape};
 use super::trajectory::summary;
-use super::{limit_name, Values, TRAJECTORY_COLUMNS};
-use crate::http::common::{round, VehicleRef};
+use super::{limit_name, SourceKind, Values, TRAJECTORY_COLUMNS};
+use crate::http::common::{Rounding, VehicleRef};
 use crate::http::error::ApiError;
 use crate::model::dynamics::Run;
 
@@ -36,39 +37,50 @@ fn internal(e: impl std::fmt::Display) -> ApiError {
     ApiError::Internal(e.to_string())
 }
 
-/// The IPC stream of a run: one record batch written by [`table_body`].
+/// The IPC stream of a run: its schema message (as [`TableStream::new`] writes it), then one record
+/// batch written straight from the run's columns, each value scaled and rounded as the JSON
+/// writer rounds it (a column's own cap, times: 9 decimals, first), then the end marker.
+/// The bytes of [`table_body`] of the rounded columns (a test holds them equal), without
+/// the columns built and copied in.
 ///
 /// # Errors
-/// 500 if Arrow refuses the batch (it does not: the columns are of one length).
+/// 500 if Arrow refuses the schema (it does not).
 pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u8>, ApiError> {
     let t = &run.trajectory;
-    let columns = TRAJECTORY_COLUMNS
+    let shapes: Vec<Shape> = TRAJECTORY_COLUMNS
         .iter()
         .map(|column| match column.values(t) {
+            Values::Numbers { .. } => Shape::Float64,
+            Values::Limits(limits) => Shape::Utf8 {
+                bytes: limits.iter().map(|&l| limit_name(l).len()).sum(),
+            },
+        })
+        .collect();
+    let metadata = vec![
+        ("vehicle", serde_json::to_string(vehicle).map_err(internal)?),
+        (
+            "summary",
+            serde_json::to_string(&summary(run, d)).map_err(internal)?,
+        ),
+    ];
+    let (fields, units) = &*TRAJECTORY_FIELDS;
+    let schema = schema_of(fields.clone(), units.clone(), metadata);
+    let head = schema_message(&schema).map_err(internal)?;
+    let mut batch = BatchWriter::new(head, t.len(), &shapes);
+    for column in &TRAJECTORY_COLUMNS {
+        match column.values(t) {
             Values::Numbers { values, scale } => {
-                // As the JSON writer rounds: a column's own cap (times: 9 decimals) first.
                 let digits = match column.max_decimals {
                     Some(max) => Some(d.unwrap_or(max).min(max)),
                     None => d,
                 };
-                let rounded = values.iter().map(|&v| round(v * scale, digits)).collect();
-                Column::Numbers(column.name, rounded)
+                let rounding = Rounding::to(digits);
+                batch.float64(values.iter().map(|&v| rounding.of(v * scale)));
             }
-            Values::Limits(limits) => {
-                Column::Text(column.name, limits.iter().map(|&l| limit_name(l)).collect())
-            }
-        })
-        .collect();
-    table_body(
-        columns,
-        vec![
-            ("vehicle", serde_json::to_string(vehicle).map_err(internal)?),
-            (
-                "summary",
-                serde_json::to_string(&summary(run, d)).map_err(internal)?,
-            ),
-        ],
-    )
+            Values::Limits(limits) => batch.utf8(limits.iter().map(|&l| limit_name(l))),
+        }
+    }
+    Ok(batch.finish())
 }
 
 /// A column of a table answered as Arrow.
@@ -108,6 +120,45 @@ impl Column<'_> {
     }
 }
 
+/// The fields of a table shaped as `columns`, each column's unit (by its name, [`unit_of`])
+/// in its field's metadata, and the JSON text of all of them (the schema's `units`).
+fn fields_of(columns: &[Column<'_>]) -> (Fields, String) {
+    let mut units = serde_json::Map::new();
+    let fields: Fields = columns
+        .iter()
+        .map(|c| {
+            let (name, data_type, nullable) = c.kind();
+            let unit = unit_of(name);
+            units.insert(name.into(), unit.into());
+            let meta = HashMap::from([("unit".to_owned(), unit.to_owned())]);
+            Field::new(name, data_type, nullable).with_metadata(meta)
+        })
+        .collect();
+    (fields, serde_json::Value::Object(units).to_string())
+}
+
+/// The schema of `fields` with `metadata` (JSON texts) and the `units`.
+fn schema_of(fields: Fields, units: String, metadata: Vec<(&str, String)>) -> Schema {
+    let mut meta: HashMap<String, String> = metadata
+        .into_iter()
+        .map(|(k, v)| (k.to_owned(), v))
+        .collect();
+    meta.insert("units".to_owned(), units);
+    Schema::new_with_metadata(fields, meta)
+}
+
+/// The fields of a trajectory's columns and their units, made once.
+static TRAJECTORY_FIELDS: LazyLock<(Fields, String)> = LazyLock::new(|| {
+    let shapes: Vec<Column<'_>> = TRAJECTORY_COLUMNS
+        .iter()
+        .map(|column| match column.source_kind() {
+            SourceKind::Numbers => Column::Numbers(column.name, Vec::new()),
+            SourceKind::Limits => Column::Text(column.name, Vec::new()),
+        })
+        .collect();
+    fields_of(&shapes)
+});
+
 /// An Arrow IPC stream written a record batch at a time (for answers streamed in chunks):
 /// the schema first, then each batch's bytes as it is written, then the end marker.
 pub struct TableStream {
@@ -126,26 +177,8 @@ impl TableStream {
         columns: &[Column<'_>],
         metadata: Vec<(&str, String)>,
     ) -> Result<(Self, Vec<u8>), ApiError> {
-        let mut units = serde_json::Map::new();
-        let fields: Vec<Field> = columns
-            .iter()
-            .map(|c| {
-                let (name, data_type, nullable) = c.kind();
-                let unit = unit_of(name);
-                units.insert(name.into(), unit.into());
-                let meta = HashMap::from([("unit".to_owned(), unit.to_owned())]);
-                Field::new(name, data_type, nullable).with_metadata(meta)
-            })
-            .collect();
-        let mut meta: HashMap<String, String> = metadata
-            .into_iter()
-            .map(|(k, v)| (k.to_owned(), v))
-            .collect();
-        meta.insert(
-            "units".to_owned(),
-            serde_json::Value::Object(units).to_string(),
-        );
-        let schema = Arc::new(Schema::new_with_metadata(fields, meta));
+        let (fields, units) = fields_of(columns);
+        let schema = Arc::new(schema_of(fields, units, metadata));
         let mut writer = StreamWriter::try_new(Vec::new(), &schema).map_err(internal)?;
         let head = std::mem::take(writer.get_mut());
         Ok((Self { schema, writer }, head))
@@ -190,4 +223,111 @@ pub fn table_body(
     let mut out = stream.batch(columns)?;
     out.extend_from_slice(&stream.finish()?);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::Catalogue;
+    use crate::http::scenario::{GradeRequest, Limits, RoadRequest, ScenarioRequest};
+    use crate::model::dynamics::{simulate, Limit};
+
+    /// The run's columns as arrays, rounded with `f64::round` (the formula before
+    /// [`Rounding`]), and the stream arrow's own writer makes of them ([`table_body`]).
+    fn by_arrows_writer(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Vec<u8> {
+        let t = &run.trajectory;
+        let columns = TRAJECTORY_COLUMNS
+            .iter()
+            .map(|column| match column.values(t) {
+                Values::Numbers { values, scale } => {
+                    let digits = match column.max_decimals {
+                        Some(max) => Some(d.unwrap_or(max).min(max)),
+                        None => d,
+                    };
+                    let rounded = values
+                        .iter()
+                        .map(|&v| match digits {
+                            None => v * scale,
+                            Some(d) => {
+                                let p = 10f64.powi(i32::from(d));
+                                let r = (v * scale * p).round() / p;
+                                if r.is_finite() {
+                                    r
+                                } else {
+                                    v * scale
+                                }
+                            }
+                        })
+                        .collect();
+                    Column::Numbers(column.name, rounded)
+                }
+                Values::Limits(limits) => {
+                    Column::Text(column.name, limits.iter().map(|&l| limit_name(l)).collect())
+                }
+            })
+            .collect();
+        let metadata = vec![
+            ("vehicle", serde_json::to_string(vehicle).unwrap()),
+            ("summary", serde_json::to_string(&summary(run, d)).unwrap()),
+        ];
+        table_body(columns, metadata).unwrap()
+    }
+
+    fn run_of(id: &str, grade: GradeRequest) -> (VehicleRef, Run) {
+        let req = ScenarioRequest {
+            vehicle: crate::http::scenario::VehicleRequest {
+                id: Some(id.into()),
+                ..Default::default()
+            },
+            road: RoadRequest {
+                grade,
+                ..RoadRequest::default()
+            },
+            ..ScenarioRequest::default()
+        };
+        let resolved = req
+            .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+            .unwrap();
+        (
+            VehicleRef::from(&resolved),
+            simulate(&resolved.scenario).unwrap(),
+        )
+    }
+
+    #[test]
+    fn the_run_written_straight_is_the_stream_arrows_writer_makes() {
+        let flat = GradeRequest::Constant { grade_percent: 0.0 };
+        let (vehicle, mut run) = run_of("dodge-intrepid-1995", flat);
+        for d in [None, Some(0), Some(3), Some(12)] {
+            assert_eq!(
+                arrow_body(&vehicle, &run, d).unwrap(),
+                by_arrows_writer(&vehicle, &run, d),
+                "{d:?}"
+            );
+        }
+        // Every limit's name, of other lengths than the run's own.
+        let n = run.trajectory.limit.len();
+        for (i, l) in run.trajectory.limit.iter_mut().enumerate() {
+            *l = [Limit::Power, Limit::Friction, Limit::Shift][i * 3 / n];
+        }
+        assert_eq!(
+            arrow_body(&vehicle, &run, None).unwrap(),
+            by_arrows_writer(&vehicle, &run, None)
+        );
+        // A varying grade; and a vehicle that cannot move (one row).
+        let (vehicle, run) = run_of("geo-metro-1996", GradeRequest::SmartRoad {});
+        assert_eq!(
+            arrow_body(&vehicle, &run, Some(2)).unwrap(),
+            by_arrows_writer(&vehicle, &run, Some(2))
+        );
+        let steep = GradeRequest::Constant {
+            grade_percent: 50.0,
+        };
+        let (vehicle, run) = run_of("geo-metro-1996", steep);
+        assert_eq!(run.trajectory.len(), 1);
+        assert_eq!(
+            arrow_body(&vehicle, &run, None).unwrap(),
+            by_arrows_writer(&vehicle, &run, None)
+        );
+    }
 }

@@ -5,6 +5,7 @@
 
 pub mod arrow;
 pub mod csv;
+pub mod ipc;
 pub mod json;
 pub mod trajectory;
 
@@ -23,6 +24,15 @@ pub enum Values<'a> {
     },
     /// The active limit of the tractive force, by name.
     Limits(&'a [Limit]),
+}
+
+/// What a column holds, whatever the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SourceKind {
+    /// Numbers.
+    Numbers,
+    /// The active limit of each step, by name.
+    Limits,
 }
 
 /// Where a column's values come from.
@@ -55,6 +65,14 @@ impl Column {
             name,
             max_decimals: None,
             source: Source::Numbers(values, scale),
+        }
+    }
+
+    /// What the column holds.
+    pub fn source_kind(&self) -> SourceKind {
+        match self.source {
+            Source::Numbers(..) => SourceKind::Numbers,
+            Source::Limits => SourceKind::Limits,
         }
     }
 
