@@ -67,6 +67,8 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
     let schema = schema_of(fields.clone(), units.clone(), metadata);
     let head = schema_message(&schema).map_err(internal)?;
     let mut batch = BatchWriter::new(head, t.len(), &shapes);
+    // A column's values scaled or rounded, before they are copied in.
+    let mut scaled = Vec::with_capacity(t.len());
     for column in &TRAJECTORY_COLUMNS {
         match column.values(t) {
             Values::Numbers { values, scale } => {
@@ -74,8 +76,14 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
                     Some(max) => Some(d.unwrap_or(max).min(max)),
                     None => d,
                 };
-                let rounding = Rounding::to(digits);
-                batch.float64(values.iter().map(|&v| rounding.of(v * scale)));
+                if digits.is_none() && scale == 1.0 {
+                    batch.float64(values);
+                } else {
+                    let rounding = Rounding::to(digits);
+                    scaled.clear();
+                    scaled.extend(values.iter().map(|&v| rounding.of(v * scale)));
+                    batch.float64(&scaled);
+                }
             }
             Values::Limits(limits) => batch.utf8(limits.iter().map(|&l| limit_name(l))),
         }

@@ -10,6 +10,7 @@
 //! body, each buffer padded to 64 bytes. A column without nulls has an empty validity
 //! buffer; an f64 column then has its values, a utf8 column its `i32` offsets and its bytes.
 
+use arrow_buffer::ToByteSlice;
 use arrow_ipc::writer::{write_message, DictionaryTracker, IpcDataGenerator, IpcWriteOptions};
 use arrow_schema::{ArrowError, Schema};
 use flatbuffers::FlatBufferBuilder;
@@ -110,14 +111,11 @@ impl BatchWriter {
         Self { out, rows }
     }
 
-    /// The next column, f64: one value per row, in order.
-    pub fn float64(&mut self, values: impl Iterator<Item = f64>) {
-        let mut written = 0;
-        for v in values {
-            self.out.extend_from_slice(&v.to_le_bytes());
-            written += 1;
-        }
-        debug_assert_eq!(written, self.rows, "a column of another length");
+    /// The next column, f64: one value per row, in order (copied as they lie in memory, the
+    /// native byte order, as arrow writes its buffers).
+    pub fn float64(&mut self, values: &[f64]) {
+        debug_assert_eq!(values.len(), self.rows, "a column of another length");
+        self.out.extend_from_slice(values.to_byte_slice());
         self.pad(8 * self.rows);
     }
 
