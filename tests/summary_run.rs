@@ -12,31 +12,16 @@ use accel_profiles::model::dynamics::forces::Limit;
 use accel_profiles::model::dynamics::grade::GradeProfile;
 use accel_profiles::model::dynamics::road::{Road, RoadSpec};
 use accel_profiles::model::dynamics::{
-    simulate, simulate_into, simulate_summary, Driver, EquilibriumCriterion, Scenario, Simulation,
-    StopCondition, Trajectory,
+    simulate, simulate_summary, Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition,
 };
 use accel_profiles::model::units::kmh_to_mps;
 
 const SPEEDS_KMH: [f64; 6] = [0.0, 30.0, 60.0, 100.0, 150.0, 500.0];
 
-static SPARE: std::sync::OnceLock<Trajectory> = std::sync::OnceLock::new();
-
-/// The run of `s` written into fresh columns and into those of another run: the same; and
-/// both runs of `s`: equal summaries, equal first times at every speed of [`SPEEDS_KMH`].
+/// Both runs of `s`: equal summaries, equal first times at every speed of [`SPEEDS_KMH`].
 fn same_as_the_full_run(s: &Scenario) {
     let speeds: Vec<f64> = SPEEDS_KMH.iter().map(|&v| kmh_to_mps(v)).collect();
     let full = simulate(s).unwrap();
-    // Written into the columns of another run (1 236 rows of the Intrepid on the flat): the
-    // same run, none of the other's rows left.
-    let spare = SPARE
-        .get_or_init(|| {
-            let flat = scenario(intrepid(), Road::flat(), Simulation::paper_default());
-            simulate(&flat).unwrap().trajectory
-        })
-        .clone();
-    let again = simulate_into(s, spare).unwrap();
-    assert_eq!(again.trajectory, full.trajectory);
-    assert_eq!(again.summary, full.summary);
     let (summary, tally) = simulate_summary(s, &speeds).unwrap();
     assert_eq!(summary, full.summary);
     for (i, &v) in speeds.iter().enumerate() {

@@ -1,8 +1,6 @@
 //! `POST /v1/trajectories` and `GET /v1/vehicles/{id}/trajectory`: the dynamics model's
 //! maximum-acceleration run, columnar JSON or CSV.
 
-use std::cell::Cell;
-
 use axum::extract::State;
 use axum::http::HeaderMap;
 use axum::response::Response;
@@ -23,18 +21,8 @@ use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
-use crate::model::dynamics::{simulate_into, simulate_summary, Trajectory};
+use crate::model::dynamics::{simulate, simulate_summary};
 use crate::model::units::kmh_to_mps;
-
-thread_local! {
-    /// The columns of this thread's last run, once encoded: the next run writes into their
-    /// memory (a run's ten columns are ~330 kB, allocated and faulted in afresh otherwise).
-    static SPARE: Cell<Option<Trajectory>> = const { Cell::new(None) };
-}
-
-/// A spare is kept only with room for at most this many rows (the room a run to an
-/// equilibrium starts with), so that each thread holds at most ~300 kB for the next run.
-const SPARE_ROWS: usize = 4096;
 
 /// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
 /// named by the query parameters (`pointers`).
@@ -62,9 +50,8 @@ async fn answer(
                 return summary_answer(state, req, speeds, decimals);
             }
             let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-            let run = simulate_into(&resolved.scenario, SPARE.take().unwrap_or_default())
-                .map_err(|e| ApiError::from_model_at("", e))?;
-            let body = match format {
+            let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
+            Ok(match format {
                 Format::Json => (
                     json::json_body(&VehicleRef::from(&resolved), &run, decimals)?,
                     APPLICATION_JSON,
@@ -74,11 +61,7 @@ async fn answer(
                     arrow::arrow_body(&VehicleRef::from(&resolved), &run, decimals)?,
                     ARROW_STREAM,
                 ),
-            };
-            if run.trajectory.room() <= SPARE_ROWS {
-                SPARE.set(Some(run.trajectory));
-            }
-            Ok(body)
+            })
         })();
         body.map_err(|e| match pointers {
             Some(p) => p.apply(e),
@@ -270,7 +253,6 @@ mod tests {
     use crate::http::encode::trajectory::respond;
     use crate::http::encode::TRAJECTORY_COLUMNS;
     use crate::http::scenario::{GradeRequest, Limits, RoadRequest, VehicleRequest};
-    use crate::model::dynamics::simulate;
 
     proptest::proptest! {
         /// For any finite value and any `decimals`, the integer-digit writer gives a number

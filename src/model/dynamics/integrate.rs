@@ -52,17 +52,7 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// assert!(run.summary.final_speed_mps * 3.6 > 190.0);
 /// ```
 pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
-    simulate_into(s, Trajectory::default())
-}
-
-/// [`simulate`], its columns written into the memory of `spare` (a run done with: its rows
-/// are dropped, its room kept), so that a caller running one scenario after another does
-/// not allocate and fault in ten columns each time. The same run.
-///
-/// # Errors
-/// As [`simulate`].
-pub fn simulate_into(s: &Scenario, spare: Trajectory) -> Result<Run, ModelError> {
-    let mut trajectory = spare;
+    let mut trajectory = Trajectory::default();
     let summary = run_into(s, &mut trajectory)?;
     Ok(Run {
         trajectory,

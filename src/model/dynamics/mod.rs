@@ -33,7 +33,7 @@ pub mod vehicle;
 pub use driver::{alpha_for_step, Driver, PAPER_DT_S};
 pub use equilibrium::{equilibrium_speed_mps, CannotClimb, EquilibriumCriterion};
 pub use forces::{forces, Forces, Limit};
-pub use integrate::{simulate, simulate_into, simulate_summary, Scenario};
+pub use integrate::{simulate, simulate_summary, Scenario};
 pub use run::{Run, StopReason, Summary, Trajectory};
 pub use side_by_side::equilibria;
 pub use simulation::{Simulation, StopCondition, DEFAULT_MAX_STEPS};

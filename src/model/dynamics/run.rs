@@ -49,45 +49,19 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// No rows, and room for `n` in each column (what it has already, if more).
-    pub(super) fn clear_with_room(&mut self, n: usize) {
-        macro_rules! each {
-            ($($c:ident),*) => {$(
-                self.$c.clear();
-                self.$c.reserve_exact(n);
-            )*};
+    pub(super) fn with_capacity(n: usize) -> Self {
+        Self {
+            t_s: Vec::with_capacity(n),
+            x_m: Vec::with_capacity(n),
+            speed_mps: Vec::with_capacity(n),
+            accel_mps2: Vec::with_capacity(n),
+            grade: Vec::with_capacity(n),
+            tractive_force_n: Vec::with_capacity(n),
+            aero_resistance_n: Vec::with_capacity(n),
+            rolling_resistance_n: Vec::with_capacity(n),
+            grade_resistance_n: Vec::with_capacity(n),
+            limit: Vec::with_capacity(n),
         }
-        each!(
-            t_s,
-            x_m,
-            speed_mps,
-            accel_mps2,
-            grade,
-            tractive_force_n,
-            aero_resistance_n,
-            rolling_resistance_n,
-            grade_resistance_n,
-            limit
-        );
-    }
-
-    /// The rows each column has room for without growing (the least of them).
-    pub fn room(&self) -> usize {
-        [
-            self.t_s.capacity(),
-            self.x_m.capacity(),
-            self.speed_mps.capacity(),
-            self.accel_mps2.capacity(),
-            self.grade.capacity(),
-            self.tractive_force_n.capacity(),
-            self.aero_resistance_n.capacity(),
-            self.rolling_resistance_n.capacity(),
-            self.grade_resistance_n.capacity(),
-            self.limit.capacity(),
-        ]
-        .into_iter()
-        .min()
-        .unwrap_or(0)
     }
 
     /// Number of rows.

@@ -156,7 +156,7 @@ impl Record for Trajectory {
     const TIMES: bool = true;
 
     fn start(&mut self, rows: usize, _dt: f64, _track_limits: bool) {
-        self.clear_with_room(rows);
+        *self = Trajectory::with_capacity(rows);
     }
 
     #[inline]
