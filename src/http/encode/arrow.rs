@@ -76,14 +76,20 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
                     Some(max) => Some(d.unwrap_or(max).min(max)),
                     None => d,
                 };
-                if digits.is_none() && scale == 1.0 {
-                    batch.float64(values);
-                } else {
-                    let rounding = Rounding::to(digits);
-                    scaled.clear();
-                    scaled.extend(values.iter().map(|&v| rounding.of(v * scale)));
-                    batch.float64(&scaled);
+                scaled.clear();
+                match digits {
+                    None if scale == 1.0 => {
+                        batch.float64(values);
+                        continue;
+                    }
+                    // A loop of products alone: vectorised.
+                    None => scaled.extend(values.iter().map(|&v| v * scale)),
+                    Some(_) => {
+                        let rounding = Rounding::to(digits);
+                        scaled.extend(values.iter().map(|&v| rounding.of(v * scale)));
+                    }
                 }
+                batch.float64(&scaled);
             }
             Values::Limits(limits) => batch.utf8(limits.iter().map(|&l| limit_name(l))),
         }
