@@ -242,9 +242,9 @@ pub fn table_body(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::catalogue::Catalogue;
-    use crate::http::scenario::{GradeRequest, Limits, RoadRequest, ScenarioRequest};
-    use crate::model::dynamics::{simulate, Limit};
+    use crate::http::encode::testing::run_of;
+    use crate::http::scenario::GradeRequest;
+    use crate::model::dynamics::Limit;
 
     /// The run's columns as arrays, rounded with `f64::round` (the formula before
     /// [`Rounding`]), and the stream arrow's own writer makes of them ([`table_body`]).
@@ -285,27 +285,6 @@ mod tests {
             ("summary", serde_json::to_string(&summary(run, d)).unwrap()),
         ];
         table_body(columns, metadata).unwrap()
-    }
-
-    fn run_of(id: &str, grade: GradeRequest) -> (VehicleRef, Run) {
-        let req = ScenarioRequest {
-            vehicle: crate::http::scenario::VehicleRequest {
-                id: Some(id.into()),
-                ..Default::default()
-            },
-            road: RoadRequest {
-                grade,
-                ..RoadRequest::default()
-            },
-            ..ScenarioRequest::default()
-        };
-        let resolved = req
-            .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
-            .unwrap();
-        (
-            VehicleRef::from(&resolved),
-            simulate(&resolved.scenario).unwrap(),
-        )
     }
 
     #[test]

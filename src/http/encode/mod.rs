@@ -9,6 +9,41 @@ pub mod ipc;
 pub mod json;
 pub mod trajectory;
 
+#[cfg(test)]
+pub(crate) mod testing {
+    //! Runs for the writers' tests.
+
+    use crate::catalogue::Catalogue;
+    use crate::http::common::VehicleRef;
+    use crate::http::scenario::{
+        GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest,
+    };
+    use crate::model::dynamics::{simulate, Run};
+
+    /// The run of the catalogue's vehicle `id` on `grade` (the scenario's defaults otherwise)
+    /// and the answer's vehicle.
+    pub(crate) fn run_of(id: &str, grade: GradeRequest) -> (VehicleRef, Run) {
+        let req = ScenarioRequest {
+            vehicle: VehicleRequest {
+                id: Some(id.into()),
+                ..VehicleRequest::default()
+            },
+            road: RoadRequest {
+                grade,
+                ..RoadRequest::default()
+            },
+            ..ScenarioRequest::default()
+        };
+        let resolved = req
+            .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+            .unwrap();
+        (
+            VehicleRef::from(&resolved),
+            simulate(&resolved.scenario).unwrap(),
+        )
+    }
+}
+
 use crate::model::dynamics::{Limit, Trajectory};
 use crate::model::units::KMH_PER_MPS;
 

@@ -250,9 +250,10 @@ mod tests {
     use crate::catalogue::Catalogue;
     use crate::http::common::round;
     use crate::http::encode::json::write_fixed;
+    use crate::http::encode::testing::run_of;
     use crate::http::encode::trajectory::respond;
     use crate::http::encode::TRAJECTORY_COLUMNS;
-    use crate::http::scenario::{GradeRequest, Limits, RoadRequest, VehicleRequest};
+    use crate::http::scenario::{GradeRequest, Limits, VehicleRequest};
 
     proptest::proptest! {
         /// For any finite value and any `decimals`, the integer-digit writer gives a number
@@ -296,22 +297,7 @@ mod tests {
                 Some(3),
             ),
         ] {
-            let req = ScenarioRequest {
-                vehicle: VehicleRequest {
-                    id: Some("geo-metro-1996".into()),
-                    ..VehicleRequest::default()
-                },
-                road: RoadRequest {
-                    grade,
-                    ..RoadRequest::default()
-                },
-                ..ScenarioRequest::default()
-            };
-            let resolved = req
-                .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
-                .unwrap();
-            let run = simulate(&resolved.scenario).unwrap();
-            let vehicle = VehicleRef::from(&resolved);
+            let (vehicle, run) = run_of("geo-metro-1996", grade);
             let fast = json::json_body(&vehicle, &run, decimals).unwrap();
             let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals)).unwrap();
             assert!(
