@@ -37,14 +37,15 @@ fn internal(e: impl std::fmt::Display) -> ApiError {
     ApiError::Internal(e.to_string())
 }
 
-/// The IPC stream of a run: its schema message (as [`TableStream::new`] writes it), then one record
-/// batch written straight from the run's columns, each value scaled and rounded as the JSON
-/// writer rounds it (a column's own cap, times: 9 decimals, first), then the end marker.
-/// The bytes of [`table_body`] of the rounded columns (a test holds them equal), without
-/// the columns built and copied in.
+/// The IPC stream of a run: its schema message (as [`TableStream::new`] writes it), then
+/// one record batch written straight from the run's columns, each value scaled and rounded
+/// as the JSON writer rounds it (a column's own cap, times: 9 decimals, first), then the end
+/// marker. The bytes of [`table_body`] of the rounded columns (a test holds them equal),
+/// without the columns built and copied in.
 ///
 /// # Errors
-/// 500 if Arrow refuses the schema (it does not).
+/// 500 if Arrow refuses the schema (it does not), or if the limits' names overflow the
+/// 32-bit offsets of a utf8 column (over 268 million rows: no run has the memory for it).
 pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u8>, ApiError> {
     let t = &run.trajectory;
     let shapes: Vec<Shape> = TRAJECTORY_COLUMNS
@@ -56,6 +57,14 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
             },
         })
         .collect();
+    if shapes
+        .iter()
+        .any(|s| matches!(s, Shape::Utf8 { bytes } if i32::try_from(*bytes).is_err()))
+    {
+        return Err(internal(
+            "the limit column overflows Arrow's 32-bit offsets",
+        ));
+    }
     let metadata = vec![
         ("vehicle", serde_json::to_string(vehicle).map_err(internal)?),
         (

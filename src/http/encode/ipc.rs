@@ -119,13 +119,15 @@ impl BatchWriter {
         self.pad(8 * self.rows);
     }
 
-    /// The next column, utf8: one string per row (of the total length given in its shape).
+    /// The next column, utf8: one string per row (of the total length given in its shape,
+    /// which the caller keeps within `i32`, as the format's offsets are).
     pub fn utf8<'a>(&mut self, values: impl Iterator<Item = &'a str> + Clone) {
+        // Native order, as arrow writes an offsets buffer (and the values, [`Self::float64`]).
         let mut end = 0i32;
-        self.out.extend_from_slice(&end.to_le_bytes());
+        self.out.extend_from_slice(&end.to_ne_bytes());
         for v in values.clone() {
             end += v.len() as i32;
-            self.out.extend_from_slice(&end.to_le_bytes());
+            self.out.extend_from_slice(&end.to_ne_bytes());
         }
         self.pad(4 * (self.rows + 1));
         for v in values {
