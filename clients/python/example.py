@@ -50,8 +50,10 @@ def trajectory(scenario: dict) -> tuple[pd.DataFrame, dict]:
 def trajectory_csv(scenario: dict) -> pd.DataFrame:
     """The same run as CSV (`Accept: text/csv`), read straight into pandas."""
     r = post("/v1/trajectories", scenario, headers={"accept": "text/csv"})
-    # Every column is f64 but `limit`; round_trip: pandas' fast parser may be 1 ulp off.
-    frame = pd.read_csv(io.StringIO(r.text), float_precision="round_trip", dtype={"limit": str})
+    # Every column is f64 but `limit`. pandas 3's parser reads each number exactly (its
+    # `float_precision` modes are one converter now, and the argument is deprecated); the
+    # frame is checked equal to the JSON answer's bit for bit below.
+    frame = pd.read_csv(io.StringIO(r.text), dtype={"limit": str})
     return frame.astype({c: "float64" for c in frame.columns if c != "limit"})
 
 
