@@ -1,8 +1,8 @@
 //! One Arrow IPC record batch written straight into the answer's buffer: the message (a
 //! flatbuffer made with `arrow-ipc`'s own generated builders, the calls in the order its
-//! writer makes them) and the body, each column's values written as they are computed. The
-//! bytes are those of `arrow_ipc::writer::StreamWriter` for the same columns (the tests of
-//! [`super::arrow`] hold them equal), without building the arrays and copying them in.
+//! writer makes them) and the body, each column's bytes copied in once. The bytes are those
+//! of `arrow_ipc::writer::StreamWriter` for the same columns (the tests of [`super::arrow`]
+//! hold them equal), without building arrays first.
 //!
 //! The layout is the IPC format's (<https://arrow.apache.org/docs/format/Columnar.html>):
 //! a message is the continuation marker `0xFFFFFFFF`, the length of the flatbuffer padded so
