@@ -5,10 +5,10 @@
 #   bash benches/load.sh [SECONDS_PER_RUN]      (default 8)
 #   ACCEL_BIN=/path/to/accel-profiles bash benches/load.sh 5   (another build, not rebuilt)
 #
-# Builds the release binary, starts it on 127.0.0.1:18080, installs wrk and nginx (Debian)
-# if missing, starts nginx on 127.0.0.1:18081, runs wrk at 16 and 64 connections, and prints
-# requests/s, p50 and p99 latency, errors, the ratio to the static bound, and the service's
-# peak memory (VmHWM from /proc). Every loop is bounded by wrk's duration.
+# Builds the release binary, starts it on 127.0.0.1:18080, installs wrk, nginx, curl and jq
+# (Debian) if missing, starts nginx on 127.0.0.1:18081, runs wrk at 16 and 64 connections,
+# and prints requests/s, p50 and p99 latency, errors, the ratio to the static bound, and the
+# service's peak memory (VmHWM from /proc). Every loop is bounded by wrk's duration.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DUR=${1:-8}
@@ -22,6 +22,7 @@ missing=()
 command -v wrk > /dev/null || missing+=(wrk)
 command -v nginx > /dev/null || [ -x /usr/sbin/nginx ] || missing+=(nginx)
 command -v curl > /dev/null || missing+=(curl)
+command -v jq > /dev/null || missing+=(jq)
 if [ "${#missing[@]}" -gt 0 ]; then
   apt-get update -qq && apt-get install -y -qq "${missing[@]}" > /dev/null
 fi

@@ -13,10 +13,10 @@ use arrow_schema::{DataType, Field, Fields, Schema};
 
 use super::ipc::{schema_message, BatchWriter, Shape};
 use super::trajectory::summary;
-use super::{limit_name, SourceKind, Values, TRAJECTORY_COLUMNS};
+use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::{Rounding, VehicleRef};
 use crate::http::error::ApiError;
-use crate::model::dynamics::Run;
+use crate::model::dynamics::{Run, Trajectory};
 
 /// The unit of each column, by its name's suffix.
 pub fn unit_of(name: &str) -> &'static str {
@@ -174,9 +174,10 @@ fn schema_of(fields: Fields, units: String, metadata: Vec<(&str, String)>) -> Sc
 static TRAJECTORY_FIELDS: LazyLock<(Fields, String)> = LazyLock::new(|| {
     let shapes: Vec<Column<'_>> = TRAJECTORY_COLUMNS
         .iter()
-        .map(|column| match column.source_kind() {
-            SourceKind::Numbers => Column::Numbers(column.name, Vec::new()),
-            SourceKind::Limits => Column::Text(column.name, Vec::new()),
+        // The columns' kinds, read from a run without rows.
+        .map(|column| match column.values(&Trajectory::default()) {
+            Values::Numbers { .. } => Column::Numbers(column.name, Vec::new()),
+            Values::Limits(_) => Column::Text(column.name, Vec::new()),
         })
         .collect();
     fields_of(&shapes)

@@ -61,15 +61,6 @@ pub enum Values<'a> {
     Limits(&'a [Limit]),
 }
 
-/// What a column holds, whatever the run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SourceKind {
-    /// Numbers.
-    Numbers,
-    /// The active limit of each step, by name.
-    Limits,
-}
-
 /// Where a column's values come from.
 #[derive(Debug, Clone, Copy)]
 enum Source {
@@ -100,14 +91,6 @@ impl Column {
             name,
             max_decimals: None,
             source: Source::Numbers(values, scale),
-        }
-    }
-
-    /// What the column holds.
-    pub fn source_kind(&self) -> SourceKind {
-        match self.source {
-            Source::Numbers(..) => SourceKind::Numbers,
-            Source::Limits => SourceKind::Limits,
         }
     }
 
