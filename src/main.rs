@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::config::{probe, Config, LogFormat};
-use accel_profiles::http::{app, openapi, AppState};
+use accel_profiles::http::{app, openapi_json, AppState};
 use accel_profiles::server;
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
@@ -14,10 +14,7 @@ async fn main() -> ExitCode {
     limit_allocator_retention();
     let config = Config::parse();
     if config.print_openapi {
-        println!(
-            "{}",
-            openapi().to_pretty_json().expect("the document serialises")
-        );
+        println!("{}", openapi_json());
         return ExitCode::SUCCESS;
     }
     if config.probe {

@@ -5,7 +5,7 @@
 mod support;
 
 use accel_profiles::http::endpoints::equilibrium::EquilibriumResponse;
-use accel_profiles::http::openapi;
+use accel_profiles::http::openapi_json;
 use axum::body::Body;
 use axum::http::{header, Request, StatusCode};
 use serde_json::{json, Value};
@@ -427,11 +427,11 @@ async fn operations_endpoints() {
 async fn openapi_document_is_served_and_matches_the_committed_file() {
     let served = get("/openapi.json").await.json();
     assert_eq!(served["openapi"], "3.1.0");
-    let generated: Value = serde_json::from_str(&openapi().to_pretty_json().unwrap()).unwrap();
+    let generated: Value = serde_json::from_str(&openapi_json()).unwrap();
     assert_eq!(served, generated);
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json");
     if std::env::var_os("UPDATE_OPENAPI").is_some() {
-        std::fs::write(path, openapi().to_pretty_json().unwrap() + "\n").unwrap();
+        std::fs::write(path, openapi_json() + "\n").unwrap();
     }
     let committed: Value = serde_json::from_str(
         &std::fs::read_to_string(path).expect("openapi/openapi.json is committed"),

@@ -61,6 +61,23 @@ async fn calibrations_endpoint_fits_and_refuses() {
     .await;
     let p = r.problem(422, "invalid-input");
     assert_eq!(p["errors"][0]["pointer"], "/parameters/0/mass_factor");
+    // A road with (almost) no grip: the run cannot leave rest, so it has one row and no
+    // observation depends on η. A generated request found this as a panic (500).
+    let r = post(
+        "/v1/calibrations",
+        &json!({
+            "vehicle": {"id": "dodge-intrepid-1995"},
+            "driver": {"acceleration_factor": 5e-324, "smoothing_alpha": 5e-324},
+            "road": {"friction_coefficient": 5e-324,
+                "grade": {"kind": "polynomial", "coefficients": [0.0], "max_distance_m": 5e-324}},
+            "simulation": {"dt_s": 0.001},
+            "observations": {"t_s": [0, 2, 4, 6, 8, 10], "speed_kmh": [0, 22.5, 41.9, 57.2, 69.8, 80.6]},
+            "parameters": ["efficiency"]
+        }),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(p["errors"][0]["pointer"], "/parameters/0");
 }
 
 #[tokio::test]

@@ -171,6 +171,19 @@ fn queue(id: &str, grade: f64, n: usize) -> Discharge {
 }
 
 #[test]
+fn a_queue_whose_first_vehicle_stands_at_the_line_crosses_it_at_once() {
+    // `setback_m` 0: position 1 is at the line at t = 0 (a generated request found the
+    // crossing's interpolation reading the row before the first, a panic).
+    let rule = SteadyState::pipes(7.0, 1.2, 50.0 / 3.6).unwrap();
+    let f = follower("honda-accord-1998", road(0.0), rule, 1.0, 7.0);
+    let d = discharge(&vec![f; 8], 0.0, 0.1, 100_000).unwrap();
+    assert_eq!(d.crossing_s[0], 0.0);
+    assert_eq!(d.headways_s[0], 0.0);
+    // The rest cross later, one after the other.
+    assert!(d.crossing_s.windows(2).all(|w| w[1] > w[0]));
+}
+
+#[test]
 fn queue_discharge_on_a_flat_road_is_in_the_field_range() {
     // Field studies and the HCM: saturation headways of about 1.8–2.2 s (HCM 2010's base
     // saturation flow 1900 pc/h/ln is 1.89 s) and a start-up lost time of about 1–3 s

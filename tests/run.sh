@@ -18,6 +18,9 @@ source tests/setup.sh
 python3 tests/arch/imports.py
 # The Kubernetes manifests, validated offline and held to the service's settings.
 bash tests/deploy/run.sh
+# The OpenAPI document through Redocly (recommended) and Spectral (spectral:oas): no error,
+# no warning.
+bash tests/contract/lint.sh
 
 cargo test --locked
 
@@ -37,6 +40,9 @@ done
 curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat target/server.log; exit 1; }
 
 bash tests/curl/suite.sh "$BASE"
+# Schemathesis against the served document: every operation and phase, no failure, error or
+# warning.
+bash tests/contract/schemathesis.sh "$BASE"
 # Slow and hostile clients: header, body and idle timeouts, head and body limits, request ids.
 python3 tests/reliability/hostile.py "$BASE"
 bash tests/readme.sh "$BASE"

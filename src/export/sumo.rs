@@ -54,7 +54,7 @@ pub fn is_attribute_name(name: &str) -> bool {
 /// Whether `id` may be a vType id: 1–64 characters without white space or XML markup.
 pub fn is_vtype_id(id: &str) -> bool {
     !(id.is_empty()
-        || id.len() > 64
+        || id.chars().count() > 64
         || id
             .chars()
             .any(|c| c.is_whitespace() || "<>&\"'".contains(c)))

@@ -13,6 +13,7 @@
 
 pub mod cache;
 pub mod common;
+pub mod document;
 pub mod encode;
 pub mod endpoints;
 pub mod error;
@@ -52,7 +53,11 @@ pub use state::{AppState, Cached, Settings};
     info(
         title = "accel-profiles",
         description = "Maximum light-duty vehicle acceleration after Rakha, Snare & Dion (2004): the Rakha–Lucic vehicle dynamics model, its equilibrium speed, and the polynomial, dual-regime, linear-decay and Searle models it is compared with.\n\nUnits are in every field name: SI inside (m, s, m/s², N, kW), km/h where the paper uses km/h. Every error is `application/problem+json` (RFC 9457); invalid input lists each offending field by JSON pointer. Unknown fields and query parameters are errors.",
-        license(name = "MIT OR Apache-2.0"),
+        license(name = "MIT OR Apache-2.0", identifier = "MIT OR Apache-2.0"),
+        contact(name = "The accel-profiles maintainers"),
+    ),
+    servers(
+        (url = "http://127.0.0.1:8080", description = "The service as `cargo run --release` starts it (`--bind`, default 127.0.0.1:8080)"),
     ),
     tags(
         (name = "vehicles", description = "The 13 test vehicles of the paper's Table 1"),
@@ -83,19 +88,24 @@ fn routes() -> OpenApiRouter<AppState> {
     item_routes().merge(batch::router())
 }
 
-/// The OpenAPI 3.1 document of the service.
+/// The OpenAPI 3.1 document of the service, as typed values ([`document`] adds what the
+/// served text says beyond them).
 pub fn openapi() -> utoipa::openapi::OpenApi {
-    routes().split_for_parts().1
+    let mut doc = routes().split_for_parts().1;
+    utoipa::Modify::modify(&document::Public, &mut doc);
+    doc
+}
+
+/// The OpenAPI 3.1 document as it is served and committed (`openapi/openapi.json`).
+pub fn openapi_json() -> String {
+    document::finish(openapi())
 }
 
 /// The production router with every layer.
 pub fn app(state: AppState) -> Router {
-    let (router, document) = routes().split_for_parts();
-    let document = Bytes::from(
-        document
-            .to_pretty_json()
-            .expect("the OpenAPI document serialises"),
-    );
+    let (router, mut doc) = routes().split_for_parts();
+    utoipa::Modify::modify(&document::Public, &mut doc);
+    let document = Bytes::from(document::finish(doc));
     let settings = state.settings.clone();
     let request_id = HeaderName::from_static("x-request-id");
     let cors = if settings.cors_origins.is_empty() {

@@ -79,3 +79,86 @@ pub enum QueryErrors {
         headers(("Retry-After" = u32, description = "Seconds to wait before retrying")))]
     Unavailable(Problem),
 }
+
+/// The error every route may give before its handler runs: the request head over the limit
+/// (the endpoints that take no input have no other).
+#[derive(utoipa::IntoResponses)]
+#[allow(dead_code)]
+pub enum HeadErrors {
+    /// The start line and headers exceed the head limit (`--max-header-bytes`).
+    #[response(
+        status = 431,
+        description = "Request head too large",
+        content_type = "application/problem+json"
+    )]
+    TooLarge(Problem),
+}
+
+/// A schema for a body that is not JSON: a string of `media_type`, described.
+fn text_schema(
+    media_type: &str,
+    description: &str,
+    binary: bool,
+) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    use utoipa::openapi::schema::{ObjectBuilder, SchemaFormat, Type};
+    let mut schema = ObjectBuilder::new()
+        .schema_type(Type::String)
+        .content_media_type(media_type)
+        .description(Some(description));
+    if binary {
+        schema = schema.format(Some(SchemaFormat::Custom("binary".into())));
+    }
+    schema.build().into()
+}
+
+/// Document-only types, one per body that is not JSON, each with its own schema.
+macro_rules! text_bodies {
+    ($($(#[$doc:meta])* $name:ident = $media:literal, $binary:literal, $text:literal;)*) => {$(
+        $(#[$doc])*
+        pub struct $name;
+
+        impl utoipa::PartialSchema for $name {
+            fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+                text_schema($media, $text, $binary)
+            }
+        }
+
+        impl utoipa::ToSchema for $name {}
+    )*};
+}
+
+text_bodies! {
+    /// A trajectory as CSV.
+    TrajectoryCsv = "text/csv", false,
+        "CSV (RFC 4180): a header row of the JSON answer's column names (`t_s`, `x_m`, `speed_kmh`, `accel_mps2`, the force terms, `grade_percent`, `limit`), then one row per step";
+    /// A trajectory as Arrow.
+    TrajectoryArrow = "application/vnd.apache.arrow.stream", true,
+        "An Apache Arrow IPC stream: the schema (the summary and units as metadata), then one record batch of the JSON answer's columns";
+    /// A platoon as Arrow.
+    PlatoonArrow = "application/vnd.apache.arrow.stream", true,
+        "An Apache Arrow IPC stream: one table in long form, a row per vehicle and step (`vehicle` 0 the leader), the other fields as schema metadata";
+    /// A fleet table in.
+    FleetCsvIn = "text/csv", false,
+        "CSV (RFC 4180) with a header row: the first column an id, then the columns of published specifications the operation names; one vehicle per row";
+    /// A fleet table out.
+    FleetCsvOut = "text/csv", false,
+        "CSV (RFC 4180): a header row, then one row per input row in order: `id,t0_100_s,vmax_kmh`, the time to 60 mph, the distance to 100 km/h, the crossover speed and every estimated input";
+    /// A fleet table out as Arrow.
+    FleetArrow = "application/vnd.apache.arrow.stream", true,
+        "An Apache Arrow IPC stream of the CSV answer's columns, one record batch per chunk of rows";
+    /// Batch items in.
+    BatchNdjsonIn = "application/x-ndjson", false,
+        "Newline-delimited JSON: one `BatchItem` object per line (`id`, `method`, `url`, `body`)";
+    /// Batch answers out.
+    BatchNdjsonOut = "application/x-ndjson", false,
+        "Newline-delimited JSON: one `BatchAnswerLine` object per item, in input order (`id`, `status`, `body`: the endpoint's own answer, or its problem+json)";
+    /// A SUMO vType.
+    SumoXml = "application/xml", false,
+        "Eclipse SUMO XML: one `<vType>` with `speedTable`, `maxAccelProfile`, `desAccelProfile`, `accel` and `maxSpeed`, or an `<additional>` holding one `<vType>` per grade";
+    /// The dashboard.
+    HtmlPage = "text/html", false,
+        "The dashboard: one HTML page with its scripts, working offline";
+    /// Prometheus metrics.
+    PrometheusText = "text/plain", false,
+        "Prometheus text exposition format 0.0.4";
+}

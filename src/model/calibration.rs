@@ -232,7 +232,11 @@ impl CostFunction for Problem<'_> {
 }
 
 /// Linear interpolation on the run's time grid.
+/// A run of one row (it stopped at its start) is that row's value at every time.
 fn at(ts: &[f64], ys: &[f64], t: f64) -> f64 {
+    if ts.len() < 2 {
+        return ys.first().copied().unwrap_or(f64::NAN);
+    }
     let i = ts.partition_point(|&v| v <= t).clamp(1, ts.len() - 1);
     let (t0, t1) = (ts[i - 1], ts[i]);
     if t1 <= t0 {

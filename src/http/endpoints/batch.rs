@@ -52,6 +52,19 @@ pub struct BatchRequest {
     pub requests: Vec<BatchItem>,
 }
 
+/// One line of a batch's answer (for the document: the lines are written as they come).
+#[derive(Serialize, ToSchema)]
+#[allow(dead_code)]
+pub struct BatchAnswerLine {
+    /// The item's `id` (default: its position, from 1).
+    pub id: String,
+    /// The status the endpoint answered the item with.
+    pub status: u16,
+    /// The endpoint's answer: its JSON, a problem+json for a failing item, any other body as
+    /// a string (CSV, XML), `null` for an empty one.
+    pub body: serde_json::Value,
+}
+
 /// Chunks of items answered at once (each item's computation also waits for the compute
 /// permits when it goes to the pool).
 const IN_FLIGHT: usize = 8;
@@ -391,10 +404,10 @@ async fn answer_chunk(
 #[utoipa::path(post, path = "/v1/batch", tag = "models",
     request_body(content(
         (BatchRequest = "application/json"),
-        (String = "application/x-ndjson", example = json!("{\"id\":\"1\",\"url\":\"/v1/equilibrium\",\"body\":{\"vehicle\":{\"id\":\"geo-metro-1996\"}}}\n"))
+        (crate::http::responses::BatchNdjsonIn = "application/x-ndjson", example = json!("{\"id\":\"1\",\"url\":\"/v1/equilibrium\",\"body\":{\"vehicle\":{\"id\":\"geo-metro-1996\"}}}\n"))
     )),
     responses(
-        (status = 200, description = "One NDJSON line per item, in order", content_type = "application/x-ndjson", body = String),
+        (status = 200, description = "One NDJSON line per item, in order", content_type = "application/x-ndjson", body = crate::http::responses::BatchNdjsonOut),
         crate::http::responses::BodyErrors,
     ))]
 async fn post_batch(

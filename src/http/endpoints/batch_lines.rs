@@ -23,8 +23,9 @@ pub struct BatchItem {
     pub method: Option<String>,
     /// The path, with its query string (`/v1/trajectories?view=summary`).
     pub url: String,
-    /// The JSON body of a POST.
-    #[serde(default)]
+    /// The JSON body of a POST: an object, as every endpoint takes.
+    #[serde(default, deserialize_with = "object_or_null")]
+    #[schema(value_type = Option<Object>)]
     pub body: Option<serde_json::Value>,
 }
 
@@ -131,4 +132,16 @@ fn limit_error(max_items: usize) -> ApiError {
         "",
         &format!("more than {max_items} items: the batch limit (ACCEL_BATCH_MAX_ITEMS); the rest was not read"),
     )])
+}
+
+/// An item's body: a JSON object, or `null` (none). Anything else is refused where it is read,
+/// as the document's schema says, not sent on to fail at its endpoint.
+fn object_or_null<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<serde_json::Value>, D::Error> {
+    use serde::Deserialize as _;
+    Ok(
+        Option::<serde_json::Map<String, serde_json::Value>>::deserialize(d)?
+            .map(serde_json::Value::Object),
+    )
 }

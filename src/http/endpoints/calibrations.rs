@@ -241,6 +241,8 @@ fn central_speeds(t: &[f64], x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// Calibrates a scenario's parameters to an observed run.
+///
 /// Fits `parameters` (efficiency, friction_coefficient, mass_factor, acceleration_factor)
 /// of a scenario to an observed run (speeds or distances against time, any sampling, from
 /// rest or rolling) by least squares, within each parameter's physical range. Answers the

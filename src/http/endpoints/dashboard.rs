@@ -42,7 +42,8 @@ const ASSETS: [(&str, &str, &[u8]); 5] = [
 /// The dashboard: the five panels of the paper's Figure 2 for any vehicle and road, the
 /// five-model comparison of its Figure 3, overlays, CSV download. Works with no internet.
 #[utoipa::path(get, path = "/", tag = "operations",
-    responses((status = 200, description = "The dashboard page", body = String, content_type = "text/html")))]
+    responses((status = 200, description = "The dashboard page", body = crate::http::responses::HtmlPage, content_type = "text/html"),
+        crate::http::responses::HeadErrors))]
 async fn index() -> Response {
     (
         [

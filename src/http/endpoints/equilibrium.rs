@@ -67,6 +67,8 @@ pub struct EquilibriumResponse {
     pub criterion: CriterionUsed,
 }
 
+/// The equilibrium speed, and the time and distance to reach it.
+///
 /// The equilibrium (top, or crawl) speed `u_f` where tractive force equals resistance, by
 /// root finding on the grade where the road's profile ends (§3), and the time `t_f` and
 /// distance `x_f` to reach it under the `until.equilibrium` criterion (default: the first

@@ -7,7 +7,7 @@
 //! more than the body and one chunk; a client that goes away stops the work.
 
 use axum::body::Body;
-use axum::extract::{Query, Request, State};
+use axum::extract::{Request, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use bytes::{Buf, Bytes};
@@ -67,19 +67,19 @@ pub struct FleetQuery {
 /// 100 km/h, the speed where the engine takes over from friction, and every estimated input.
 #[utoipa::path(post, path = "/v1/fleet/predictions", tag = "models",
     params(FleetQuery),
-    request_body(content = String, content_type = "text/csv",
+    request_body(content = crate::http::responses::FleetCsvIn, content_type = "text/csv",
         example = json!("db_id,fuel,power_kw,rpm_at_pmax,wheel_drive,transmission,carbody,width_m,height_m,empty_mass_kg,final_drive,gear_ratios,r_dyn_mm\n1,petrol,74,6000,front,manual,hatchback,1.76,1.51,1225,4.06,[3.55- 1.9- 1.31- 0.97- 0.82],306.7\n")),
     responses(
         (status = 200, description = "One row per input row, in order (CSV, or with `Accept: application/vnd.apache.arrow.stream` an Arrow IPC stream of the same columns, a record batch per chunk of rows)",
             content(
-                (String = "text/csv"),
-                (String = "application/vnd.apache.arrow.stream")
+                (crate::http::responses::FleetCsvOut = "text/csv"),
+                (crate::http::responses::FleetArrow = "application/vnd.apache.arrow.stream")
             )),
         crate::http::responses::BodyErrors,
     ))]
 async fn post_fleet_predictions(
     State(state): State<AppState>,
-    Query(query): Query<FleetQuery>,
+    crate::http::extract::ApiQuery(query): crate::http::extract::ApiQuery<FleetQuery>,
     req: Request,
 ) -> Result<Response, ApiError> {
     let ctype = crate::http::extract::media_type(req.headers());

@@ -32,7 +32,7 @@ pub struct Health {
 }
 
 /// Liveness: the process answers.
-#[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, description = "Alive", body = Health)))]
+#[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, description = "Alive", body = Health), crate::http::responses::HeadErrors))]
 async fn healthz(State(state): State<AppState>) -> axum::Json<Health> {
     axum::Json(Health {
         status: "ok".into(),
@@ -44,7 +44,8 @@ async fn healthz(State(state): State<AppState>) -> axum::Json<Health> {
 /// Readiness: the catalogue is loaded and the service is not shutting down.
 #[utoipa::path(get, path = "/readyz", tag = "operations", responses(
     (status = 200, description = "Ready", body = Health),
-    (status = 503, description = "Shutting down", body = Health)))]
+    (status = 503, description = "Shutting down", body = Health),
+    crate::http::responses::HeadErrors))]
 async fn readyz(State(state): State<AppState>) -> Response {
     let ready = state.ready.load(Ordering::SeqCst);
     let body = axum::Json(Health {
@@ -63,7 +64,8 @@ async fn readyz(State(state): State<AppState>) -> Response {
 /// `http_request_duration_seconds` (histogram by route), `cache_hits_total`,
 /// `cache_misses_total`, `cache_entries`, `cache_weighted_bytes`.
 #[utoipa::path(get, path = "/metrics", tag = "operations", responses(
-    (status = 200, description = "Prometheus text format", body = String, content_type = "text/plain; version=0.0.4")))]
+    (status = 200, description = "Prometheus text format", body = crate::http::responses::PrometheusText, content_type = "text/plain; version=0.0.4"),
+    crate::http::responses::HeadErrors))]
 async fn metrics_text(State(state): State<AppState>) -> Response {
     state.cache.run_pending_tasks();
     metrics::gauge!("cache_entries").set(state.cache.entry_count() as f64);
@@ -81,7 +83,8 @@ async fn metrics_text(State(state): State<AppState>) -> Response {
 /// This OpenAPI 3.1 document.
 #[utoipa::path(get, path = "/openapi.json", tag = "operations", responses(
     (status = 200, description = "The OpenAPI document", body = Object, content_type = "application/json"),
-    (status = 500, description = "Never: listed for completeness", body = Problem, content_type = "application/problem+json")))]
+    (status = 500, description = "Never: listed for completeness", body = Problem, content_type = "application/problem+json"),
+    crate::http::responses::HeadErrors))]
 async fn openapi_json(
     axum::Extension(document): axum::Extension<OpenApiJson>,
 ) -> Result<Response, ApiError> {

@@ -26,8 +26,17 @@ use crate::model::units::{kmh_to_mps, mps_to_kmh};
 pub const MAX_FOLLOWERS: usize = 100;
 
 /// How the leader moves.
+///
+/// Read through [`LeaderFields`], not as serde's internally tagged enum: that buffers the
+/// object and then takes a number as a variant's index, for its own `kind` and for every tag
+/// inside it (`"power_factor": {"mode": 0}` of the leader's vehicle was accepted).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "LeaderFields"
+)]
 pub enum LeaderRequest {
     /// Accelerates at its maximum (the dynamics model) from rest, up to a desired speed.
     MaxAcceleration {
@@ -61,6 +70,96 @@ pub enum LeaderRequest {
     },
 }
 
+/// The leader's `kind`, a name only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum LeaderKind {
+    MaxAcceleration,
+    Stopped,
+    SpeedProfile,
+}
+
+/// Every field a leader may have, read strictly (each nested object by its own rules); the
+/// kind then says which belong.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LeaderFields {
+    kind: LeaderKind,
+    #[serde(default)]
+    vehicle: Option<VehicleRequest>,
+    /// Not nullable, as in the variant (absent is the default driver).
+    #[serde(default, deserialize_with = "present")]
+    driver: Option<DriverRequest>,
+    #[serde(default)]
+    desired_speed_kmh: Option<f64>,
+    #[serde(default)]
+    until_s: Option<f64>,
+    #[serde(default)]
+    t_s: Option<Vec<f64>>,
+    #[serde(default)]
+    speed_kmh: Option<Vec<f64>>,
+}
+
+/// A field that may be absent but, given, is a value (`null` refused).
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+impl TryFrom<LeaderFields> for LeaderRequest {
+    type Error = String;
+
+    fn try_from(f: LeaderFields) -> Result<Self, String> {
+        let (kind, allowed): (&str, &[&str]) = match f.kind {
+            LeaderKind::MaxAcceleration => (
+                "max_acceleration",
+                &["kind", "vehicle", "driver", "desired_speed_kmh"],
+            ),
+            LeaderKind::Stopped => (
+                "stopped",
+                &["kind", "until_s", "vehicle", "desired_speed_kmh"],
+            ),
+            LeaderKind::SpeedProfile => ("speed_profile", &["kind", "t_s", "speed_kmh"]),
+        };
+        let given = [
+            ("vehicle", f.vehicle.is_some()),
+            ("driver", f.driver.is_some()),
+            ("desired_speed_kmh", f.desired_speed_kmh.is_some()),
+            ("until_s", f.until_s.is_some()),
+            ("t_s", f.t_s.is_some()),
+            ("speed_kmh", f.speed_kmh.is_some()),
+        ];
+        if let Some((name, _)) = given.iter().find(|(n, g)| *g && !allowed.contains(n)) {
+            return Err(format!(
+                "unknown field `{name}` for kind {kind}, expected one of {}",
+                allowed
+                    .iter()
+                    .map(|a| format!("`{a}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        let missing = |name: &str| format!("missing field `{name}`");
+        Ok(match f.kind {
+            LeaderKind::MaxAcceleration => Self::MaxAcceleration {
+                vehicle: f.vehicle.ok_or_else(|| missing("vehicle"))?,
+                driver: f.driver.unwrap_or_default(),
+                desired_speed_kmh: f.desired_speed_kmh,
+            },
+            LeaderKind::Stopped => Self::Stopped {
+                until_s: f.until_s,
+                vehicle: f.vehicle,
+                desired_speed_kmh: f.desired_speed_kmh,
+            },
+            LeaderKind::SpeedProfile => Self::SpeedProfile {
+                t_s: f.t_s.ok_or_else(|| missing("t_s"))?,
+                speed_kmh: f.speed_kmh.ok_or_else(|| missing("speed_kmh"))?,
+            },
+        })
+    }
+}
+
 /// A follower.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -79,6 +178,7 @@ pub struct FollowerRequest {
     pub initial_spacing_m: Option<f64>,
     /// Speed at the start, km/h (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.0, maximum = 400.0)]
     pub initial_speed_kmh: Option<f64>,
 }
 
@@ -100,9 +200,11 @@ pub struct PlatoonRequest {
     #[serde(default)]
     pub road: RoadRequest,
     /// Duration, s, in (0, 3600].
+    #[schema(minimum = 1e-9, maximum = 3600.0)]
     pub duration_s: f64,
     /// Step, s, in [0.01, 1] (default 0.1, the paper's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.01, maximum = 1.0)]
     pub dt_s: Option<f64>,
 }
 
@@ -396,7 +498,7 @@ fn platoon_arrow(p: &PlatoonResponse) -> Result<Vec<u8>, ApiError> {
     responses((status = 200, description = "The platoon's run", body = PlatoonResponse,
         content(
             (PlatoonResponse = "application/json"),
-            (String = "application/vnd.apache.arrow.stream")
+            (crate::http::responses::PlatoonArrow = "application/vnd.apache.arrow.stream")
         ),
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_platoon(

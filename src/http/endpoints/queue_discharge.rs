@@ -32,10 +32,12 @@ pub struct QueueDischargeRequest {
     pub vehicle: Option<VehicleRequest>,
     /// Queue length with `vehicle`, 6 to 200.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 6, maximum = 200)]
     pub count: Option<usize>,
     /// A mixed queue, position 1 (at the stop line) first, 6 to 200; instead of `vehicle`
     /// and `count`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(min_items = 6, max_items = 200)]
     pub vehicles: Option<Vec<VehicleRequest>>,
     /// Grades, percent, in [−20, 20]: one result each (1 to 20).
     pub grades_percent: Vec<f64>,
@@ -50,9 +52,11 @@ pub struct QueueDischargeRequest {
     pub road: RoadRequest,
     /// Distance of position 1's front behind the stop line at red, m, in [0, 10] (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.0, maximum = 10.0)]
     pub setback_m: Option<f64>,
     /// Step, s, in [0.01, 1] (default 0.1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.01, maximum = 1.0)]
     pub dt_s: Option<f64>,
 }
 
@@ -205,6 +209,8 @@ fn queue(
     })
 }
 
+/// Queue discharge at a signal, per grade.
+///
 /// A queue stopped at a signal at jam spacing (position 1 `setback_m` behind the line),
 /// released at `t = 0` and run with the car following of `/v1/platoons` (Eq 1–4 with the
 /// dynamics cap) until every vehicle has crossed. Per grade: each position's headway at

@@ -137,7 +137,9 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
         ));
     }
     let grades: Vec<f64> = match (&req.grades_percent, &req.road.grade) {
-        (Some(_), GradeRequest::Constant { grade_percent }) if *grade_percent != 0.0 => {
+        // Any profile but the default flat one is a second grade (a profile of stations or a
+        // polynomial beside grades_percent was once answered, unread and so unchecked).
+        (Some(_), grade) if *grade != GradeRequest::default() => {
             return Err(invalid("/grades_percent", "give grades_percent or road.grade, not both"))
         }
         (Some(g), _) => {
@@ -289,6 +291,8 @@ async fn answer(
     .await
 }
 
+/// A vehicle's acceleration limit as a SUMO vType.
+///
 /// The vehicle's physical acceleration limit as an Eclipse SUMO vType (SUMO ≥ 1.23):
 /// `speedTable` (m/s), `maxAccelProfile` (the dynamics model's maximum acceleration
 /// against speed on the given constant grade, m/s², clipped at 0 and ending at the
@@ -305,7 +309,7 @@ async fn answer(
 /// `<vehicle type="…">` in the routes.
 #[utoipa::path(post, path = "/v1/sumo/vtype", tag = "models",
     request_body(content = SumoRequest, content_type = "application/json"),
-    responses((status = 200, description = "A `<vType>`, or an `<additional>` of several", body = String, content_type = "application/xml",
+    responses((status = 200, description = "A `<vType>`, or an `<additional>` of several", body = crate::http::responses::SumoXml, content_type = "application/xml",
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_vtype(
     State(state): State<AppState>,
@@ -315,11 +319,13 @@ async fn post_vtype(
     answer(&state, req, &headers).await
 }
 
-/// The same for a catalogue vehicle, the scenario flat in the query string
+/// A catalogue vehicle's acceleration limit as a SUMO vType.
+///
+/// The answer of `POST /v1/sumo/vtype` for a catalogue vehicle, the scenario flat in the query string
 /// (`grade_percent` or `grades_percent=0,3,6`, `speed_step_mps`, `acceleration_factor`, …).
 #[utoipa::path(get, path = "/v1/vehicles/{id}/sumo-vtype", tag = "models",
     params(("id" = String, Path, description = "Catalogue vehicle id"), SumoQuery),
-    responses((status = 200, description = "A `<vType>`, or an `<additional>` of several", body = String, content_type = "application/xml",
+    responses((status = 200, description = "A `<vType>`, or an `<additional>` of several", body = crate::http::responses::SumoXml, content_type = "application/xml",
         headers(("ETag" = String, description = "Entity tag of the body"))),
         (status = 304, description = "Not modified"), QueryErrors))]
 async fn get_vtype(

@@ -114,6 +114,8 @@ pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
     Some((speeds, check_decimals(q.decimals).ok()?))
 }
 
+/// The maximum-acceleration trajectory of a scenario.
+///
 /// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a
 /// scenario. Columnar JSON, or CSV with `Accept: text/csv` (a header row of the same names),
 /// or an Apache Arrow IPC stream with `Accept: application/vnd.apache.arrow.stream` (one
@@ -127,11 +129,11 @@ pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
     params(OutputQuery),
     request_body(content = ScenarioRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The run (with `view=summary`, a `SummaryView`)", body = TrajectoryResponse,
+        (status = 200, description = "The run (with `view=summary`, a `SummaryView`)",
             content(
-                (TrajectoryResponse = "application/json"),
-                (String = "text/csv", example = json!(csv::example())),
-                (String = "application/vnd.apache.arrow.stream")
+                (TrajectoryAnswer = "application/json"),
+                (crate::http::responses::TrajectoryCsv = "text/csv", example = json!(csv::example())),
+                (crate::http::responses::TrajectoryArrow = "application/vnd.apache.arrow.stream")
             ),
             headers(("ETag" = String, description = "Entity tag of the body"))),
         BodyErrors,
@@ -167,6 +169,7 @@ pub struct SpeedReached {
 
 /// A trajectory's summary without its columns (`view=summary`).
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct SummaryView {
     /// The vehicle.
     pub vehicle: VehicleRef,
@@ -174,6 +177,19 @@ pub struct SummaryView {
     pub summary: TrajectorySummary,
     /// The speeds of `speeds_kmh`, in order.
     pub to_speeds: Vec<SpeedReached>,
+}
+
+/// The JSON answer of the trajectory endpoints: the run (`view=full`, the default) or its
+/// summary alone (`view=summary`). For the document only: each view is written by its own
+/// type.
+#[derive(ToSchema)]
+#[serde(untagged)]
+#[allow(dead_code)]
+pub enum TrajectoryAnswer {
+    /// `view=full`.
+    Full(TrajectoryResponse),
+    /// `view=summary`.
+    Summary(SummaryView),
 }
 
 /// `speeds_kmh`: at most 20 finite speeds in (0, 400].
@@ -202,7 +218,9 @@ fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
     Ok(speeds)
 }
 
-/// The same run for a catalogue vehicle, the scenario flat in the query string
+/// A catalogue vehicle's maximum-acceleration trajectory.
+///
+/// The run of `POST /v1/trajectories` for a catalogue vehicle, the scenario flat in the query string
 /// (`grade_percent`, `altitude_m`, overrides such as `mass_kg`, `until_time_s`, …; default:
 /// flat road to the equilibrium criterion). Cacheable: a second call with `If-None-Match`
 /// and the `ETag` gets 304 Not Modified.
@@ -212,8 +230,8 @@ fn speeds_of(q: Option<&str>) -> Result<Vec<f64>, ApiError> {
         (status = 200, description = "The run",
             content(
                 (TrajectoryResponse = "application/json"),
-                (String = "text/csv"),
-                (String = "application/vnd.apache.arrow.stream")
+                (crate::http::responses::TrajectoryCsv = "text/csv"),
+                (crate::http::responses::TrajectoryArrow = "application/vnd.apache.arrow.stream")
             ),
             headers(("ETag" = String, description = "Entity tag of the body"))),
         (status = 304, description = "Not modified (the `If-None-Match` tag matches)"),

@@ -95,7 +95,8 @@ fn flat_uf_kmh(e: &Entry) -> f64 {
 
 /// The catalogue: the 13 test vehicles of Rakha, Snare & Dion (2004), Table 1.
 #[utoipa::path(get, path = "/v1/vehicles", tag = "vehicles",
-    responses((status = 200, description = "The catalogue", body = VehicleList)))]
+    responses((status = 200, description = "The catalogue", body = VehicleList),
+        crate::http::responses::HeadErrors))]
 async fn list(State(state): State<AppState>) -> Json<VehicleList> {
     let vehicles: Vec<VehicleSummary> = state
         .catalogue

@@ -42,10 +42,12 @@ pub struct CarFollowingRequest {
     pub jam_density_veh_per_km: Option<f64>,
     /// Perception–reaction time `T` of Eq 1, s, in [0, 3] (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.0, maximum = 3.0)]
     pub reaction_time_s: Option<f64>,
     /// Deceleration at which the driver starts braking for a slower leader (Eq 3–4), m/s²,
     /// in [0.5, 10] (default 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 0.5, maximum = 10.0)]
     pub braking_mps2: Option<f64>,
 }
 

@@ -183,10 +183,13 @@ pub struct GearingRequest {
     #[schema(min_items = 1, max_items = 12)]
     pub gear_ratios: Vec<f64>,
     /// Final drive ratio, in (0, 10].
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     pub final_drive: f64,
     /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
+    #[schema(minimum = 0.15, maximum = 0.8)]
     pub wheel_radius_m: f64,
     /// Engine speed at rated power, rpm, in [1000, 20000].
+    #[schema(minimum = 1000.0, maximum = 20000.0)]
     pub rated_rpm: f64,
     /// Highest engine speed, rpm (default: rated × 1.05 petrol, × 1.2 diesel).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -196,6 +199,7 @@ pub struct GearingRequest {
     pub launch_rpm: Option<f64>,
     /// Peak engine torque, N·m (the launch limit), if known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub max_torque_nm: Option<f64>,
 }
 
@@ -205,14 +209,18 @@ pub struct GearingRequest {
 #[serde(deny_unknown_fields)]
 pub struct SpecsRequest {
     /// Rated engine power, kW.
+    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub power_kw: f64,
     /// Empty mass, kg (75 kg are added for driver and fuel).
+    #[schema(minimum = 10.0, maximum = 99000.0)]
     pub empty_mass_kg: f64,
     /// Body type.
     pub body: BodyName,
     /// Width, m.
+    #[schema(minimum = 0.5, maximum = 3.0)]
     pub width_m: f64,
     /// Height, m.
+    #[schema(minimum = 0.5, maximum = 4.5)]
     pub height_m: f64,
     /// Driven wheels.
     pub driven_wheels: DrivenWheels,

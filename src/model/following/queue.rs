@@ -78,6 +78,12 @@ pub fn discharge(
                 detail: format!("not every vehicle crossed the stop line within {max_steps} steps"),
             });
         };
+        if k == 0 {
+            // At the line at the start (`setback_m` 0): it crosses at once.
+            crossing_s.push(run.t_s[0]);
+            crossing_speed_mps.push(track.speed_mps[0]);
+            continue;
+        }
         let (x0, x1) = (track.x_m[k - 1], track.x_m[k]);
         let w = (0.0 - x0) / (x1 - x0);
         crossing_s.push(run.t_s[k - 1] + w * (run.t_s[k] - run.t_s[k - 1]));
