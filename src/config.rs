@@ -76,6 +76,18 @@ pub struct Config {
     /// Most rows of one `/v1/fleet/predictions`.
     #[arg(long, env = "ACCEL_FLEET_MAX_ROWS", default_value_t = 200_000)]
     pub fleet_max_rows: usize,
+    /// Bytes that request bodies and spooled batch answers may hold at once, across all
+    /// requests; a request past it waits up to `--memory-wait-ms`, then gets 503 with
+    /// `Retry-After`. At least `--fleet-max-bytes` (a table must fit).
+    #[arg(long, env = "ACCEL_MEMORY_BUDGET_BYTES", default_value_t = 96 * 1024 * 1024)]
+    pub memory_budget_bytes: usize,
+    /// Longest a request waits for its share of the memory budget, in milliseconds.
+    #[arg(long, env = "ACCEL_MEMORY_WAIT_MS", default_value_t = 2_000)]
+    pub memory_wait_ms: u64,
+    /// Bytes of a batch's answer spooled to a temporary file (in `TMPDIR`) while its client
+    /// is still sending; past them the batch stops reading until the client reads.
+    #[arg(long, env = "ACCEL_BATCH_SPOOL_BYTES", default_value_t = 256 * 1024 * 1024)]
+    pub batch_spool_bytes: u64,
     /// Log format.
     #[arg(long, env = "ACCEL_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -127,6 +139,12 @@ impl Config {
             batch_max_items: self.batch_max_items.clamp(1, 10_000_000),
             fleet_max_bytes: self.fleet_max_bytes.max(1024),
             fleet_max_rows: self.fleet_max_rows.clamp(1, 10_000_000),
+            memory_budget_bytes: self
+                .memory_budget_bytes
+                .max(self.fleet_max_bytes.max(1024))
+                .max(self.body_limit),
+            memory_wait: Duration::from_millis(self.memory_wait_ms),
+            batch_spool_bytes: self.batch_spool_bytes,
         }
     }
 

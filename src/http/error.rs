@@ -141,6 +141,15 @@ pub enum ApiError {
     /// Too many requests in flight (503, with `Retry-After`).
     #[error("overloaded")]
     Overloaded,
+    /// The bytes a request would hold do not fit in the memory budget now (503, with
+    /// `Retry-After`).
+    #[error("memory budget: {bytes} bytes do not fit in {budget} now")]
+    MemoryBusy {
+        /// The bytes asked for.
+        bytes: usize,
+        /// The whole budget.
+        budget: usize,
+    },
     /// The client went away before the answer was ready and the computation stopped (499,
     /// nginx's "client closed request": logged, never received).
     #[error("cancelled")]
@@ -312,6 +321,13 @@ impl ApiError {
                 "too many requests in flight; retry after the delay given".into(),
                 vec![],
             ),
+            Self::MemoryBusy { bytes, budget } => (
+                503,
+                "memory-busy",
+                "Memory budget in use",
+                format!("the {bytes} bytes this request holds do not fit in the memory budget ({budget} bytes, --memory-budget-bytes) while other requests hold it; retry after the delay given"),
+                vec![],
+            ),
             Self::Cancelled => (
                 499,
                 "cancelled",
@@ -352,7 +368,10 @@ impl IntoResponse for ApiError {
             body,
         )
             .into_response();
-        if matches!(self, Self::Overloaded | Self::Timeout) {
+        if matches!(
+            self,
+            Self::Overloaded | Self::Timeout | Self::MemoryBusy { .. }
+        ) {
             res.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
         }

@@ -10,6 +10,7 @@ use bytes::{Bytes, BytesMut};
 use http_body_util::BodyExt;
 use serde::de::DeserializeOwned;
 
+use super::budget::{Held, UNCOUNTED_BYTES};
 use super::error::{ApiError, FieldError};
 
 /// Turns a serde error with its path into a field error at a JSON pointer below `base`.
@@ -185,12 +186,14 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
         let policy = req
             .extensions()
             .get::<BodyPolicy>()
-            .copied()
+            .cloned()
             .unwrap_or(BodyPolicy {
                 limit: 0,
                 timeout: Duration::from_secs(5),
+                budget: None,
             });
-        let body = read_body(req, policy).await?;
+        // The body's bytes stay held against the budget while it is parsed.
+        let (body, _held) = read_body(req, policy).await?;
         parse_json(&body).map(ApiJson)
     }
 }
@@ -208,14 +211,16 @@ pub fn media_type(headers: &axum::http::HeaderMap) -> String {
         .to_ascii_lowercase()
 }
 
-/// How a request body is read: at most `limit` bytes, within `timeout` (set on each request
-/// by `app()` from the settings).
-#[derive(Debug, Clone, Copy)]
+/// How a request body is read: at most `limit` bytes, within `timeout`, its bytes held
+/// against the memory budget (set on each request by `app()` from the settings).
+#[derive(Debug, Clone)]
 pub struct BodyPolicy {
     /// Largest body, bytes.
     pub limit: usize,
     /// Longest the whole body may take to arrive.
     pub timeout: Duration,
+    /// The budget the bytes are held against (none: not counted).
+    pub budget: Option<std::sync::Arc<crate::http::budget::Budget>>,
 }
 
 /// Most bytes read and dropped from an oversized body so that a client which sends all of
@@ -225,13 +230,17 @@ fn drain_cap(limit: usize) -> u64 {
     (16 << 20).max(8 * limit as u64)
 }
 
-/// Reads the body within the policy.
+/// Reads the body within the policy; its bytes (from [`UNCOUNTED_BYTES`] on) are held
+/// against the memory budget until the [`Held`] is dropped: the whole declared length before
+/// the first byte is read, or each piece of a body of unknown length as it comes.
 ///
 /// # Errors
 /// 413 when it is over the limit (after draining a bounded amount, like a lingering close:
 /// the answer then keeps the connection if the whole body was read, and closes it if not);
-/// 408 when it does not arrive in time; 400 when the connection fails mid-body.
-pub async fn read_body(req: Request, policy: BodyPolicy) -> Result<Bytes, ApiError> {
+/// 408 when it does not arrive in time; 400 when the connection fails mid-body; 503 when its
+/// bytes do not fit in the memory budget in time (after the same bounded drain, so that a
+/// client sending all before it reads gets the answer).
+pub async fn read_body(req: Request, policy: BodyPolicy) -> Result<(Bytes, Held), ApiError> {
     let headers = req.headers();
     let declared = headers
         .get(header::CONTENT_LENGTH)
@@ -254,6 +263,28 @@ pub async fn read_body(req: Request, policy: BodyPolicy) -> Result<Bytes, ApiErr
             .unwrap_or(false);
         return Err(too_large(drained));
     }
+    let budget = policy.budget.as_deref();
+    let mut held = Held::none();
+    if let (Some(b), Some(n)) = (budget, declared) {
+        // Within the limit, so it fits in a usize.
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        if n >= UNCOUNTED_BYTES {
+            match b.take(n).await {
+                Ok(h) => held = h,
+                Err(e) => {
+                    if !expects {
+                        let _ = tokio::time::timeout(
+                            policy.timeout,
+                            drain(&mut body, drain_cap(limit)),
+                        )
+                        .await;
+                    }
+                    return Err(e);
+                }
+            }
+        }
+    }
+    let counted = declared.is_none();
     let read = async {
         let mut buf = BytesMut::with_capacity(declared.map_or(8192, |n| n as usize));
         while let Some(frame) = body.frame().await {
@@ -264,14 +295,29 @@ pub async fn read_body(req: Request, policy: BodyPolicy) -> Result<Bytes, ApiErr
                     let drained = drain(&mut body, drain_cap(limit)).await;
                     return Err(too_large(drained));
                 }
+                // A body of unknown length: each piece past the uncounted bytes as it comes.
+                if let (true, Some(b)) = (counted, budget) {
+                    let before = buf.len().max(UNCOUNTED_BYTES);
+                    let after = (buf.len() + data.len()).max(UNCOUNTED_BYTES);
+                    if after > before {
+                        match b.take(after - before).await {
+                            Ok(h) => held.merge(h),
+                            Err(e) => {
+                                drain(&mut body, drain_cap(limit)).await;
+                                return Err(e);
+                            }
+                        }
+                    }
+                }
                 buf.extend_from_slice(&data);
             }
         }
         Ok(buf.freeze())
     };
-    tokio::time::timeout(policy.timeout, read)
+    let bytes = tokio::time::timeout(policy.timeout, read)
         .await
-        .map_err(|_| ApiError::BodyTimeout(policy.timeout))?
+        .map_err(|_| ApiError::BodyTimeout(policy.timeout))??;
+    Ok((bytes, held))
 }
 
 /// Reads and drops up to `cap` bytes; true if the body ended within them.

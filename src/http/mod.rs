@@ -11,6 +11,7 @@
 //!   request's head and id, the problem+json errors and their OpenAPI responses, logs and
 //!   metrics.
 
+pub mod budget;
 pub mod cache;
 pub mod common;
 pub mod document;
@@ -22,6 +23,7 @@ pub mod guard;
 pub mod observe;
 pub mod responses;
 pub mod scenario;
+pub mod spool;
 pub mod state;
 
 use axum::error_handling::HandleErrorLayer;
@@ -137,8 +139,10 @@ pub fn app(state: AppState) -> Router {
     let body = BodyPolicy {
         limit: settings.body_limit,
         timeout: settings.body_timeout,
+        budget: Some(state.budget.clone()),
     };
     let max_head = settings.max_header_bytes;
+    let body_limit = body.limit;
     // The items of /v1/batch go through the same endpoints, without the outer layers (the
     // batch request itself was counted, timed and logged once).
     let items = item_routes()
@@ -146,9 +150,12 @@ pub fn app(state: AppState) -> Router {
         .0
         .fallback(|uri: Uri| async move { ApiError::NotFound(uri.path().to_owned()) })
         .method_not_allowed_fallback(|| async { ApiError::MethodNotAllowed })
-        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut().insert(body);
-            next.run(req)
+        .layer(middleware::from_fn({
+            let body = body.clone();
+            move |mut req: Request, next: Next| {
+                req.extensions_mut().insert(body.clone());
+                next.run(req)
+            }
         }))
         .with_state(state.clone());
     let routes = router
@@ -189,10 +196,10 @@ pub fn app(state: AppState) -> Router {
         .timeout(settings.request_timeout)
         .layer(CompressionLayer::new())
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut().insert(body);
+            req.extensions_mut().insert(body.clone());
             next.run(req)
         }))
-        .layer(axum::extract::DefaultBodyLimit::max(body.limit))
+        .layer(axum::extract::DefaultBodyLimit::max(body_limit))
         .layer(Extension(batch::Inner(items)))
         .layer(Extension(ops::OpenApiJson(document)))
         .service(routes);

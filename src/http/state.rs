@@ -37,6 +37,13 @@ pub struct Settings {
     pub fleet_max_bytes: usize,
     /// Most rows of one `/v1/fleet/predictions`.
     pub fleet_max_rows: usize,
+    /// Bytes that request bodies and spooled answers may hold at once ([`crate::http::budget`]).
+    pub memory_budget_bytes: usize,
+    /// Longest a request waits for its share of the memory budget (then 503).
+    pub memory_wait: Duration,
+    /// Bytes of a batch's answer kept on disk while its client is still sending (then the
+    /// batch stops reading until the client reads).
+    pub batch_spool_bytes: u64,
 }
 
 impl Default for Settings {
@@ -53,6 +60,9 @@ impl Default for Settings {
             batch_max_items: 100_000,
             fleet_max_bytes: 64 * 1024 * 1024,
             fleet_max_rows: 200_000,
+            memory_budget_bytes: 96 * 1024 * 1024,
+            memory_wait: Duration::from_secs(2),
+            batch_spool_bytes: 256 * 1024 * 1024,
         }
     }
 }
@@ -115,6 +125,8 @@ pub struct Shared {
     pub compute: Arc<tokio::sync::Semaphore>,
     /// Computations in progress (single flight).
     pub in_flight: Arc<InFlight>,
+    /// The memory budget of bodies and spooled answers.
+    pub budget: Arc<crate::http::budget::Budget>,
     /// Hashes of keys seen recently, for admitting large bodies on their second request.
     pub seen: moka::sync::Cache<u64, ()>,
 }
@@ -128,6 +140,10 @@ impl AppState {
             })
             .max_capacity(settings.cache_bytes)
             .build();
+        let budget = Arc::new(crate::http::budget::Budget::new(
+            settings.memory_budget_bytes,
+            settings.memory_wait,
+        ));
         Self(Arc::new(Shared {
             catalogue: Arc::new(catalogue),
             cache,
@@ -138,6 +154,7 @@ impl AppState {
                 2 * std::thread::available_parallelism().map_or(2, std::num::NonZeroUsize::get),
             )),
             in_flight: Arc::default(),
+            budget,
             seen: moka::sync::Cache::new(16_384),
         }))
     }

@@ -73,6 +73,10 @@ const IN_FLIGHT: usize = 8;
 /// sent as one piece (one task and one write per item measured at half the rate).
 const CHUNK: usize = 64;
 
+/// Bytes of a batch's answer that wait in memory while its client is still sending (more go
+/// to the spool's file).
+const SPOOL_MEMORY_BYTES: usize = 1 << 20;
+
 /// A spawned item, aborted when dropped unfinished.
 struct AbortOnDrop(tokio::task::JoinHandle<Bytes>);
 
@@ -440,9 +444,9 @@ async fn post_batch(
                 let policy = req
                     .extensions()
                     .get::<crate::http::extract::BodyPolicy>()
-                    .copied()
+                    .cloned()
                     .ok_or_else(|| ApiError::Internal("no body policy".into()))?;
-                let bytes = crate::http::extract::read_body(req, policy).await?;
+                let (bytes, _held) = crate::http::extract::read_body(req, policy).await?;
                 let batch: BatchRequest = parse_json(&bytes)?;
                 if batch.requests.len() > max_items {
                     return Err(ApiError::Invalid(vec![FieldError::new(
@@ -458,6 +462,10 @@ async fn post_batch(
             }
             other => return Err(ApiError::UnsupportedMediaType(other.to_owned())),
         };
+    // The answer waits in a spool while the client is still sending (a client that sends
+    // all before it reads gets every line); its memory part is held against the budget.
+    let held = state.budget.take(SPOOL_MEMORY_BYTES).await?;
+    let spool_bytes = state.settings.batch_spool_bytes;
     let lines = items
         .enumerate()
         .ready_chunks(CHUNK)
@@ -471,8 +479,8 @@ async fn post_batch(
                 chunk,
             )))
         })
-        .buffered(IN_FLIGHT)
-        .map(Ok::<_, std::convert::Infallible>);
+        .buffered(IN_FLIGHT);
+    let lines = crate::http::spool::spool(lines, SPOOL_MEMORY_BYTES, spool_bytes, held);
     metrics::counter!("batch_requests_total").increment(1);
     let mut res = (StatusCode::OK, Body::from_stream(lines)).into_response();
     res.headers_mut().insert(

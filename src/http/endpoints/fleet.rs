@@ -93,8 +93,10 @@ async fn post_fleet_predictions(
     let policy = BodyPolicy {
         limit: settings.fleet_max_bytes,
         timeout: settings.body_timeout.max(Duration::from_secs(30)),
+        budget: Some(state.budget.clone()),
     };
-    let body = read_body(req, policy).await?;
+    // The table's bytes stay held against the memory budget until its answer has gone.
+    let (body, held) = read_body(req, policy).await?;
     let physics = match query.physics.unwrap_or_default() {
         FleetPhysics::Extended => Physics::Extended,
         FleetPhysics::Paper => Physics::Paper,
@@ -172,6 +174,11 @@ async fn post_fleet_predictions(
                 Some((reader, cols, None, encoder)),
             ))
         }
+    });
+    // The budget's share goes back when the answer ends or the client goes away.
+    let chunks = chunks.map(move |c| {
+        let _held = &held;
+        c
     });
     // Fused: the compression layer polls once more after the end.
     let mut res = (StatusCode::OK, Body::from_stream(chunks.fuse())).into_response();
