@@ -8,7 +8,7 @@ seconds=${1:-60}
 command -v cargo-fuzz > /dev/null || cargo install cargo-fuzz --locked --quiet
 export RUSTC_BOOTSTRAP=1 # cargo-fuzz passes -Z flags; there is one stable toolchain here
 cargo fuzz build -O
-for target in json_body query_string model_run fleet_csv batch; do
+for target in json_body query_string model_run fleet_csv batch endpoints; do
   corpus=target/fuzz-corpus/$target
   mkdir -p "$corpus"
   echo "fuzz: $target for $seconds s"

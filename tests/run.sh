@@ -51,6 +51,13 @@ bash tests/readme.sh "$BASE"
 python3 tests/fleet/mape.py "$BASE" tests/fleet/fleet-dev.csv --check
 # Python: the requests + pandas example, and a client generated from the OpenAPI document.
 bash tests/python.sh "$BASE"
+# Clients that send all before they read (urllib, requests): a 100 000-item batch and a
+# 150 000-row fleet table, every answer read.
+target/venv-python/bin/python tests/contract/clients.py "$BASE"
+# The memory budget: six near-limit tables, four 100 000-item batches and 32 trajectory
+# clients at once, on a server of its own: peak resident memory under 200 MiB, 503s only as
+# problem+json with Retry-After, every streamed answer logged with its duration and bytes.
+python3 tests/contract/memory.py target/release/accel-profiles 8183
 
 # The dashboard in headless Chromium (Debian's chromium and chromium-driver; selenium in a
 # venv of its own). Screenshots are kept in target/browser/.

@@ -50,6 +50,12 @@ spec:
               value: "41943040" # 40 MiB, the default; counted in the memory request below
             - name: ACCEL_REQUEST_TIMEOUT_MS
               value: "10000"
+            # Request bodies and spooled answers held at once (96 MiB, the default): with the
+            # cache and the rest, the peak stays well under the limit below
+            # (tests/contract/memory.py: 106 MiB under six near-limit tables, four
+            # 100 000-item batches and 32 trajectory clients at once).
+            - name: ACCEL_MEMORY_BUDGET_BYTES
+              value: "100663296"
           # Measured (benches/load.sh 5 on 2026-12-16, 64 connections, full cache, then a
           # 100 000-item batch): peak RSS 130.5 MB; 101 MB without the batch.
           resources:
@@ -88,3 +94,12 @@ spec:
             preStop:
               sleep:
                 seconds: 5
+          volumeMounts:
+            # The root filesystem is read-only: a batch's answer spools to TMPDIR (/tmp)
+            # while its client is still sending (at most ACCEL_BATCH_SPOOL_BYTES a batch).
+            - name: tmp
+              mountPath: /tmp
+      volumes:
+        - name: tmp
+          emptyDir:
+            sizeLimit: 1Gi

@@ -69,11 +69,89 @@ pub async fn observe(mut req: Request, next: Next) -> Response {
         route,
         id,
         answered: false,
+        status: 0,
     };
     let res = next.run(req).await;
     pending.answered = true;
-    pending.record(res.status().as_u16(), "request");
-    res
+    let status = res.status().as_u16();
+    // An answer of known length is logged now; a streamed one when its last byte has gone
+    // (or its client went away), with its whole duration and its bytes.
+    if let Some(n) = http_body::Body::size_hint(res.body()).exact() {
+        pending.record(status, Some(n), "request");
+        return res;
+    }
+    pending.status = status;
+    res.map(|body| {
+        axum::body::Body::new(Logged {
+            inner: body,
+            pending: Some(pending),
+            bytes: 0,
+        })
+    })
+}
+
+/// A streamed answer's body, counting its bytes; logs the request at its end or its drop.
+struct Logged {
+    inner: axum::body::Body,
+    pending: Option<Pending>,
+    bytes: u64,
+}
+
+impl http_body::Body for Logged {
+    type Data = bytes::Bytes;
+    type Error = axum::Error;
+
+    fn poll_frame(
+        mut self: std::pin::Pin<&mut Self>,
+        cx: &mut std::task::Context<'_>,
+    ) -> std::task::Poll<Option<Result<http_body::Frame<Self::Data>, Self::Error>>> {
+        let polled = std::pin::Pin::new(&mut self.inner).poll_frame(cx);
+        match &polled {
+            std::task::Poll::Ready(Some(Ok(frame))) => {
+                if let Some(data) = frame.data_ref() {
+                    self.bytes += data.len() as u64;
+                }
+            }
+            std::task::Poll::Ready(None) => {
+                if let Some(p) = self.pending.take() {
+                    p.record(p.status, Some(self.bytes), "request: streamed answer ended");
+                }
+            }
+            std::task::Poll::Ready(Some(Err(_))) => {
+                if let Some(p) = self.pending.take() {
+                    p.record(
+                        p.status,
+                        Some(self.bytes),
+                        "request: streamed answer failed",
+                    );
+                }
+            }
+            std::task::Poll::Pending => {}
+        }
+        polled
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.inner.is_end_stream()
+    }
+
+    fn size_hint(&self) -> http_body::SizeHint {
+        self.inner.size_hint()
+    }
+}
+
+impl Drop for Logged {
+    fn drop(&mut self) {
+        if let Some(p) = self.pending.take() {
+            // Its status was sent; the client left before the end (nginx's 499 is only for
+            // a request never answered, so the line says so instead).
+            p.record(
+                p.status,
+                Some(self.bytes),
+                "request: the client went away during the streamed answer",
+            );
+        }
+    }
 }
 
 /// The request in flight: logged and counted once, when answered or, if never, when dropped.
@@ -83,10 +161,12 @@ struct Pending {
     route: RouteSlot,
     id: String,
     answered: bool,
+    /// The status sent, for a streamed answer logged at its end.
+    status: u16,
 }
 
 impl Pending {
-    fn record(&self, status: u16, message: &'static str) {
+    fn record(&self, status: u16, bytes: Option<u64>, message: &'static str) {
         let latency = self.start.elapsed();
         let route = self.route.0.get().map_or("unmatched", MatchedPath::as_str);
         let (method, id) = (&self.method, &self.id);
@@ -95,14 +175,21 @@ impl Pending {
             metrics::histogram!("http_request_duration_seconds", "route" => route.to_owned())
                 .record(latency.as_secs_f64());
         }
-        tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "{message}");
+        match bytes {
+            Some(bytes) => {
+                tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, bytes, "{message}")
+            }
+            None => {
+                tracing::info!(request_id = %id, method = %method, route = %route, status, latency_us = latency.as_micros() as u64, "{message}")
+            }
+        }
     }
 }
 
 impl Drop for Pending {
     fn drop(&mut self) {
         if !self.answered {
-            self.record(499, "request: the client went away");
+            self.record(499, None, "request: the client went away");
         }
     }
 }

@@ -86,10 +86,7 @@ where
     let reader = Reader(shared);
     // Fused: hyper may poll a body once more after its end.
     stream::unfold((reader, held), |(reader, held)| async move {
-        match read(&reader.0).await {
-            Some(piece) => Some((piece, (reader, held))),
-            None => None,
-        }
+        read(&reader.0).await.map(|piece| (piece, (reader, held)))
     })
     .fuse()
 }

@@ -59,6 +59,13 @@ for kind in ("Service", "PodDisruptionBudget"):
 check("HPA scales the Deployment", docs["HorizontalPodAutoscaler"]["spec"]["scaleTargetRef"]["name"] == dep["metadata"]["name"])
 check("PDB leaves room for a disruption", docs["PodDisruptionBudget"]["spec"]["minAvailable"]
       < docs["HorizontalPodAutoscaler"]["spec"]["minReplicas"])
+mounts = {m["mountPath"]: m["name"] for m in c.get("volumeMounts", [])}
+vols = {v["name"]: v for v in pod.get("volumes", [])}
+check("a writable /tmp for the batch spool (the root filesystem is read-only)",
+      "/tmp" in mounts and "emptyDir" in vols.get(mounts["/tmp"], {}), mounts)
+check("memory budget below the limit",
+      int(env.get("ACCEL_MEMORY_BUDGET_BYTES", 96 * 2**20)) + int(env["ACCEL_CACHE_BYTES"])
+      < bytes_of(c["resources"]["limits"]["memory"]) * 0.6)
 check("Service targets the named port", docs["Service"]["spec"]["ports"][0]["targetPort"] == c["ports"][0]["name"])
 
 for f in failed:

@@ -187,9 +187,9 @@ pub struct SummaryView {
 #[allow(dead_code)]
 pub enum TrajectoryAnswer {
     /// `view=full`.
-    Full(TrajectoryResponse),
+    Full(Box<TrajectoryResponse>),
     /// `view=summary`.
-    Summary(SummaryView),
+    Summary(Box<SummaryView>),
 }
 
 /// `speeds_kmh`: at most 20 finite speeds in (0, 400].
