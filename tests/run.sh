@@ -70,6 +70,10 @@ SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE
 # The SUMO export in a real SUMO run (eclipse-sumo from PyPI, in a venv of its own).
 bash tests/sumo/check.sh "$BASE"
 
+# Three replicas behind nginx (deploy/nginx/nginx.conf): failover, a shared cache and a
+# rolling restart under load, on ports of their own.
+python3 tests/deploy/replicas.py target/release/accel-profiles 8280
+
 # The soak test with faults, 60 s, on its own port (tests/soak.sh 600 for ten minutes).
 bash tests/soak.sh 60 8181
 

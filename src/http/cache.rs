@@ -108,9 +108,18 @@ where
         )
             .into_response()
     };
-    res.headers_mut().insert(header::ETAG, entry.etag.clone());
+    let h = res.headers_mut();
+    h.insert(header::ETAG, entry.etag.clone());
+    // A pure function of the request and the version: any cache may keep it, for a while
+    // (a new version's answers replace it within that), and revalidate by its ETag; the
+    // format follows `Accept`.
+    h.insert(header::CACHE_CONTROL, HeaderValue::from_static(SHARED));
+    h.insert(header::VARY, HeaderValue::from_static("accept"));
     Ok(res)
 }
+
+/// `Cache-Control` of a computed answer.
+pub const SHARED: &str = "public, max-age=300";
 
 /// Whether the request says `Cache-Control: no-store` (RFC 9111 §5.2.1.5): its answer is
 /// not stored (an answer already stored is still served). `/v1/batch` sends it with each

@@ -75,7 +75,9 @@ def csv_answer(ctx, response):
 @schemathesis.deserializer("application/x-ndjson")
 def ndjson_answer(ctx, response):
     text = response.content.decode("utf-8")
-    for n, line in enumerate(text.splitlines(), 1):
+    # Lines end at "\n" only: str.splitlines would also split inside a string at U+0085,
+    # U+2028 and the like, which JSON carries raw.
+    for n, line in enumerate((l for l in text.split("\n") if l), 1):
         item = json.loads(line)
         if not (
             isinstance(item, dict)

@@ -66,6 +66,15 @@ check("a writable /tmp for the batch spool (the root filesystem is read-only)",
 check("memory budget below the limit",
       int(env.get("ACCEL_MEMORY_BUDGET_BYTES", 96 * 2**20)) + int(env["ACCEL_CACHE_BYTES"])
       < bytes_of(c["resources"]["limits"]["memory"]) * 0.6)
+ing = docs["Ingress"]["spec"]["rules"][0]["http"]["paths"][0]["backend"]["service"]
+check("Ingress sends to the Service's port", ing["name"] == docs["Service"]["metadata"]["name"]
+      and ing["port"]["name"] == docs["Service"]["spec"]["ports"][0]["name"], ing)
+notes = docs["Ingress"]["metadata"]["annotations"]
+check("Ingress retries on another pod, POSTs included",
+      "non_idempotent" in notes["nginx.ingress.kubernetes.io/proxy-next-upstream"], notes)
+body = notes["nginx.ingress.kubernetes.io/proxy-body-size"]
+check("Ingress passes the largest bodies the service takes (a fleet table: 64 MiB)",
+      body.endswith("m") and int(body[:-1]) * 2**20 >= 64 * 2**20, body)
 check("Service targets the named port", docs["Service"]["spec"]["ports"][0]["targetPort"] == c["ports"][0]["name"])
 
 for f in failed:

@@ -487,6 +487,9 @@ async fn post_batch(
         header::CONTENT_TYPE,
         HeaderValue::from_static("application/x-ndjson"),
     );
+    // Many one-off answers: no shared cache keeps them.
+    res.headers_mut()
+        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
     res.extensions_mut().insert(Streamed);
     Ok(res)
 }

@@ -183,6 +183,8 @@ async fn post_fleet_predictions(
     // Fused: the compression layer polls once more after the end.
     let mut res = (StatusCode::OK, Body::from_stream(chunks.fuse())).into_response();
     let h = res.headers_mut();
+    // One table's answer, never asked for again: no shared cache keeps it.
+    h.insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
     h.insert(
         header::CONTENT_TYPE,
         if arrow {
