@@ -378,10 +378,28 @@ async fn sumo_vtype_get_and_post() {
         assert_eq!(r.status, 422, "{body}");
         assert_eq!(pointers(&r.json()), [pointer], "{body}");
     }
-    let p = get("/v1/vehicles/geo-metro-1996/sumo-vtype?grades_percent=0,x")
+    // Decimal grades only, as the document's pattern says ("1e1", "+3", "inf" are numbers to
+    // Rust's parser, not to the pattern).
+    for bad in ["0,x", "1e1", "%2B3", "inf", "3.", ".5", "0,,1"] {
+        let p = get(&format!(
+            "/v1/vehicles/geo-metro-1996/sumo-vtype?grades_percent={bad}"
+        ))
         .await
         .problem(422, "invalid-input");
-    assert_eq!(pointers(&p), ["/grades_percent"]);
+        assert_eq!(pointers(&p), ["/grades_percent"], "{bad}");
+    }
+    for good in ["0", "-2.5", "0,3,6", "%200%20,%20-1"] {
+        let r = get(&format!(
+            "/v1/vehicles/geo-metro-1996/sumo-vtype?grades_percent={good}"
+        ))
+        .await;
+        assert_eq!(
+            r.status,
+            200,
+            "{good}: {}",
+            String::from_utf8_lossy(&r.body)
+        );
+    }
     let p = get("/v1/vehicles/geo-metro-1996/sumo-vtype?grade_percent=40")
         .await
         .problem(422, "unreachable");

@@ -272,12 +272,17 @@ fn cross_field_rules(doc: &mut Value) {
     );
     // endpoints/calibrations.rs: each parameter once.
     schemas["CalibrationRequest"]["properties"]["parameters"]["uniqueItems"] = json!(true);
-    // endpoints/sumo.rs, the GET form: a model SUMO has, an id SUMO can read.
+    // endpoints/sumo.rs, the GET form: 1 to 20 decimal grades (`decimal`), a model SUMO has,
+    // an id SUMO can read.
     if let Some(Value::Array(params)) =
         doc.pointer_mut("/paths/~1v1~1vehicles~1{id}~1sumo-vtype/get/parameters")
     {
         for p in params {
             match p["name"].as_str() {
+                Some("grades_percent") => {
+                    p["schema"]["pattern"] =
+                        json!(r"^ *-?[0-9]+(\.[0-9]+)? *(, *-?[0-9]+(\.[0-9]+)? *){0,19}$");
+                }
                 Some("car_follow_model") => {
                     p["schema"]["enum"] = json!(crate::export::sumo::CAR_FOLLOW_MODELS);
                 }

@@ -319,6 +319,18 @@ async fn post_vtype(
     answer(&state, req, &headers).await
 }
 
+/// A grade of `grades_percent`: `-?digits(.digits)?` between spaces, as the document's
+/// pattern for the parameter says (so that what it calls valid and this reads agree).
+fn decimal(text: &str) -> Option<f64> {
+    let t = text.trim_matches(' ');
+    let digits = t.strip_prefix('-').unwrap_or(t);
+    let (whole, frac) = digits.split_once('.').unwrap_or((digits, "1"));
+    let all_digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    (all_digits(whole) && all_digits(frac))
+        .then(|| t.parse().ok())
+        .flatten()
+}
+
 /// A catalogue vehicle's acceleration limit as a SUMO vType.
 ///
 /// The answer of `POST /v1/sumo/vtype` for a catalogue vehicle, the scenario flat in the query string
@@ -340,10 +352,10 @@ async fn get_vtype(
             list.split(',')
                 .enumerate()
                 .map(|(i, g)| {
-                    g.trim().parse::<f64>().map_err(|_| {
+                    decimal(g).ok_or_else(|| {
                         invalid(
                             "/grades_percent",
-                            &format!("item {i} ({g:?}) is not a number"),
+                            &format!("item {i} ({g:?}) is not a decimal number such as -2.5"),
                         )
                     })
                 })
