@@ -6,7 +6,7 @@
 //! item answered 5xx. (Schemathesis found a panic here: a calibration whose run had one row.)
 #![no_main]
 
-use arbitrary::{Arbitrary, Unstructured};
+use arbitrary::Unstructured;
 use axum::body::Body;
 use axum::http::Request;
 use libfuzzer_sys::fuzz_target;
