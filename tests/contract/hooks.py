@@ -46,12 +46,6 @@ def table(ctx, value):
     return _line(value).encode()
 
 
-@schemathesis.hook
-def filter_case(ctx, case):
-    """Any text is an NDJSON body (each line answered on its own, a bad line by its own
-    problem+json): a generated value that is not a string stands for no body a client could
-    send, so it is not sent as a "schema-violating" one."""
-    return not (case.media_type == "application/x-ndjson" and not isinstance(case.body, str))
 
 
 # Deserialisers for the answers that are not JSON, so that schemathesis checks them too:
@@ -109,3 +103,31 @@ def html_answer(ctx, response):
     if "<html" not in text.lower():
         raise ValueError("not an HTML page")
     return text
+
+
+# Query parameters that exclude each other, as their descriptions say (OpenAPI cannot state a
+# rule between parameters, so the generator is told here): a query with two of a group is
+# refused by the service, whether the generator meant it as valid or not.
+EXCLUSIVE = {
+    "/v1/vehicles/{id}/sumo-vtype": [("grade_percent", "grades_percent"), ("altitude_m", "altitude_coefficient")],
+    "/v1/vehicles/{id}/trajectory": [
+        ("until_time_s", "until_distance_m", "until_speed_kmh"),
+        ("altitude_m", "altitude_coefficient"),
+    ],
+}
+
+
+@schemathesis.hook
+def filter_case(ctx, case):
+    """Cases that stand for no request a client could send, or that break a rule between
+    query parameters which the document states in words only (EXCLUSIVE):
+
+    - any text is an NDJSON body (each line answered on its own, a bad line by its own
+      problem+json), so a generated value that is not a string is not sent as a
+      "schema-violating" one;
+    - a query with two parameters of an EXCLUSIVE group is not sent."""
+    if case.media_type == "application/x-ndjson" and not isinstance(case.body, str):
+        return False
+    query = case.query or {}
+    groups = EXCLUSIVE.get(case.operation.path, [])
+    return not any(sum(query.get(k) is not None for k in g) > 1 for g in groups)

@@ -10,6 +10,7 @@ pub mod equilibrium;
 pub mod fleet;
 mod fleet_rows;
 pub mod ops;
+mod platoon_leader;
 pub mod platoons;
 pub mod polynomial;
 pub mod queue_discharge;

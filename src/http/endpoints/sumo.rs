@@ -85,7 +85,8 @@ pub struct SumoQuery {
     /// One constant grade, percent (default 0).
     #[param(minimum = -50.0, maximum = 50.0)]
     pub grade_percent: Option<f64>,
-    /// Several grades, percent, comma-separated (`0,3,6`): one vType per grade.
+    /// Several grades, percent, comma-separated (`0,3,6`): one vType per grade (not with
+    /// `grade_percent`).
     pub grades_percent: Option<String>,
     /// Step of `speedTable`, m/s (default 0.5).
     #[param(minimum = 0.01, maximum = 10.0)]
@@ -96,7 +97,7 @@ pub struct SumoQuery {
     /// Altitude, m.
     #[param(minimum = -1000.0, maximum = 5000.0)]
     pub altitude_m: Option<f64>,
-    /// Altitude coefficient `C_h`.
+    /// Altitude coefficient `C_h` (not with `altitude_m`).
     #[param(exclusive_minimum = 0.5, maximum = 1.1)]
     pub altitude_coefficient: Option<f64>,
     /// Friction coefficient μ.

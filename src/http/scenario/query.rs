@@ -21,7 +21,7 @@ pub struct ScenarioQuery {
     /// Altitude, m (default 0). Not with `altitude_coefficient`.
     #[param(minimum = -1000.0, maximum = 5000.0)]
     pub altitude_m: Option<f64>,
-    /// Altitude coefficient `C_h`, in (0.5, 1.1].
+    /// Altitude coefficient `C_h`, in (0.5, 1.1] (not with `altitude_m`).
     #[param(exclusive_minimum = 0.5, maximum = 1.1)]
     pub altitude_coefficient: Option<f64>,
     /// Friction coefficient μ (default 0.6).
@@ -57,13 +57,13 @@ pub struct ScenarioQuery {
     /// Initial speed, km/h (default 0).
     #[param(minimum = 0.0, maximum = 400.0)]
     pub initial_speed_kmh: Option<f64>,
-    /// Stop after this time, s.
+    /// Stop after this time, s (at most one of the `until_` parameters).
     #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_time_s: Option<f64>,
-    /// Stop at this distance, m.
+    /// Stop at this distance, m (at most one of the `until_` parameters).
     #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_distance_m: Option<f64>,
-    /// Stop at this speed, km/h.
+    /// Stop at this speed, km/h (at most one of the `until_` parameters).
     #[param(exclusive_minimum = 0.0, maximum = 400.0)]
     pub until_speed_kmh: Option<f64>,
     /// Round output values to this many decimals, 0 to 12 (default: full precision).
