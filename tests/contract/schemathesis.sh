@@ -6,7 +6,10 @@
 # vehicle too weak to climb the grade, a target speed out of its reach, a run longer than the
 # step limit); the rules it can state are in the document (src/http/document.rs).
 # The NDJSON and CSV bodies and the answers that are not JSON go through tests/contract/hooks.py.
-# Fails on any failure, error or warning.
+# Fails on any failure, error or warning. Generation is deterministic (Hypothesis's
+# derandomize, and a fixed seed: SCHEMATHESIS_SEED to explore others), so that a run can be
+# repeated exactly and a pass is not luck; the cases are chosen by the document, so a change
+# to it or to the service changes them.
 #
 #   bash tests/contract/schemathesis.sh BASE_URL [MAX_EXAMPLES]
 set -euo pipefail
@@ -27,7 +30,9 @@ PYTHONPATH=$hooks SCHEMATHESIS_HOOKS=hooks "../venv-schemathesis/bin/schemathesi
   "$BASE/openapi.json" --url "$BASE" \
   --phases examples,coverage,fuzzing,stateful \
   --checks all --exclude-checks positive_data_acceptance \
-  --max-examples "${2:-100}" --workers 2 --request-timeout 30 > "$log" 2>&1 || status=$?
+  --max-examples "${2:-100}" --workers 2 --request-timeout 30 \
+  --generation-deterministic --seed "${SCHEMATHESIS_SEED:-20261217}" \
+  --report ndjson --report-dir report > "$log" 2>&1 || status=$?
 tail -n 25 "$log"
 if [ "$status" -ne 0 ]; then
   echo "schemathesis: failures or errors (target/schemathesis/$log)"
