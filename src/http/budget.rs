@@ -89,6 +89,16 @@ impl Budget {
         }
     }
 
+    /// Takes `bytes` of the budget if they are free now, else nothing (no wait, no refusal
+    /// counted): for memory that has a place to go instead (a spool's file).
+    pub fn try_take(&self, bytes: usize) -> Option<Held> {
+        let n = u32::try_from(bytes).ok()?;
+        Arc::clone(&self.permits)
+            .try_acquire_many_owned(n)
+            .ok()
+            .map(|p| Held(Some(p)))
+    }
+
     fn refused(&self, bytes: usize) -> ApiError {
         metrics::counter!("memory_budget_refusals_total").increment(1);
         ApiError::MemoryBusy {
@@ -124,6 +134,11 @@ mod tests {
         drop(c);
         assert!(b.take(1001).await.is_err());
         assert!(matches!(b.take(0).await, Ok(Held(None))));
+        // Without waiting: what is free now, or nothing.
+        let d = b.try_take(700).unwrap();
+        assert!(b.try_take(400).is_none());
+        drop(d);
+        assert!(b.try_take(400).is_some());
     }
 
     #[tokio::test]

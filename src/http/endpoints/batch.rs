@@ -26,8 +26,8 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::common::Streamed;
-pub use crate::http::endpoints::batch_lines::BatchItem;
 use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item};
+pub use crate::http::endpoints::batch_lines::{BatchAnswerLine, BatchItem};
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{from_value, parse_json};
@@ -52,19 +52,6 @@ pub struct BatchRequest {
     pub requests: Vec<BatchItem>,
 }
 
-/// One line of a batch's answer (for the document: the lines are written as they come).
-#[derive(Serialize, ToSchema)]
-#[allow(dead_code)]
-pub struct BatchAnswerLine {
-    /// The item's `id` (default: its position, from 1).
-    pub id: String,
-    /// The status the endpoint answered the item with.
-    pub status: u16,
-    /// The endpoint's answer: its JSON, a problem+json for a failing item, any other body as
-    /// a string (CSV, XML), `null` for an empty one.
-    pub body: serde_json::Value,
-}
-
 /// Chunks of items answered at once (each item's computation also waits for the compute
 /// permits when it goes to the pool).
 const IN_FLIGHT: usize = 8;
@@ -72,7 +59,6 @@ const IN_FLIGHT: usize = 8;
 /// Most items of a chunk: those already read, up to this many, are answered by one task and
 /// sent as one piece (one task and one write per item measured at half the rate).
 const CHUNK: usize = 64;
-
 /// Bytes of a batch's answer that wait in memory while its client is still sending (more go
 /// to the spool's file).
 const SPOOL_MEMORY_BYTES: usize = 1 << 20;
@@ -462,9 +448,16 @@ async fn post_batch(
             }
             other => return Err(ApiError::UnsupportedMediaType(other.to_owned())),
         };
-    // The answer waits in a spool while the client is still sending (a client that sends
-    // all before it reads gets every line); its memory part is held against the budget.
-    let held = state.budget.take(SPOOL_MEMORY_BYTES).await?;
+    // The answer waits in a spool while the client still sends (a client that sends all
+    // before it reads gets every line): in memory held against the budget or, with the budget
+    // taken, in the spool's file from the first line (never a refusal of a sending client).
+    let held = state.budget.try_take(SPOOL_MEMORY_BYTES);
+    let spool_memory = if held.is_some() {
+        SPOOL_MEMORY_BYTES
+    } else {
+        0
+    };
+    let held = held.unwrap_or_else(crate::http::budget::Held::none);
     let spool_bytes = state.settings.batch_spool_bytes;
     let lines = items
         .enumerate()
@@ -480,7 +473,7 @@ async fn post_batch(
             )))
         })
         .buffered(IN_FLIGHT);
-    let lines = crate::http::spool::spool(lines, SPOOL_MEMORY_BYTES, spool_bytes, held);
+    let lines = crate::http::spool::spool(lines, spool_memory, spool_bytes, held);
     metrics::counter!("batch_requests_total").increment(1);
     let mut res = (StatusCode::OK, Body::from_stream(lines)).into_response();
     res.headers_mut().insert(

@@ -145,3 +145,16 @@ fn object_or_null<'de, D: serde::Deserializer<'de>>(
             .map(serde_json::Value::Object),
     )
 }
+
+/// One line of a batch's answer (for the document: the lines are written as they come).
+#[derive(Serialize, ToSchema)]
+#[allow(dead_code)]
+pub struct BatchAnswerLine {
+    /// The item's `id` (default: its position, from 1).
+    pub id: String,
+    /// The status the endpoint answered the item with.
+    pub status: u16,
+    /// The endpoint's answer: its JSON, a problem+json for a failing item, any other body as
+    /// a string (CSV, XML), `null` for an empty one.
+    pub body: serde_json::Value,
+}
