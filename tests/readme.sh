@@ -10,8 +10,10 @@ while IFS= read -r line; do
   cmd=${line//http:\/\/127.0.0.1:8080/$BASE}
   out=$(bash -c "set -o pipefail; $cmd" 2>&1)
   rc=$?
-  # 23: curl could not write because `head` had what it wanted and closed the pipe.
-  if { [ "$rc" -eq 0 ] || [ "$rc" -eq 23 ]; } && [ -n "$out" ]; then
+  # 23: curl could not write because `head` had what it wanted and closed the pipe; 141: a
+  # command between them (grep) got SIGPIPE for the same reason (a long /metrics, after the
+  # generated requests of schemathesis).
+  if { [ "$rc" -eq 0 ] || [ "$rc" -eq 23 ] || [ "$rc" -eq 141 ]; } && [ -n "$out" ]; then
     pass=$((pass + 1))
   else
     fail=$((fail + 1))
