@@ -15,6 +15,7 @@ import time
 import urllib.request
 
 import requests
+from tables import fleet_table
 
 BASE = sys.argv[1].rstrip("/")
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -33,18 +34,7 @@ def batch_body(seed):
 
 
 def fleet_body():
-    # The development table's rows (inputs only), repeated with fresh ids.
-    with open(ROOT / "tests/fleet/fleet-dev.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    cols = [c for c in rows[0] if c not in ("t0_100_s", "vmax_kmh", "v_at_pmax_rpm_top_gear_kmh")]
-    out = io.StringIO()
-    w = csv.DictWriter(out, fieldnames=cols, extrasaction="ignore", lineterminator="\n")
-    w.writeheader()
-    for i in range(ROWS):
-        r = dict(rows[i % len(rows)])
-        r["db_id"] = str(i)
-        w.writerow(r)
-    return out.getvalue().encode()
+    return fleet_table(ROWS)
 
 
 def check_batch(text, who):

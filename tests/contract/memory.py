@@ -26,6 +26,8 @@ import time
 import urllib.error
 import urllib.request
 
+from tables import fleet_table
+
 BIN, PORT = sys.argv[1], int(sys.argv[2])
 BASE = f"http://127.0.0.1:{PORT}"
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -36,17 +38,7 @@ TRAJECTORY_CLIENTS, TRAJECTORIES_EACH = 32, 40
 
 
 def table():
-    with open(ROOT / "tests/fleet/fleet-dev.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    cols = [c for c in rows[0] if c not in ("t0_100_s", "vmax_kmh", "v_at_pmax_rpm_top_gear_kmh")]
-    out = io.StringIO()
-    w = csv.DictWriter(out, fieldnames=cols, extrasaction="ignore", lineterminator="\n")
-    w.writeheader()
-    for i in range(ROWS):
-        r = dict(rows[i % len(rows)])
-        r["db_id"] = str(i)
-        w.writerow(r)
-    return out.getvalue().encode()
+    return fleet_table(ROWS)
 
 
 def batch(seed):
