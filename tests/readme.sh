@@ -19,6 +19,6 @@ while IFS= read -r line; do
     fail=$((fail + 1))
     printf 'FAIL README example: %s\n%s\n' "$line" "$(printf '%s' "$out" | head -c 300)" >&2
   fi
-done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on && /^curl / {print}' README.md docs/api.md)
-echo "README and docs/api.md examples: $pass passed, $fail failed"
+done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on && /^curl / {print}' README.md docs/api.md docs/guide.md docs/operations.md)
+echo "README and docs examples: $pass passed, $fail failed"
 [ "$fail" -eq 0 ] && [ "$pass" -gt 0 ]

@@ -3,7 +3,7 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite, every curl example of README.md and docs/api.md, the fleet table's error
+#      suite, every curl example of README.md and docs/, the fleet table's error
 #      figures (tests/fleet/mape.py), the Python example and the
 #      generated Python client, the dashboard's browser test, and the SUMO
 #      check (the exported vType in a real SUMO run against the model's trajectory).

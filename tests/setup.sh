@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The system packages the test command needs (Debian): curl, jq, nginx, python3-venv,
-# chromium and chromium-driver. Installs the missing ones when it can (as root, or with sudo that needs no
+# The system packages the test command needs (Debian): curl, jq, nginx, npm (the OpenAPI
+# linters), python3-venv, chromium and chromium-driver. Installs the missing ones when it can (as root, or with sudo that needs no
 # password); otherwise stops at once with the one command to run. Sourced by tests/run.sh.
 need=()
 for tool in curl jq nginx; do command -v "$tool" > /dev/null || need+=("$tool"); done
+command -v npm > /dev/null || need+=(npm)
 [ -x /usr/bin/chromium ] || need+=(chromium)
 [ -x /usr/bin/chromedriver ] || need+=(chromium-driver)
 python3 -c 'import venv, ensurepip' 2> /dev/null || need+=(python3-venv)

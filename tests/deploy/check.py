@@ -43,7 +43,7 @@ check("container port is ACCEL_BIND's", c["ports"][0]["containerPort"] == port, 
 drain = c["lifecycle"]["preStop"]["sleep"]["seconds"] + int(env["ACCEL_REQUEST_TIMEOUT_MS"]) / 1000
 check("grace period outlasts the drain", pod["terminationGracePeriodSeconds"] > drain,
       (pod["terminationGracePeriodSeconds"], drain))
-# Peak resident memory measured by benches/load.sh 5 (README, "Measured again"): 130.5 MB.
+# Peak resident memory measured by benches/load.sh 5 (docs/performance.md, "Measured again"): 130.5 MB.
 request = bytes_of(c["resources"]["requests"]["memory"])
 check("memory request covers cache and measured peak",
       request >= max(130.5e6, int(env["ACCEL_CACHE_BYTES"]) + 32 * 2**20), request)
