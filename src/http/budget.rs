@@ -55,11 +55,6 @@ impl Budget {
         }
     }
 
-    /// The whole budget, bytes.
-    pub fn total(&self) -> usize {
-        self.total
-    }
-
     /// Bytes held now.
     pub fn in_use(&self) -> usize {
         self.total - self.permits.available_permits()

@@ -62,7 +62,8 @@ async fn readyz(State(state): State<AppState>) -> Response {
 
 /// Metrics in Prometheus text format: `http_requests_total{route,method,status}`,
 /// `http_request_duration_seconds` (histogram by route), `cache_hits_total`,
-/// `cache_misses_total`, `cache_entries`, `cache_weighted_bytes`.
+/// `cache_misses_total`, `cache_entries`, `cache_weighted_bytes`, `memory_budget_in_use_bytes`,
+/// `memory_budget_waits_total`, `memory_budget_refusals_total`.
 #[utoipa::path(get, path = "/metrics", tag = "operations", responses(
     (status = 200, description = "Prometheus text format", body = crate::http::responses::PrometheusText, content_type = "text/plain; version=0.0.4"),
     crate::http::responses::HeadErrors))]
@@ -70,6 +71,7 @@ async fn metrics_text(State(state): State<AppState>) -> Response {
     state.cache.run_pending_tasks();
     metrics::gauge!("cache_entries").set(state.cache.entry_count() as f64);
     metrics::gauge!("cache_weighted_bytes").set(state.cache.weighted_size() as f64);
+    metrics::gauge!("memory_budget_in_use_bytes").set(state.budget.in_use() as f64);
     (
         [(
             header::CONTENT_TYPE,
