@@ -3,12 +3,12 @@
 //! /v1/equilibrium makes it, the equilibrium speed alone, the served answer (JSON, Arrow),
 //! and car following (a 20-vehicle platoon for 60 s, a 20-vehicle queue discharge).
 
-use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::road::Road;
-use accel_profiles::model::dynamics::{
+use accel_model::dynamics::road::Road;
+use accel_model::dynamics::{
     equilibria, equilibrium, equilibrium_speed_mps, simulate, Driver, EquilibriumCriterion,
     Scenario, Simulation,
 };
+use accel_profiles::catalogue::Catalogue;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn model(c: &mut Criterion) {
@@ -40,12 +40,12 @@ fn model(c: &mut Criterion) {
     // stepped side by side (the same results).
     let batch: Vec<Scenario> = (0..32)
         .map(|i| {
-            let spec = accel_profiles::model::dynamics::vehicle::VehicleSpec {
+            let spec = accel_model::dynamics::vehicle::VehicleSpec {
                 mass_kg: 1500.0 + 900.0 * f64::from(i) / 32.0,
                 ..vehicle.spec().clone()
             };
             Scenario {
-                vehicle: accel_profiles::model::dynamics::vehicle::Vehicle::new(spec).unwrap(),
+                vehicle: accel_model::dynamics::vehicle::Vehicle::new(spec).unwrap(),
                 ..scenario.clone()
             }
         })
@@ -118,7 +118,7 @@ fn served(c: &mut Criterion) {
 /// Car following (Eq 1–4): a 20-vehicle platoon (a leader released at 1 s, nineteen
 /// catalogue cars behind it) for 60 s at Δt = 0.1 s, and a 20-vehicle queue discharge.
 fn following(c: &mut Criterion) {
-    use accel_profiles::model::following::{
+    use accel_model::following::{
         discharge, run_platoon, Dynamics, Follower, Leader, SteadyState, Until,
     };
     let catalogue = Catalogue::builtin();

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 
 /// The built-in files, `(file name, contents)`.
 const BUILTIN: [(&str, &str); 13] = [

@@ -1,14 +1,15 @@
 //! accel-profiles: maximum light-duty vehicle acceleration after Rakha, Snare & Dion (2004).
 //!
-//! - [`model`]: the physics (the Rakha–Lucic vehicle dynamics model, equilibrium speed, the
-//!   polynomial, dual-regime, linear-decay and Searle models, calibration and comparison),
-//!   knowing nothing of HTTP;
+//! The physics (the Rakha–Lucic vehicle dynamics model, equilibrium speed, the polynomial,
+//! dual-regime, linear-decay and Searle models, calibration and comparison, the a(v) profile)
+//! is its own crate, [`accel_model`], knowing nothing of HTTP, async or JSON. On top of it:
+//!
 //! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary;
 //! - [`export`]: the acceleration profile for other tools (SUMO's vType);
 //! - [`http`]: the REST API over them; [`server`]: the connections under it (timeouts, caps);
 //!   [`config`]: the server's flags.
 //!
-//! Imports only go down: `main → config → server → http → export → catalogue → model`.
+//! Imports only go down: `main → config → server → http → export → catalogue → accel_model`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -16,5 +17,4 @@ pub mod catalogue;
 pub mod config;
 pub mod export;
 pub mod http;
-pub mod model;
 pub mod server;

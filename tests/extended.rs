@@ -5,15 +5,15 @@ mod support;
 
 use support::cars::{gearing, intrepid, rest_resistance, road, run_for};
 
-use accel_profiles::model::calibration::{calibrate, CalibrationError, Observed, Parameter};
-use accel_profiles::model::comparison::fit::reference_from_observations;
-use accel_profiles::model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
-use accel_profiles::model::dynamics::forces::Limit;
-use accel_profiles::model::dynamics::vehicle::Vehicle;
-use accel_profiles::model::dynamics::{
+use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter};
+use accel_model::comparison::fit::reference_from_observations;
+use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
+use accel_model::dynamics::forces::Limit;
+use accel_model::dynamics::vehicle::Vehicle;
+use accel_model::dynamics::{
     equilibrium_speed_mps, simulate, Driver, Scenario, Simulation, StopCondition,
 };
-use accel_profiles::model::units::{C1, G_MPS2};
+use accel_model::units::{C1, G_MPS2};
 use approx::assert_relative_eq;
 
 fn with(spec: ExtensionSpec) -> Vehicle {

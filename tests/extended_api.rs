@@ -3,9 +3,9 @@
 
 mod support;
 
-use accel_profiles::model::dynamics::equilibrium_speed_mps;
-use accel_profiles::model::dynamics::vehicle::Vehicle;
-use accel_profiles::model::units::{mps_to_kmh, G_MPS2};
+use accel_model::dynamics::equilibrium_speed_mps;
+use accel_model::dynamics::vehicle::Vehicle;
+use accel_model::units::{mps_to_kmh, G_MPS2};
 use approx::assert_relative_eq;
 use serde_json::json;
 use support::cars::{intrepid, rest_resistance, road, run_for};
@@ -175,14 +175,14 @@ async fn fleet_predictions_answer_every_row_or_list_every_bad_cell() {
     assert!(rows[1].starts_with("a,") && rows[2].starts_with("b,"));
     // Row a under the paper mapping is the paper's model for the estimated vehicle: its top
     // speed is the equilibrium of η 0.70, M 1300, f 0.6, A 0.85·1.76·1.51, C_d 0.30.
-    let v = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
+    let v = Vehicle::new(accel_model::dynamics::vehicle::VehicleSpec {
         power_kw: 74.0,
         efficiency: 0.70,
         mass_kg: 1300.0,
         tractive_axle_fraction: 0.6,
         frontal_area_m2: 0.85 * 1.76 * 1.51,
         drag_coefficient: 0.30,
-        power_factor: accel_profiles::model::dynamics::vehicle::PowerFactor::FULL,
+        power_factor: accel_model::dynamics::vehicle::PowerFactor::FULL,
     })
     .unwrap();
     let uf = mps_to_kmh(equilibrium_speed_mps(&v, &road(0.6), 0.0).unwrap());

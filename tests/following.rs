@@ -2,15 +2,15 @@
 //! closed-form steady states, a property of never colliding, and the queue discharge against
 //! field ranges and the HCM's grade rule.
 
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec};
+use accel_model::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
+use accel_model::following::*;
 use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::grade::GradeProfile;
-use accel_profiles::model::dynamics::road::{Road, RoadSpec};
-use accel_profiles::model::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
-use accel_profiles::model::following::*;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 
-fn vehicle(id: &str) -> accel_profiles::model::dynamics::vehicle::Vehicle {
+fn vehicle(id: &str) -> accel_model::dynamics::vehicle::Vehicle {
     Catalogue::builtin().vehicle(id).unwrap().vehicle.clone()
 }
 

@@ -1,17 +1,17 @@
 //! The model against numbers with a source: docs/model.md §9 (the paper's Intrepid), closed forms
 //! and identities between models, and properties for every valid input.
 
-use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::comparison::polynomial::{Polynomial, PolynomialInputs};
-use accel_profiles::model::comparison::searle::Searle;
-use accel_profiles::model::dynamics::grade::GradeProfile;
-use accel_profiles::model::dynamics::road::{Road, RoadSpec};
-use accel_profiles::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-use accel_profiles::model::dynamics::{
+use accel_model::comparison::polynomial::{Polynomial, PolynomialInputs};
+use accel_model::comparison::searle::Searle;
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec};
+use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use accel_model::dynamics::{
     equilibrium, equilibrium_speed_mps, forces, simulate, Driver, EquilibriumCriterion, Limit,
     Scenario, Simulation, StopCondition, StopReason,
 };
-use accel_profiles::model::ModelError;
+use accel_model::ModelError;
+use accel_profiles::catalogue::Catalogue;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 

@@ -6,15 +6,15 @@ mod support;
 
 use support::cars::{gearing, intrepid, road};
 
-use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
-use accel_profiles::model::dynamics::forces::Limit;
-use accel_profiles::model::dynamics::grade::GradeProfile;
-use accel_profiles::model::dynamics::road::{Road, RoadSpec};
-use accel_profiles::model::dynamics::{
+use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
+use accel_model::dynamics::forces::Limit;
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec};
+use accel_model::dynamics::{
     simulate, simulate_summary, Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition,
 };
-use accel_profiles::model::units::kmh_to_mps;
+use accel_model::units::kmh_to_mps;
+use accel_profiles::catalogue::Catalogue;
 
 const SPEEDS_KMH: [f64; 6] = [0.0, 30.0, 60.0, 100.0, 150.0, 500.0];
 
@@ -34,7 +34,7 @@ fn same_as_the_full_run(s: &Scenario) {
 }
 
 fn scenario(
-    vehicle: accel_profiles::model::dynamics::vehicle::Vehicle,
+    vehicle: accel_model::dynamics::vehicle::Vehicle,
     road: Road,
     sim: Simulation,
 ) -> Scenario {
@@ -126,10 +126,10 @@ fn the_extended_physics_with_gears_shifts_and_weight_transfer() {
 /// that share the lanes (long and short, stopping, not moving, over the step bound, extended).
 #[test]
 fn equilibria_side_by_side_are_those_of_single_runs() {
-    use accel_profiles::model::dynamics::side_by_side::LANES;
-    use accel_profiles::model::dynamics::vehicle::Vehicle;
-    use accel_profiles::model::dynamics::{equilibria, equilibrium};
-    use accel_profiles::model::error::ModelError;
+    use accel_model::dynamics::side_by_side::LANES;
+    use accel_model::dynamics::vehicle::Vehicle;
+    use accel_model::dynamics::{equilibria, equilibrium};
+    use accel_model::error::ModelError;
     let catalogue = Catalogue::builtin();
     let grade = |percent: f64| {
         Road::new(RoadSpec::with_grade(
@@ -148,7 +148,7 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
     let mut scenarios = Vec::new();
     for (n, entry) in catalogue.entries().iter().enumerate() {
         let spec = entry.vehicle.spec();
-        let heavier = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
+        let heavier = Vehicle::new(accel_model::dynamics::vehicle::VehicleSpec {
             mass_kg: spec.mass_kg * 1.37,
             ..spec.clone()
         })
@@ -207,7 +207,7 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
     for mass in [1500.0, 1900.0] {
         let fine = Simulation::new(0.01, 0.0, StopCondition::Time { t_s: 1.0 }, 100_000).unwrap();
         let mut s = scenario(intrepid(), Road::flat(), fine);
-        s.vehicle = Vehicle::new(accel_profiles::model::dynamics::vehicle::VehicleSpec {
+        s.vehicle = Vehicle::new(accel_model::dynamics::vehicle::VehicleSpec {
             mass_kg: mass,
             ..s.vehicle.spec().clone()
         })
@@ -215,9 +215,9 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         scenarios.push((s, criteria[0]));
     }
     let items: Vec<_> = scenarios.iter().map(|(s, c)| (s, *c)).collect();
-    let short = accel_profiles::model::cancel::short_only(|| equilibria(&items));
+    let short = accel_model::cancel::short_only(|| equilibria(&items));
     for ((s, c), got) in items.iter().zip(&short) {
-        let one = accel_profiles::model::cancel::short_only(|| equilibrium(s, *c));
+        let one = accel_model::cancel::short_only(|| equilibrium(s, *c));
         assert_eq!(got, &one);
     }
     assert_eq!(

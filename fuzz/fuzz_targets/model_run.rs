@@ -7,8 +7,8 @@
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::http::scenario::{Limits, ScenarioRequest};
-use accel_profiles::model::comparison::compare::compare;
-use accel_profiles::model::dynamics::{equilibria, equilibrium, simulate};
+use accel_model::comparison::compare::compare;
+use accel_model::dynamics::{equilibria, equilibrium, simulate};
 use arbitrary::{Arbitrary, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use serde_json::json;

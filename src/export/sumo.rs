@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::profile::AccelProfile;
-use crate::model::units::mps_to_kmh;
+use accel_model::profile::AccelProfile;
+use accel_model::units::mps_to_kmh;
 
 /// The vType attributes this service sets; a caller's attributes may not set them.
 pub const RESERVED: [&str; 7] = [

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::error::ApiError;
 use super::state::{AppState, Cached, ADMIT_AT_ONCE_BYTES};
-use crate::model::cancel;
+use accel_model::cancel;
 
 /// Entity tag of the answer to a canonical request: a body is a pure function of the
 /// request and the service's version, so hashing those (a few hundred bytes) tags it as

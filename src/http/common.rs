@@ -7,10 +7,10 @@ use utoipa::{IntoParams, ToSchema};
 
 use super::error::{ApiError, FieldError};
 use super::scenario::Resolved;
-use crate::model::dynamics::{Limit, StopReason};
-use crate::model::numeric::round_half_away;
-use crate::model::units::mps_to_kmh;
-use crate::model::Kinematics;
+use accel_model::dynamics::{Limit, StopReason};
+use accel_model::numeric::round_half_away;
+use accel_model::units::mps_to_kmh;
+use accel_model::Kinematics;
 
 /// The media type of CSV answers.
 pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
@@ -235,7 +235,7 @@ impl From<&Resolved> for VehicleRef {
         Self {
             id: r.vehicle_id.clone(),
             name: r.vehicle_name.clone(),
-            physics: (r.physics == crate::model::specs::Physics::Extended)
+            physics: (r.physics == accel_model::specs::Physics::Extended)
                 .then(|| "extended".to_owned()),
             estimated: (!r.estimated.is_empty()).then(|| {
                 r.estimated

@@ -6,7 +6,7 @@ use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::model::ModelError;
+use accel_model::ModelError;
 
 /// The media type of every error body.
 pub const PROBLEM_JSON: &str = "application/problem+json";

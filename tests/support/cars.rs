@@ -1,12 +1,12 @@
 //! Model helpers the extended-physics tests share: the Intrepid, a flat road, a timed run.
 
+use accel_model::dynamics::extended::{EngineCurve, Gearing, GearingSpec};
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec};
+use accel_model::dynamics::vehicle::Vehicle;
+use accel_model::dynamics::{simulate, Driver, Run, Scenario, Simulation, StopCondition};
+use accel_model::units::G_MPS2;
 use accel_profiles::catalogue::Catalogue;
-use accel_profiles::model::dynamics::extended::{EngineCurve, Gearing, GearingSpec};
-use accel_profiles::model::dynamics::grade::GradeProfile;
-use accel_profiles::model::dynamics::road::{Road, RoadSpec};
-use accel_profiles::model::dynamics::vehicle::Vehicle;
-use accel_profiles::model::dynamics::{simulate, Driver, Run, Scenario, Simulation, StopCondition};
-use accel_profiles::model::units::G_MPS2;
 
 pub fn intrepid() -> Vehicle {
     Catalogue::builtin()

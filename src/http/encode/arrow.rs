@@ -16,7 +16,7 @@ use super::trajectory::summary;
 use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::{Rounding, VehicleRef};
 use crate::http::error::ApiError;
-use crate::model::dynamics::{Run, Trajectory};
+use accel_model::dynamics::{Run, Trajectory};
 
 /// The unit of each column, by its name's suffix.
 pub fn unit_of(name: &str) -> &'static str {
@@ -254,7 +254,7 @@ mod tests {
     use super::*;
     use crate::http::encode::testing::run_of;
     use crate::http::scenario::GradeRequest;
-    use crate::model::dynamics::Limit;
+    use accel_model::dynamics::Limit;
 
     /// The run's columns as arrays, rounded with `f64::round` (the formula before
     /// [`Rounding`]), and the stream arrow's own writer makes of them ([`table_body`]).

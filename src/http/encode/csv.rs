@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::round;
-use crate::model::dynamics::Trajectory;
+use accel_model::dynamics::Trajectory;
 
 /// The header row, the same names as the JSON columns (no line end).
 pub fn header() -> String {

@@ -4,7 +4,7 @@ use super::trajectory::summary;
 use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::{round, VehicleRef};
 use crate::http::error::ApiError;
-use crate::model::dynamics::Run;
+use accel_model::dynamics::Run;
 
 /// The JSON body of a run: the same document as `serde_json::to_vec(&respond(..))` (a test
 /// holds them equal), without building the intermediate columns.

@@ -18,7 +18,7 @@ pub(crate) mod testing {
     use crate::http::scenario::{
         GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest,
     };
-    use crate::model::dynamics::{simulate, Run};
+    use accel_model::dynamics::{simulate, Run};
 
     /// The run of the catalogue's vehicle `id` on `grade` (the scenario's defaults otherwise)
     /// and the answer's vehicle.
@@ -44,8 +44,8 @@ pub(crate) mod testing {
     }
 }
 
-use crate::model::dynamics::{Limit, Trajectory};
-use crate::model::units::KMH_PER_MPS;
+use accel_model::dynamics::{Limit, Trajectory};
+use accel_model::units::KMH_PER_MPS;
 
 /// The values of one column of a run.
 #[derive(Debug, Clone, Copy)]

@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::http::common::{round, LimitName, StopName, VehicleRef};
-use crate::model::dynamics::{Run, StopReason, Summary};
-use crate::model::units::mps_to_kmh;
+use accel_model::dynamics::{Run, StopReason, Summary};
+use accel_model::units::mps_to_kmh;
 
 /// What the run amounts to.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]

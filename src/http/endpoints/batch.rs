@@ -33,8 +33,8 @@ use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{from_value, parse_json};
 use crate::http::scenario::ScenarioRequest;
 use crate::http::state::AppState;
-use crate::model::cancel;
-use crate::model::dynamics::equilibria;
+use accel_model::cancel;
+use accel_model::dynamics::equilibria;
 
 /// The router items are sent to: every endpoint but this one.
 #[derive(Clone)]

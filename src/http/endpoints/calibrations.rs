@@ -20,9 +20,9 @@ use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
-use crate::model::calibration::{calibrate, CalibrationError, Observed, Parameter};
-use crate::model::comparison::fit::reference_from_observations;
-use crate::model::units::kmh_to_mps;
+use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter};
+use accel_model::comparison::fit::reference_from_observations;
+use accel_model::units::kmh_to_mps;
 
 /// A parameter to fit, by the name of the input it sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -201,7 +201,7 @@ fn calibration(
             )])
         }
     })?;
-    let by = |f: &dyn Fn(&crate::model::calibration::Fitted) -> f64| {
+    let by = |f: &dyn Fn(&accel_model::calibration::Fitted) -> f64| {
         c.fitted
             .iter()
             .map(|x| (x.parameter.name().to_owned(), f(x)))

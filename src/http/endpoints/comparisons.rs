@@ -19,9 +19,9 @@ use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
-use crate::model::comparison::compare::{compare, ModelFit, Observed, ReferenceKind};
-use crate::model::comparison::fit::DomainErrors;
-use crate::model::units::kmh_to_mps;
+use accel_model::comparison::compare::{compare, ModelFit, Observed, ReferenceKind};
+use accel_model::comparison::fit::DomainErrors;
+use accel_model::units::kmh_to_mps;
 
 /// Observed samples to compare the models against (time and speed, optionally distance).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]

@@ -14,9 +14,9 @@ use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::{Resolved, ScenarioRequest};
 use crate::http::state::AppState;
-use crate::model::dynamics::{equilibrium, Equilibrium, EquilibriumCriterion};
-use crate::model::specs::Physics;
-use crate::model::units::mps_to_kmh;
+use accel_model::dynamics::{equilibrium, Equilibrium, EquilibriumCriterion};
+use accel_model::specs::Physics;
+use accel_model::units::mps_to_kmh;
 
 /// The stopping criterion used for `t_f` and `x_f`.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]

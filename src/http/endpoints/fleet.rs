@@ -24,9 +24,9 @@ use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
 use crate::http::scenario::physics::SurfaceName;
 use crate::http::state::AppState;
-use crate::model::dynamics::grade::GradeProfile;
-use crate::model::dynamics::road::{Road, RoadSpec, Surface};
-use crate::model::specs::Physics;
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec, Surface};
+use accel_model::specs::Physics;
 
 /// Rows computed per chunk of the answer.
 const CHUNK_ROWS: usize = 256;

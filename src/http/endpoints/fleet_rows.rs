@@ -6,11 +6,11 @@ use std::sync::Arc;
 
 use crate::http::encode::arrow::Column;
 use crate::http::error::{ApiError, FieldError};
-use crate::model::dynamics::extended::DrivenAxle;
-use crate::model::dynamics::road::Road;
-use crate::model::dynamics::vehicle::Vehicle;
-use crate::model::fleet::{predict, Prediction};
-use crate::model::specs::{
+use accel_model::dynamics::extended::DrivenAxle;
+use accel_model::dynamics::road::Road;
+use accel_model::dynamics::vehicle::Vehicle;
+use accel_model::fleet::{predict, Prediction};
+use accel_model::specs::{
     vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
 };
 
@@ -292,7 +292,7 @@ pub fn parse_row(
                 _ => "",
             };
             let detail = match &e {
-                crate::model::ModelError::Invalid { rule, .. } => format!("{field}: {rule}"),
+                accel_model::ModelError::Invalid { rule, .. } => format!("{field}: {rule}"),
                 other => other.to_string(),
             };
             Err(vec![FieldError::at_cell(line, column, &detail)])

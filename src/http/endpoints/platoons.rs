@@ -20,8 +20,8 @@ use crate::http::scenario::following::{
 };
 use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
-use crate::model::following::{run_platoon, Constraint, Leader, Until};
-use crate::model::units::{kmh_to_mps, mps_to_kmh};
+use accel_model::following::{run_platoon, Constraint, Leader, Until};
+use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
 /// Most followers in one platoon.
 pub const MAX_FOLLOWERS: usize = 100;

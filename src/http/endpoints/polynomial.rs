@@ -16,9 +16,9 @@ use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
-use crate::model::comparison::polynomial::{Polynomial, PolynomialInputs};
-use crate::model::dynamics::equilibrium;
-use crate::model::units::{kmh_to_mps, mps_to_kmh};
+use accel_model::comparison::polynomial::{Polynomial, PolynomialInputs};
+use accel_model::dynamics::equilibrium;
+use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
 /// Either a scenario (`vehicle`, optional `road`, `driver`, `simulation`: `(u_f, x_f, t_f)`
 /// come from the dynamics model), or `(uf_kmh, xf_m, tf_s)` given directly with optional

@@ -19,8 +19,8 @@ use crate::http::scenario::following::{
 };
 use crate::http::scenario::{DriverRequest, GradeRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
-use crate::model::following::discharge;
-use crate::model::units::mps_to_kmh;
+use accel_model::following::discharge;
+use accel_model::units::mps_to_kmh;
 
 /// A queue at a signal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -172,7 +172,7 @@ fn queue(
             ));
         }
         let d = discharge(&queue, setback, dt, max_steps).map_err(|e| match e {
-            crate::model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
+            accel_model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
                 detail: format!("{e} (on {g} %: a vehicle that cannot climb it never crosses)"),
                 pointer: format!("/grades_percent/{gi}"),
             },

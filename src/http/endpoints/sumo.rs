@@ -11,7 +11,6 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::export::profile::accel_profile;
 use crate::export::sumo::{
     is_attribute_name, is_vtype_id, is_xml_char, write_vtypes, VType, VTypeOptions,
     CAR_FOLLOW_MODELS, RESERVED,
@@ -24,6 +23,7 @@ use crate::http::scenario::{
     DriverRequest, GradeRequest, QueryPointers, RoadRequest, ScenarioRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
+use accel_model::profile::accel_profile;
 
 /// The media type of the answers.
 pub const APPLICATION_XML: &str = "application/xml; charset=utf-8";

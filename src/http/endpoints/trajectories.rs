@@ -21,8 +21,8 @@ use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
-use crate::model::dynamics::{simulate, simulate_summary};
-use crate::model::units::kmh_to_mps;
+use accel_model::dynamics::{simulate, simulate_summary};
+use accel_model::units::kmh_to_mps;
 
 /// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
 /// named by the query parameters (`pointers`).

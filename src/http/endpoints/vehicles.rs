@@ -10,9 +10,9 @@ use crate::catalogue::Entry;
 use crate::http::error::{ApiError, Problem};
 use crate::http::extract::ApiPath;
 use crate::http::state::AppState;
-use crate::model::dynamics::equilibrium_speed_mps;
-use crate::model::dynamics::road::Road;
-use crate::model::units::mps_to_kmh;
+use accel_model::dynamics::equilibrium_speed_mps;
+use accel_model::dynamics::road::Road;
+use accel_model::units::mps_to_kmh;
 
 /// A catalogue vehicle's key specifications.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]

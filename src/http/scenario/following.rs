@@ -7,8 +7,8 @@ use utoipa::ToSchema;
 use super::{DriverRequest, GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest};
 use crate::catalogue::Catalogue;
 use crate::http::error::{check_in, invalid, ApiError};
-use crate::model::following::{Dynamics, Follower, SteadyState};
-use crate::model::units::kmh_to_mps;
+use accel_model::following::{Dynamics, Follower, SteadyState};
+use accel_model::units::kmh_to_mps;
 
 /// The steady-state car-following rule (Eq 1) and the driver's timing. Defaults: Pipes with
 /// a jam spacing of 7 m (a 4.5 m car and 2.5 m at standstill, 143 veh/km), a time gap of

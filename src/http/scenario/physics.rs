@@ -6,10 +6,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::http::error::FieldError;
-use crate::model::dynamics::extended::{
-    DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec,
-};
-use crate::model::specs::{
+use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec};
+use accel_model::specs::{
     default_extension, extension_estimates, Body, Estimate, Fuel, GearingFigures, Physics,
     PublishedSpecs, Transmission,
 };
@@ -30,7 +28,7 @@ pub enum SurfaceName {
     Ice,
 }
 
-impl From<SurfaceName> for crate::model::dynamics::road::Surface {
+impl From<SurfaceName> for accel_model::dynamics::road::Surface {
     fn from(s: SurfaceName) -> Self {
         match s {
             SurfaceName::Paper => Self::Paper,
@@ -281,7 +279,7 @@ pub fn extension(
     });
     let gbase = format!("{base}/gearing");
     let field_err =
-        |prefix: &str, e: crate::model::ModelError| vec![FieldError::from_model(prefix, &e)];
+        |prefix: &str, e: accel_model::ModelError| vec![FieldError::from_model(prefix, &e)];
     let mut spec: ExtensionSpec = default_extension(
         driven,
         fuel,

@@ -8,16 +8,16 @@ use super::{
 };
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
-use crate::model::dynamics::grade::GradeProfile;
-use crate::model::dynamics::road::{
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{
     altitude_coefficient, Road, RoadSpec, Surface, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
     DEFAULT_FRICTION,
 };
-use crate::model::dynamics::spline::MAX_STATIONS;
-use crate::model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-use crate::model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
-use crate::model::specs::{Estimate, Physics};
-use crate::model::ModelError;
+use accel_model::dynamics::spline::MAX_STATIONS;
+use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use accel_model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
+use accel_model::specs::{Estimate, Physics};
+use accel_model::ModelError;
 
 impl CriterionRequest {
     /// The model criterion, or the field error for more than one field.
@@ -244,7 +244,7 @@ impl VehicleRequest {
             (None, Some(specs)) => {
                 let published = phys::published_specs(specs, self.fuel, self.transmission);
                 let (spec, e) =
-                    crate::model::specs::base_from_specs(&published, physics).map_err(|e| {
+                    accel_model::specs::base_from_specs(&published, physics).map_err(|e| {
                         VehicleError::Invalid(vec![FieldError::from_model(&field("specs"), &e)])
                     })?;
                 // A value given beside the specs wins over its estimate.

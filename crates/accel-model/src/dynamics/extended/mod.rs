@@ -1,0 +1,176 @@
+//! Physics beyond the paper, opt-in (docs/model.md §10). A [`Vehicle`] without an
+//! [`Extension`] runs the paper's model bit for bit; with one, each effect below is a named
+//! physical term that reduces to the paper when neutral:
+//!
+//! - **weight transfer** onto the driven axle (§10.2): the axle's normal load is
+//!   `M·g·(f_ta ± (h/L)·(a/g + G))`, `+` for the rear axle, `−` for the front, none for all
+//!   wheels; the friction limit then depends on the acceleration it allows, and the step
+//!   solves that linear equation exactly ([`traction`]);
+//! - **rotating inertia** (§10.3): the accelerated mass is `δ·M`, `δ = δ_0 + k·(i_g·i_f)²`
+//!   in the gear engaged (Wong's form `1.04 + 0.0025·ξ²`), `δ_0` alone without gearing;
+//! - **gearing and the full-load curve** (§10.4): the engine force in the gear an ideal
+//!   driver selects, from Leiderman's curve, the engine held at a launch speed while the
+//!   clutch slips, a torque ceiling when known (the launch limit), the limiter at `max_rpm`;
+//! - **shifts** (§10.5): no traction for the shift time when the gear changes.
+//!
+//! Tyre–road friction by surface and the driveline efficiency by powertrain are inputs of
+//! the road and vehicle: the HTTP layer maps names to numbers.
+//!
+//! [`Vehicle`]: super::vehicle::Vehicle
+
+pub mod gearing;
+pub mod traction;
+
+pub use gearing::{EngineCurve, Gearing, GearingSpec};
+pub use traction::{extended_equilibrium_speed_mps, steady_traction, ShiftState, Traction};
+
+use crate::error::{check_range, ModelError};
+
+/// Which wheels are driven: where the weight transfer goes (§10.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrivenAxle {
+    /// Front wheels: acceleration unloads them.
+    Front,
+    /// Rear wheels: acceleration loads them.
+    Rear,
+    /// All wheels: the whole weight is on driven wheels whatever the acceleration.
+    All,
+}
+
+impl DrivenAxle {
+    /// The sign of the transfer onto this axle: `−1`, `+1`, `0`.
+    #[inline]
+    pub fn transfer_sign(self) -> f64 {
+        match self {
+            Self::Front => -1.0,
+            Self::Rear => 1.0,
+            Self::All => 0.0,
+        }
+    }
+}
+
+/// The effects beyond the paper a vehicle carries, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Extension {
+    axle: DrivenAxle,
+    cg_height_to_wheelbase: f64,
+    mass_factor_base: f64,
+    mass_factor_per_ratio2: f64,
+    gearing: Option<Gearing>,
+    shift_time_s: f64,
+}
+
+/// The unchecked parts of an [`Extension`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExtensionSpec {
+    /// The driven axle.
+    pub axle: DrivenAxle,
+    /// Centre-of-gravity height over wheelbase, `h/L`, in [0, 0.5]; 0: no weight transfer.
+    pub cg_height_to_wheelbase: f64,
+    /// `δ_0`, the mass factor without the engine's share, in [1, 2]; 1: none.
+    pub mass_factor_base: f64,
+    /// `k` of `δ = δ_0 + k·(i_g·i_f)²`, in [0, 0.01]; needs gearing unless 0.
+    pub mass_factor_per_ratio2: f64,
+    /// Gearing and the full-load curve; none: the paper's `η·β·P/v`.
+    pub gearing: Option<Gearing>,
+    /// Time without traction at each gear change, s, in [0, 3].
+    pub shift_time_s: f64,
+}
+
+impl ExtensionSpec {
+    /// No effect at all: a vehicle with this extension runs as the paper's (to rounding).
+    pub fn neutral(axle: DrivenAxle) -> Self {
+        Self {
+            axle,
+            cg_height_to_wheelbase: 0.0,
+            mass_factor_base: 1.0,
+            mass_factor_per_ratio2: 0.0,
+            gearing: None,
+            shift_time_s: 0.0,
+        }
+    }
+}
+
+impl Extension {
+    /// Checks every field, naming it.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming the first field out of range.
+    pub fn new(spec: ExtensionSpec) -> Result<Self, ModelError> {
+        check_range(
+            "cg_height_to_wheelbase",
+            spec.cg_height_to_wheelbase,
+            0.0,
+            false,
+            0.5,
+            false,
+        )?;
+        check_range("mass_factor", spec.mass_factor_base, 1.0, false, 2.0, false)?;
+        check_range(
+            "mass_factor_per_ratio2",
+            spec.mass_factor_per_ratio2,
+            0.0,
+            false,
+            0.01,
+            false,
+        )?;
+        check_range("shift_time_s", spec.shift_time_s, 0.0, false, 3.0, false)?;
+        Ok(Self {
+            axle: spec.axle,
+            cg_height_to_wheelbase: spec.cg_height_to_wheelbase,
+            mass_factor_base: spec.mass_factor_base,
+            mass_factor_per_ratio2: spec.mass_factor_per_ratio2,
+            gearing: spec.gearing,
+            shift_time_s: spec.shift_time_s,
+        })
+    }
+
+    /// The driven axle.
+    pub fn axle(&self) -> DrivenAxle {
+        self.axle
+    }
+    /// `h/L`.
+    pub fn cg_height_to_wheelbase(&self) -> f64 {
+        self.cg_height_to_wheelbase
+    }
+    /// The gearing, if known.
+    pub fn gearing(&self) -> Option<&Gearing> {
+        self.gearing.as_ref()
+    }
+    /// Shift time, s.
+    pub fn shift_time_s(&self) -> f64 {
+        self.shift_time_s
+    }
+    /// `δ_0`.
+    pub fn mass_factor_base(&self) -> f64 {
+        self.mass_factor_base
+    }
+    /// `k`.
+    pub fn mass_factor_per_ratio2(&self) -> f64 {
+        self.mass_factor_per_ratio2
+    }
+
+    /// The same extension with another `δ_0`.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming `mass_factor` outside [1, 2].
+    pub fn with_mass_factor_base(&self, mass_factor_base: f64) -> Result<Self, ModelError> {
+        check_range("mass_factor", mass_factor_base, 1.0, false, 2.0, false)?;
+        Ok(Self {
+            mass_factor_base,
+            ..self.clone()
+        })
+    }
+
+    /// The mass factor `δ` in `gear` (Eq 10.3): `δ_0 + k·(i_g·i_f)²`, `δ_0` without gearing.
+    #[inline]
+    pub fn mass_factor(&self, gear: Option<usize>) -> f64 {
+        match (&self.gearing, gear) {
+            (Some(g), Some(i)) => {
+                let ratio = g.overall_ratio(i);
+                self.mass_factor_base + self.mass_factor_per_ratio2 * ratio * ratio
+            }
+            _ => self.mass_factor_base,
+        }
+    }
+}

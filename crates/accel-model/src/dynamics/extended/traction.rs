@@ -1,0 +1,274 @@
+//! One step of the extended model (docs/model.md §10.2–10.6): the traction the tyres and the
+//! engine allow together, solved exactly, and the equilibrium speed it gives.
+
+use super::Extension;
+use crate::dynamics::equilibrium::CannotClimb;
+use crate::dynamics::forces::{resistances, Forces, Limit};
+use crate::dynamics::road::Road;
+use crate::dynamics::vehicle::Vehicle;
+use crate::units::G_MPS2;
+
+/// A lower gear is selected only when the gear engaged gives less than this share of the
+/// lower gear's force (a kick-down).
+pub const KICK_DOWN: f64 = 0.9;
+
+/// The gear engaged and the shift in progress, carried from step to step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShiftState {
+    gear: Option<usize>,
+    shifting_until_s: f64,
+}
+
+impl ShiftState {
+    /// The gear engaged (0-based), once the first step chose one.
+    pub fn gear(&self) -> Option<usize> {
+        self.gear
+    }
+
+    /// Whether a shift is in progress at `t_s`.
+    #[inline]
+    pub fn is_shifting(&self, t_s: f64) -> bool {
+        t_s < self.shifting_until_s - 1e-9
+    }
+
+    /// Selects the gear for `speed_mps` at `t_s`: the first step engages the best gear at
+    /// once; later, a higher best gear starts a shift of `shift_time_s`, a lower one only
+    /// when the engine would lug below `launch_rpm` in the gear engaged, or when that gear
+    /// gives less than [`KICK_DOWN`] of the lower gear's force and the lower gear runs below
+    /// [`KICK_DOWN`] of `max_rpm` (hysteresis: the speed lost during an upshift at the
+    /// limiter must not shift straight back and hunt). Nothing changes during a shift.
+    #[inline]
+    pub fn select(&mut self, ext: &Extension, power_kw: f64, speed_mps: f64, t_s: f64) {
+        let Some(g) = ext.gearing() else { return };
+        if self.is_shifting(t_s) {
+            return;
+        }
+        let (best, best_force) = g.best_gear(speed_mps, power_kw);
+        match self.gear {
+            None => self.gear = Some(best),
+            Some(current) if best > current => self.shift_to(best, t_s, ext),
+            Some(current) if best < current => {
+                // The lower gear must leave room below max_rpm, or the speed lost in an
+                // upshift at the limiter would shift straight back.
+                let room = g.engine_rpm(best, speed_mps) <= KICK_DOWN * g.max_rpm();
+                let lugging = g.engine_rpm(current, speed_mps) < g.launch_rpm();
+                let keep = match (g.wheel_force_n(current, speed_mps, power_kw), best_force) {
+                    (Some(f), Some(b)) => !lugging && (f >= KICK_DOWN * b || !room),
+                    (Some(_), None) => true,
+                    (None, _) => false,
+                };
+                if !keep {
+                    self.shift_to(best, t_s, ext);
+                }
+            }
+            Some(_) => {}
+        }
+    }
+
+    fn shift_to(&mut self, gear: usize, t_s: f64, ext: &Extension) {
+        self.gear = Some(gear);
+        self.shifting_until_s = t_s + ext.shift_time_s();
+    }
+}
+
+/// The traction at one state: the forces (the tractive force is the one the tyres and the
+/// engine allow together) and the maximum acceleration they give, `(F − R)/(δ·M)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Traction {
+    /// Forces, N; `limit` says which bound set the tractive force.
+    pub forces: Forces,
+    /// The maximum acceleration, m/s² (before the driver factor γ).
+    pub accel_mps2: f64,
+}
+
+/// The engine's force at the wheels in the gear engaged, N, given the resistance `r_n` (the
+/// limiter holds the speed: it gives at most what balances the resistance). `None` during a
+/// shift. Without gearing: the paper's power limit `η·β·P/v` (infinite at rest, Eq 26).
+#[inline]
+fn engine_force_n(
+    vehicle: &Vehicle,
+    ext: &Extension,
+    state: &ShiftState,
+    shifting: bool,
+    speed_mps: f64,
+    r_n: f64,
+) -> Option<f64> {
+    if shifting {
+        return None;
+    }
+    let spec = vehicle.spec();
+    match (ext.gearing(), state.gear()) {
+        (Some(g), Some(gear)) => {
+            let eta = spec.efficiency;
+            Some(match g.wheel_force_n(gear, speed_mps, spec.power_kw) {
+                Some(f) => eta * f,
+                None => (eta * g.limiter_force_n(spec.power_kw)).min(r_n.max(0.0)),
+            })
+        }
+        _ => Some(if speed_mps > 0.0 {
+            vehicle.power_limit_n(speed_mps)
+        } else {
+            f64::INFINITY
+        }),
+    }
+}
+
+/// The acceleration at the friction limit, m/s², and the tractive force there, N (§10.2).
+/// The driven axle carries `φ(a) = f_ta + s·(h/L)·(a/g + G)` of the weight (clamped to
+/// [0, 1]), so `F = μ·g·M·φ(a)` and `δ·M·a = F − R`, linear in `a`:
+/// `a = (μ·g·M·(f_ta + s·(h/L)·G) − R) / (δ·M − s·μ·M·(h/L))`. The denominator is positive
+/// (`μ·h/L ≤ 0.75 < 1 ≤ δ`); if that `a` puts `φ` outside [0, 1], the load is clamped and
+/// `a = (μ·g·M·φ − R)/(δ·M)`.
+#[inline]
+fn friction_accel(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    delta: f64,
+    grade: f64,
+    r_n: f64,
+) -> (f64, f64) {
+    let spec = vehicle.spec();
+    let (m, f_ta) = (spec.mass_kg, spec.tractive_axle_fraction);
+    let mu = road.spec().friction_coefficient;
+    let s = ext.axle().transfer_sign();
+    let hl = ext.cg_height_to_wheelbase();
+    let a = (mu * G_MPS2 * m * (f_ta + s * hl * grade) - r_n) / (delta * m - s * mu * m * hl);
+    let phi = f_ta + s * hl * (a / G_MPS2 + grade);
+    if (0.0..=1.0).contains(&phi) {
+        (a, mu * G_MPS2 * m * phi)
+    } else {
+        let phi = phi.clamp(0.0, 1.0);
+        let f = mu * G_MPS2 * m * phi;
+        ((f - r_n) / (delta * m), f)
+    }
+}
+
+/// The traction of a vehicle with an extension at `speed_mps` on `grade`, in the state's
+/// gear; `shifting` cuts the engine off (§10.5). The acceleration is the least of the
+/// engine's `(F_e − R)/(δ·M)` and the friction limit's (both are the roots of a decreasing
+/// function of `a`, so the lesser is the root of their minimum: the step is exact).
+///
+/// With a neutral extension (no transfer, `δ = 1`, no gearing) this is Eq 26 and 29:
+/// `a = (min(η·β·P/v, μ·g·f_ta·M) − R)/M`.
+#[inline]
+pub fn traction(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    state: &ShiftState,
+    shifting: bool,
+    speed_mps: f64,
+    grade: f64,
+) -> Traction {
+    let (aero_n, rolling_n, grade_n) = resistances(vehicle, road, speed_mps, grade);
+    let r_n = aero_n + rolling_n + grade_n;
+    let m = vehicle.spec().mass_kg;
+    let delta = ext.mass_factor(state.gear());
+    let (af, ff) = friction_accel(vehicle, road, ext, delta, grade, r_n);
+    let (tractive_n, limit, accel) =
+        match engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n) {
+            None => (0.0, Limit::Shift, -r_n / (delta * m)),
+            Some(fe) => {
+                let ae = (fe - r_n) / (delta * m);
+                if ae < af {
+                    (fe, Limit::Power, ae)
+                } else {
+                    (ff, Limit::Friction, af)
+                }
+            }
+        };
+    Traction {
+        forces: Forces {
+            tractive_n,
+            limit,
+            aero_n,
+            rolling_n,
+            grade_n,
+        },
+        accel_mps2: accel,
+    }
+}
+
+/// The traction at `speed_mps` on `grade` in the best gear for that speed, no shift in
+/// progress: what a stateless caller (the car-following cap, the SUMO profile) uses.
+#[inline]
+pub fn steady_traction(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    speed_mps: f64,
+    grade: f64,
+) -> Traction {
+    let mut state = ShiftState::default();
+    state.select(ext, vehicle.spec().power_kw, speed_mps, 0.0);
+    traction(vehicle, road, ext, &state, false, speed_mps, grade)
+}
+
+/// The net force at `speed_mps` on `grade` with no acceleration (so the axle load has no
+/// transfer from it), in the best gear, N: `min(F_e, μ·g·M·φ(0)) − R`.
+fn steady_net_n(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    speed_mps: f64,
+    grade: f64,
+) -> f64 {
+    let spec = vehicle.spec();
+    let mut state = ShiftState::default();
+    state.select(ext, spec.power_kw, speed_mps, 0.0);
+    let (aero, rolling, grade_n) = resistances(vehicle, road, speed_mps, grade);
+    let r_n = aero + rolling + grade_n;
+    let phi = (spec.tractive_axle_fraction
+        + ext.axle().transfer_sign() * ext.cg_height_to_wheelbase() * grade)
+        .clamp(0.0, 1.0);
+    let friction = road.spec().friction_coefficient * G_MPS2 * spec.mass_kg * phi;
+    let engine = engine_force_n(vehicle, ext, &state, false, speed_mps, r_n).unwrap_or(0.0);
+    engine.min(friction) - r_n
+}
+
+/// The equilibrium speed of the extended model on a constant `grade` (§10.6), m/s: the
+/// lowest speed above rest where the steady net force is no longer positive (with gearing
+/// the force is not monotone in speed, so the first sign change from rest is what a run
+/// from rest reaches), found by a scan in 0.25 m/s steps and bisection to 1e-12 relative.
+///
+/// # Errors
+/// [`CannotClimb`] when the net force at rest is not positive.
+pub fn extended_equilibrium_speed_mps(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    grade: f64,
+) -> Result<f64, CannotClimb> {
+    let net = |v: f64| steady_net_n(vehicle, road, ext, v, grade);
+    let mut state = ShiftState::default();
+    state.select(ext, vehicle.spec().power_kw, 0.0, 0.0);
+    let rest = traction(vehicle, road, ext, &state, false, 0.0, grade);
+    if rest.forces.net_n() <= 0.0 {
+        return Err(CannotClimb {
+            grade_percent: grade * 100.0,
+            tractive_n: rest.forces.tractive_n,
+            resistance_n: rest.forces.resistance_n(),
+        });
+    }
+    let (mut lo, mut hi) = (0.0, 0.25);
+    while net(hi) > 0.0 {
+        lo = hi;
+        hi += if hi < 200.0 { 0.25 } else { hi };
+        if hi > 1.0e4 {
+            return Ok(hi);
+        }
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if net(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-12 * hi {
+            break;
+        }
+    }
+    Ok(hi)
+}

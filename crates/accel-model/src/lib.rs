@@ -1,0 +1,31 @@
+//! The physics of Rakha, Snare & Dion (2004), as `docs/model.md` states it.
+//!
+//! Nothing here knows about HTTP or JSON: pure functions over plain, validated types.
+//! Every quantity is SI inside (m, s, m/s, N, W); speeds in km/h appear only where the
+//! paper writes them (the force formulas) and in names that say so (`_kmh`).
+//!
+//! - [`dynamics`]: the Rakha–Lucic vehicle dynamics model (Eq 20–35) and its equilibrium;
+//! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
+//!   the five-domain goodness of fit (its Figure 3);
+//! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
+//! - [`specs`]: vehicles from published specifications, by documented rules;
+//! - [`calibration`]: fitting parameters of a scenario to observed runs;
+//! - [`kinematics`]: a trajectory of any model on a common time base;
+//! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
+//! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
+
+pub mod calibration;
+pub mod cancel;
+pub mod comparison;
+pub mod dynamics;
+pub mod error;
+pub mod fleet;
+pub mod following;
+pub mod kinematics;
+pub mod numeric;
+pub mod profile;
+pub mod specs;
+pub mod units;
+
+pub use error::ModelError;
+pub use kinematics::Kinematics;

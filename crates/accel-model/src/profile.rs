@@ -1,0 +1,182 @@
+//! The maximum acceleration against speed on a constant grade: the dynamics model's
+//! `a(v) = (F(v) − R(v, G))/M` (Eq 20, 26, 29), sampled for simulators that take a
+//! speed-dependent acceleration limit (SUMO's `speedTable`/`maxAccelProfile`).
+
+use crate::dynamics::extended::steady_traction;
+use crate::dynamics::road::Road;
+use crate::dynamics::vehicle::Vehicle;
+use crate::dynamics::{equilibrium_speed_mps, forces, CannotClimb, Limit};
+use crate::error::{check_range, ModelError};
+
+/// Most samples in one profile.
+pub const MAX_POINTS: usize = 10_000;
+
+/// A sampled acceleration profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccelProfile {
+    /// Speeds, m/s, increasing from 0 to the equilibrium speed.
+    pub speed_mps: Vec<f64>,
+    /// Maximum acceleration at each speed, m/s², clipped at 0 (0 at the equilibrium speed).
+    pub accel_mps2: Vec<f64>,
+    /// The equilibrium speed, m/s (the last speed).
+    pub equilibrium_speed_mps: f64,
+    /// The friction-to-power crossover speed, m/s, when below the equilibrium speed (always
+    /// one of the speeds: the profile's kink).
+    pub crossover_speed_mps: Option<f64>,
+}
+
+/// Samples `a(v) = (F(v) − R(v, G))/M` at `0, step, 2·step, …` below `u_f`, at the
+/// crossover speed, and at `u_f` itself (where it is 0). Between samples a simulator
+/// interpolates linearly; the crossover point keeps the kink of Eq 26 exact.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming `speed_step_mps` (in [0.01, 10], at most 10 000 points);
+/// [`ModelError::Unreachable`] naming `grade` when the vehicle cannot climb it.
+///
+/// ```
+/// use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+/// use accel_model::profile::accel_profile;
+/// use accel_model::dynamics::road::Road;
+/// // Table 1: the 1995 Dodge Intrepid.
+/// let v = Vehicle::new(VehicleSpec { power_kw: 120.1, efficiency: 0.68, mass_kg: 2040.0,
+///     tractive_axle_fraction: 0.535, frontal_area_m2: 2.3, drag_coefficient: 0.31,
+///     power_factor: PowerFactor::FULL }).unwrap();
+/// let p = accel_profile(&v, &Road::flat(), 0.0, 0.5).unwrap();
+/// assert_eq!(*p.accel_mps2.last().unwrap(), 0.0);
+/// assert!((p.equilibrium_speed_mps * 3.6 - 192.76).abs() < 0.01);
+/// ```
+pub fn accel_profile(
+    vehicle: &Vehicle,
+    road: &Road,
+    grade: f64,
+    step_mps: f64,
+) -> Result<AccelProfile, ModelError> {
+    check_range("speed_step_mps", step_mps, 0.01, false, 10.0, false)?;
+    let uf = equilibrium_speed_mps(vehicle, road, grade).map_err(|e: CannotClimb| {
+        ModelError::Unreachable {
+            field: "grade".into(),
+            reason: e.to_string(),
+        }
+    })?;
+    let n = (uf / step_mps).ceil() as usize + 2;
+    if n > MAX_POINTS {
+        return Err(ModelError::invalid(
+            "speed_step_mps",
+            format!("{step_mps} m/s up to {uf:.2} m/s would be {n} points, more than {MAX_POINTS}"),
+        ));
+    }
+    let ext = vehicle.extension();
+    let crossover = match ext {
+        None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
+        // Extended physics: the first listed speed that is engine-limited after friction.
+        Some(e) => {
+            let limit = |v: f64| steady_traction(vehicle, road, e, v, grade).forces.limit;
+            (1..n)
+                .map(|i| i as f64 * step_mps)
+                .take_while(|&v| v < uf)
+                .find(|&v| limit(v) == Limit::Power && limit(v - step_mps) == Limit::Friction)
+        }
+    }
+    .filter(|&c| c < uf);
+    let mut speeds: Vec<f64> = (0..n)
+        .map(|i| i as f64 * step_mps)
+        .take_while(|&v| v < uf)
+        .collect();
+    if let Some(c) = crossover {
+        let i = speeds.partition_point(|&v| v < c);
+        if speeds.get(i) != Some(&c) {
+            speeds.insert(i, c);
+        }
+    }
+    speeds.push(uf);
+    let mass = vehicle.spec().mass_kg;
+    let mut accel: Vec<f64> = speeds
+        .iter()
+        .map(|&v| {
+            match ext {
+                None => forces(vehicle, road, v, grade).net_n() / mass,
+                Some(e) => steady_traction(vehicle, road, e, v, grade).accel_mps2,
+            }
+            .max(0.0)
+        })
+        .collect();
+    // At u_f itself F = R to rounding: exactly 0.
+    if let Some(last) = accel.last_mut() {
+        *last = 0.0;
+    }
+    Ok(AccelProfile {
+        speed_mps: speeds,
+        accel_mps2: accel,
+        equilibrium_speed_mps: uf,
+        crossover_speed_mps: crossover,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::grade::GradeProfile;
+    use crate::dynamics::road::RoadSpec;
+    use crate::dynamics::vehicle::{PowerFactor, VehicleSpec};
+    use crate::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
+    use approx::assert_relative_eq;
+
+    /// Table 1: the 1995 Dodge Intrepid.
+    fn intrepid() -> Vehicle {
+        Vehicle::new(VehicleSpec {
+            power_kw: 120.1,
+            efficiency: 0.68,
+            mass_kg: 2040.0,
+            tractive_axle_fraction: 0.535,
+            frontal_area_m2: 2.3,
+            drag_coefficient: 0.31,
+            power_factor: PowerFactor::FULL,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn samples_are_the_dynamics_models_acceleration() {
+        // Each sample equals the acceleration the integrator applies at that speed (γ = 1).
+        let road = Road::new(RoadSpec::with_grade(GradeProfile::Constant(0.03))).unwrap();
+        let p = accel_profile(&intrepid(), &road, 0.03, 0.5).unwrap();
+        let run = simulate(&Scenario {
+            vehicle: intrepid(),
+            road: road.clone(),
+            driver: Driver::default(),
+            simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 1.0 }, 1000).unwrap(),
+        })
+        .unwrap();
+        assert_relative_eq!(
+            p.accel_mps2[0],
+            run.trajectory.accel_mps2[0],
+            max_relative = 1e-12
+        );
+        // Friction-limited start: (9.8066·0.535·2040·0.6 − 9.8066·2040·(1.25e−3·4.575 + 0.03))/2040.
+        let a0 = 9.8066 * 0.535 * 0.6 - 9.8066 * (1.25e-3 * 4.575 + 0.03);
+        assert_relative_eq!(p.accel_mps2[0], a0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn crossover_and_equilibrium_are_table_points() {
+        let p = accel_profile(&intrepid(), &Road::flat(), 0.0, 2.0).unwrap();
+        let c = p.crossover_speed_mps.unwrap();
+        assert!(p.speed_mps.contains(&c));
+        assert_eq!(*p.speed_mps.last().unwrap(), p.equilibrium_speed_mps);
+        assert!(p.speed_mps.windows(2).all(|w| w[1] > w[0]));
+        assert!(p.accel_mps2.iter().all(|&a| a >= 0.0));
+        assert_eq!(
+            accel_profile(&intrepid(), &Road::flat(), 0.0, 0.001)
+                .unwrap_err()
+                .field(),
+            "speed_step_mps"
+        );
+        let steep = Road::new(RoadSpec::with_grade(GradeProfile::Constant(0.45))).unwrap();
+        assert_eq!(
+            accel_profile(&intrepid(), &steep, 0.45, 0.5)
+                .unwrap_err()
+                .field(),
+            "grade"
+        );
+    }
+}

@@ -1,0 +1,362 @@
+//! Vehicles from published specifications (docs/model.md §11): what a brochure gives
+//! (power, empty mass, body, width, height, driven wheels, gearing) turned into the model's
+//! inputs by documented rules, every estimated value reported with its rule.
+//!
+//! Two mappings: [`Physics::Paper`] is the baseline of the development data (η 0.70, static
+//! axle shares, no extension), so that the paper's model can be judged on real cars;
+//! [`Physics::Extended`] adds the effects of [`crate::dynamics::extended`] with the
+//! constants below. The constants are global (nothing per vehicle); how each was chosen and
+//! its physical range is in docs/model.md §11.
+
+use crate::dynamics::extended::{
+    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
+};
+use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use crate::error::{check_range, ModelError};
+
+/// Mass of the driver and fuel added to the empty mass, kg (one 75 kg occupant, the EU
+/// "mass in running order" convention).
+pub const OCCUPANT_KG: f64 = 75.0;
+/// Frontal area over width × height: the body's section fills about 85 % of its bounding
+/// rectangle (wheels, rounded roof and sides).
+pub const FRONTAL_AREA_FILL: f64 = 0.85;
+/// The paper's efficiency: the mean of its Table 1, used by the paper mapping.
+pub const PAPER_EFFICIENCY: f64 = 0.70;
+/// Driveline efficiency of the extended model (gearbox, final drive, accessories), chosen on
+/// the development data within the physical 0.80–0.92.
+pub const DRIVELINE_EFFICIENCY: f64 = 0.85;
+/// Centre-of-gravity height over wheelbase, chosen on the development data within the
+/// physical 0.18–0.27 of passenger cars.
+pub const CG_HEIGHT_TO_WHEELBASE: f64 = 0.25;
+/// The mass factor's base `δ_0` (Wong: 1.04, the wheels and the driveline).
+pub const MASS_FACTOR_BASE: f64 = 1.04;
+/// The engine's share per overall ratio squared, `k` of `δ = δ_0 + k·(i_g·i_f)²` (Wong:
+/// 0.0025 for the cars of the 1970s; lighter flywheels give less), chosen on the development
+/// data within 0.0005–0.0025.
+pub const MASS_FACTOR_PER_RATIO2: f64 = 0.001;
+/// Launch engine speed over rated speed (clutch or converter slipping near peak torque).
+pub const LAUNCH_RPM_FRACTION: f64 = 0.7;
+/// Highest engine speed over rated speed, petrol (the limiter a little above rated power).
+pub const MAX_RPM_FRACTION_PETROL: f64 = 1.05;
+/// Highest engine speed over rated speed, diesel (rated power well below the limiter).
+pub const MAX_RPM_FRACTION_DIESEL: f64 = 1.2;
+/// Traction interruption per shift, manual gearbox, s.
+pub const SHIFT_TIME_MANUAL_S: f64 = 0.3;
+/// Traction interruption per shift, automatic (torque converter or dual clutch), s.
+pub const SHIFT_TIME_AUTOMATIC_S: f64 = 0.1;
+
+/// Which model a vehicle runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Physics {
+    /// The paper's model, bit for bit.
+    Paper,
+    /// The paper's model with the extensions of docs/model.md §10.
+    Extended,
+}
+
+/// A body type, for the drag coefficient.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Body {
+    /// Hatchback, 0.30.
+    Hatchback,
+    /// Sedan (saloon), 0.27.
+    Sedan,
+    /// Station wagon (estate), 0.28.
+    Stationwagon,
+    /// SUV or crossover, 0.35.
+    SuvCrossover,
+    /// MPV (people carrier), 0.30.
+    Mpv,
+    /// Cabriolet, 0.28.
+    Cabriolet,
+    /// Coupé, 0.27.
+    Coupe,
+}
+
+impl Body {
+    /// The drag coefficient by body (the table co2mpas-driver uses).
+    pub fn drag_coefficient(self) -> f64 {
+        match self {
+            Self::Hatchback | Self::Mpv => 0.30,
+            Self::Sedan | Self::Coupe => 0.27,
+            Self::Stationwagon | Self::Cabriolet => 0.28,
+            Self::SuvCrossover => 0.35,
+        }
+    }
+}
+
+/// Fuel: the shape of the full-load curve and the limiter's margin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fuel {
+    /// Spark ignition.
+    Petrol,
+    /// Compression ignition.
+    Diesel,
+}
+
+/// Gearbox: the shift time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transmission {
+    /// Manual.
+    Manual,
+    /// Automatic (torque converter, dual clutch, automated).
+    Automatic,
+}
+
+/// What a brochure gives, unchecked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PublishedSpecs {
+    /// Rated engine power, kW.
+    pub power_kw: f64,
+    /// Empty mass, kg.
+    pub empty_mass_kg: f64,
+    /// Body type.
+    pub body: Body,
+    /// Width, m.
+    pub width_m: f64,
+    /// Height, m.
+    pub height_m: f64,
+    /// The driven wheels.
+    pub driven: DrivenAxle,
+    /// Fuel.
+    pub fuel: Fuel,
+    /// Gearbox.
+    pub transmission: Transmission,
+    /// Gearing, if known: ratios, final drive, dynamic wheel radius (m), rated rpm.
+    pub gearing: Option<GearingFigures>,
+    /// Peak engine torque, N·m, if known.
+    pub max_torque_nm: Option<f64>,
+}
+
+/// The gearing figures of a brochure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearingFigures {
+    /// Gear ratios, first gear first.
+    pub gear_ratios: Vec<f64>,
+    /// Final drive ratio.
+    pub final_drive: f64,
+    /// Dynamic rolling radius, m.
+    pub wheel_radius_m: f64,
+    /// Engine speed at rated power, rpm.
+    pub rated_rpm: f64,
+}
+
+/// A value the service estimated, with the rule it used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// The input's name (`mass_kg`, `drag_coefficient`, ...).
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The rule, for people.
+    pub rule: &'static str,
+}
+
+/// The static share of the weight on the driven axle: 0.60 front, 0.55 rear, 1 all-wheel
+/// (front-engined cars carry 58–63 % on the front axle; rear-driven ones are 50:50 front-
+/// engined to 60 % rear mid-/rear-engined, 0.55 their middle).
+pub fn driven_axle_share(driven: DrivenAxle, physics: Physics) -> f64 {
+    match (driven, physics) {
+        (DrivenAxle::Front, _) => 0.60,
+        (DrivenAxle::Rear, Physics::Paper) => 0.45,
+        (DrivenAxle::Rear, Physics::Extended) => 0.55,
+        (DrivenAxle::All, _) => 1.0,
+    }
+}
+
+/// The extension a vehicle gets under the extended physics from what is known of it.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming a gearing field out of range.
+pub fn default_extension(
+    driven: DrivenAxle,
+    fuel: Fuel,
+    transmission: Transmission,
+    gearing: Option<&GearingFigures>,
+    max_torque_nm: Option<f64>,
+) -> Result<ExtensionSpec, ModelError> {
+    let gearing = match gearing {
+        None => None,
+        Some(g) => {
+            let (curve, max_fraction) = match fuel {
+                Fuel::Petrol => (EngineCurve::Petrol, MAX_RPM_FRACTION_PETROL),
+                Fuel::Diesel => (EngineCurve::Diesel, MAX_RPM_FRACTION_DIESEL),
+            };
+            check_range(
+                "gearing/rated_rpm",
+                g.rated_rpm,
+                1000.0,
+                false,
+                20000.0,
+                false,
+            )?;
+            Some(
+                Gearing::new(GearingSpec {
+                    gear_ratios: g.gear_ratios.clone(),
+                    final_drive: g.final_drive,
+                    wheel_radius_m: g.wheel_radius_m,
+                    rated_rpm: g.rated_rpm,
+                    max_rpm: max_fraction * g.rated_rpm,
+                    launch_rpm: LAUNCH_RPM_FRACTION * g.rated_rpm,
+                    curve,
+                    max_torque_nm,
+                })
+                .map_err(|e| e.within("gearing"))?,
+            )
+        }
+    };
+    Ok(ExtensionSpec {
+        axle: driven,
+        cg_height_to_wheelbase: CG_HEIGHT_TO_WHEELBASE,
+        mass_factor_base: MASS_FACTOR_BASE,
+        mass_factor_per_ratio2: if gearing.is_some() {
+            MASS_FACTOR_PER_RATIO2
+        } else {
+            0.0
+        },
+        gearing,
+        shift_time_s: match transmission {
+            Transmission::Manual => SHIFT_TIME_MANUAL_S,
+            Transmission::Automatic => SHIFT_TIME_AUTOMATIC_S,
+        },
+    })
+}
+
+/// The model inputs for published specs under `physics` (without the extension), with
+/// every estimated value.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming the spec out of range (`empty_mass_kg`, `width_m`, ...).
+pub fn base_from_specs(
+    specs: &PublishedSpecs,
+    physics: Physics,
+) -> Result<(VehicleSpec, Vec<Estimate>), ModelError> {
+    check_range("power_kw", specs.power_kw, 0.0, true, 5000.0, false)?;
+    check_range(
+        "empty_mass_kg",
+        specs.empty_mass_kg,
+        10.0,
+        false,
+        99_000.0,
+        false,
+    )?;
+    check_range("width_m", specs.width_m, 0.5, false, 3.0, false)?;
+    check_range("height_m", specs.height_m, 0.5, false, 4.5, false)?;
+    let mass_kg = specs.empty_mass_kg + OCCUPANT_KG;
+    let frontal_area_m2 = FRONTAL_AREA_FILL * specs.width_m * specs.height_m;
+    let drag_coefficient = specs.body.drag_coefficient();
+    let tractive_axle_fraction = driven_axle_share(specs.driven, physics);
+    let efficiency = match physics {
+        Physics::Paper => PAPER_EFFICIENCY,
+        Physics::Extended => DRIVELINE_EFFICIENCY,
+    };
+    let estimates = vec![
+        Estimate {
+            field: "mass_kg",
+            value: mass_kg,
+            rule: "empty mass + 75 kg (driver and fuel)",
+        },
+        Estimate {
+            field: "frontal_area_m2",
+            value: frontal_area_m2,
+            rule: "0.85 × width × height",
+        },
+        Estimate {
+            field: "drag_coefficient",
+            value: drag_coefficient,
+            rule: "by body: hatchback/MPV 0.30, sedan/coupé 0.27, station wagon/cabriolet 0.28, SUV/crossover 0.35",
+        },
+        Estimate {
+            field: "tractive_axle_fraction",
+            value: tractive_axle_fraction,
+            rule: match physics {
+                Physics::Paper => "static share by driven wheels: front 0.60, rear 0.45, all 1.0 (the baseline mapping)",
+                Physics::Extended => "static share by driven wheels: front 0.60, rear 0.55, all 1.0",
+            },
+        },
+        Estimate {
+            field: "efficiency",
+            value: efficiency,
+            rule: match physics {
+                Physics::Paper => "0.70, the mean of the paper's Table 1",
+                Physics::Extended => "driveline efficiency 0.85 (gearbox, final drive, accessories)",
+            },
+        },
+    ];
+    let spec = VehicleSpec {
+        power_kw: specs.power_kw,
+        efficiency,
+        mass_kg,
+        tractive_axle_fraction,
+        frontal_area_m2,
+        drag_coefficient,
+        power_factor: PowerFactor::FULL,
+    };
+    Ok((spec, estimates))
+}
+
+/// The model vehicle for published specs under `physics`, with every estimated value.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming the spec out of range (`empty_mass_kg`, `gearing/...`).
+pub fn vehicle_from_specs(
+    specs: &PublishedSpecs,
+    physics: Physics,
+) -> Result<(Vehicle, Vec<Estimate>), ModelError> {
+    let (spec, mut estimates) = base_from_specs(specs, physics)?;
+    let vehicle = Vehicle::new(spec)?;
+    let vehicle = match physics {
+        Physics::Paper => vehicle,
+        Physics::Extended => {
+            let ext = default_extension(
+                specs.driven,
+                specs.fuel,
+                specs.transmission,
+                specs.gearing.as_ref(),
+                specs.max_torque_nm,
+            )?;
+            estimates.extend(extension_estimates(&ext));
+            vehicle.with_extension(Extension::new(ext)?)
+        }
+    };
+    Ok((vehicle, estimates))
+}
+
+/// The estimated values of a default extension, for the answer.
+pub fn extension_estimates(ext: &ExtensionSpec) -> Vec<Estimate> {
+    let mut out = vec![
+        Estimate {
+            field: "physics/cg_height_to_wheelbase",
+            value: ext.cg_height_to_wheelbase,
+            rule: "0.25, centre-of-gravity height over wheelbase of passenger cars",
+        },
+        Estimate {
+            field: "physics/mass_factor",
+            value: ext.mass_factor_base,
+            rule: "1.04, wheels and driveline (Wong)",
+        },
+        Estimate {
+            field: "physics/shift_time_s",
+            value: ext.shift_time_s,
+            rule: "by gearbox: manual 0.3 s, automatic 0.1 s",
+        },
+    ];
+    if let Some(g) = &ext.gearing {
+        out.push(Estimate {
+            field: "physics/mass_factor_per_ratio2",
+            value: ext.mass_factor_per_ratio2,
+            rule: "0.001 per overall ratio squared (the engine's rotating inertia)",
+        });
+        out.push(Estimate {
+            field: "gearing/max_rpm",
+            value: g.max_rpm(),
+            rule: "rated rpm × 1.05 (petrol) or × 1.2 (diesel)",
+        });
+        out.push(Estimate {
+            field: "gearing/launch_rpm",
+            value: g.launch_rpm(),
+            rule: "rated rpm × 0.7",
+        });
+    }
+    out
+}
