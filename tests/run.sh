@@ -14,15 +14,22 @@ cd "$(dirname "$0")/.."
 # shellcheck source=tests/setup.sh
 source tests/setup.sh
 
-# The architecture: imports only go down, no cycle between files.
+# The architecture: imports only go down, no cycle between files (re-exports followed; the
+# checker first shown to fail on planted cycles); the physics crate builds on no HTTP, async
+# or JSON crate.
+python3 tests/arch/imports.py --self-test
 python3 tests/arch/imports.py
+if cargo tree -p accel-model -e normal --prefix none --locked | grep -E '^(axum|hyper|tokio|tower|serde_json) '; then
+  echo "FAIL the physics crate depends on an HTTP, async or JSON crate"
+  exit 1
+fi
 # The Kubernetes manifests, validated offline and held to the service's settings.
 bash tests/deploy/run.sh
 # The OpenAPI document through Redocly (recommended) and Spectral (spectral:oas): no error,
 # no warning.
 bash tests/contract/lint.sh
 
-cargo test --locked
+cargo test --workspace --locked
 
 export ACCEL_BIND=${ACCEL_BIND:-127.0.0.1:8080}
 BASE="http://$ACCEL_BIND"

@@ -1,7 +1,7 @@
 //! Equilibrium speed (§3): the speed `u_f` at which `F(u) = R(u)` on a constant grade, and
 //! the criteria that say when a run has reached it.
 
-use super::forces::forces;
+use super::forces::{forces, CannotClimb};
 use super::road::Road;
 use super::vehicle::Vehicle;
 use crate::error::{check_range, ModelError};
@@ -10,19 +10,6 @@ use crate::units::mps_to_kmh;
 
 /// The default criterion's threshold: the first step with |acceleration| below this, m/s².
 pub const DEFAULT_ACCEL_THRESHOLD_MPS2: f64 = 0.005;
-
-/// The vehicle cannot climb the grade: at rest, friction-limited traction does not exceed the
-/// resistance.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("the vehicle cannot climb a {grade_percent:.4} % grade: at rest its tractive force {tractive_n:.1} N does not exceed the resistance {resistance_n:.1} N")]
-pub struct CannotClimb {
-    /// The grade, percent.
-    pub grade_percent: f64,
-    /// Tractive force at rest (the friction limit), N.
-    pub tractive_n: f64,
-    /// Resistance at rest, N.
-    pub resistance_n: f64,
-}
 
 /// The equilibrium speed `u_f` (m/s) on a constant `grade` (fraction): the unique root of
 /// `F(v) − R(v)` for `v > 0`, which strictly decreases there (Eq 26, 29), found by

@@ -46,6 +46,19 @@ impl Forces {
     }
 }
 
+/// The vehicle cannot climb the grade: at rest, friction-limited traction does not exceed the
+/// resistance.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("the vehicle cannot climb a {grade_percent:.4} % grade: at rest its tractive force {tractive_n:.1} N does not exceed the resistance {resistance_n:.1} N")]
+pub struct CannotClimb {
+    /// The grade, percent.
+    pub grade_percent: f64,
+    /// Tractive force at rest (the friction limit), N.
+    pub tractive_n: f64,
+    /// Resistance at rest, N.
+    pub resistance_n: f64,
+}
+
 /// Tractive force and the three resistance parts at `speed_mps` on grade `grade` (fraction).
 ///
 /// ```

@@ -2,13 +2,16 @@
 
 use super::driver::{alpha_for_step, Driver};
 use super::equilibrium::equilibrium_speed_mps;
-use super::extended::{traction, Extension, ShiftState};
-use super::forces::{forces, Forces};
+use super::extended::traction::Geared;
+use super::extended::ShiftState;
+use super::forces::CannotClimb;
 use super::grade::GradeProfile;
+use super::propulsion::{Paper, Propulsion};
 use super::road::Road;
-use super::run::{step_time, Record, Run, StopReason, Summary, Trajectory};
+use super::run::{step_time, Record, Run, StopReason, Summary};
 use super::simulation::{steps_for_time, Simulation, StopCondition};
-use super::tally::Tally;
+use super::step::step;
+use super::tally::{Tally, WithColumns};
 use super::vehicle::Vehicle;
 use crate::cancel;
 use crate::error::ModelError;
@@ -55,16 +58,16 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// assert!(run.summary.final_speed_mps * 3.6 > 190.0);
 /// ```
 pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
-    let mut trajectory = Trajectory::default();
-    let summary = run_into(s, &mut trajectory)?;
+    let mut rows = WithColumns::new();
+    let summary = run_into(s, &mut rows)?;
     Ok(Run {
-        trajectory,
+        trajectory: rows.trajectory,
         summary,
     })
 }
 
 /// The run of [`simulate`] without its columns: its summary, and where each of
-/// `speeds_mps` was first reached (as [`Trajectory::first_reaching`] finds it). The same
+/// `speeds_mps` was first reached (as [`super::Trajectory::first_reaching`] finds it). The same
 /// steps, none of the columns' memory: for answers that need no columns.
 ///
 /// # Errors
@@ -87,10 +90,6 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
     // u_f where the profile ends (§3): the summary reports it, and the speed-based criteria
     // and targets need it.
     let end_equilibrium = equilibrium_speed_mps(vehicle, road, grade_profile.end_grade());
-    let unreachable = |field: &str, reason: String| ModelError::Unreachable {
-        field: field.to_owned(),
-        reason,
-    };
 
     // What the stop condition needs to know before the run.
     let mut time_steps = usize::MAX;
@@ -133,35 +132,102 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
     .min(sim.max_steps() + 1);
     out.start(capacity, dt, extension.is_some());
     let steps = Steps {
-        vehicle,
-        road,
         grade_profile,
         dt,
-        gamma,
-        gamma_over_m,
-        extension,
         alpha,
         initial_speed_mps: sim.initial_speed_mps(),
         max_steps: sim.max_steps(),
     };
-    // The stop condition chosen once, not matched at each step: a loop for each.
-    let no_check = |_: f64| Ok(());
-    let stop = match sim.until() {
-        StopCondition::Time { .. } => steps.run(
+    let until = Until {
+        condition: sim.until(),
+        time_steps,
+        target,
+        end_x,
+        end_equilibrium,
+        criterion_equilibrium_mps,
+    };
+    // The traction chosen once, not matched at each step: a loop for each.
+    let stop = match extension {
+        None => until.run(
+            &steps,
             out,
-            |k, _, _, _, _| k >= time_steps,
-            StopReason::Time,
-            no_check,
+            Paper {
+                vehicle,
+                road,
+                gamma_over_m,
+            },
         ),
-        StopCondition::Distance { .. } => steps.run(
+        Some(ext) => until.run(
+            &steps,
             out,
-            |_, x, _, _, _| x >= target,
-            StopReason::Distance,
-            no_check,
+            Geared {
+                vehicle,
+                road,
+                ext,
+                gamma,
+                shift: ShiftState::default(),
+            },
         ),
-        StopCondition::Speed { speed_kmh } => {
-            let mut checked_end = false;
-            steps.run(
+    }?;
+    let crossover = match extension {
+        None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
+        // Extended physics (docs/model.md §10): where the run first turns from the friction
+        // limit to the engine's.
+        Some(_) => out.friction_to_power_mps(),
+    };
+    Ok(out.summary(stop, crossover, end_equilibrium.ok()))
+}
+
+/// A stop condition the vehicle cannot meet, at `field`.
+fn unreachable(field: &str, reason: String) -> ModelError {
+    ModelError::Unreachable {
+        field: field.to_owned(),
+        reason,
+    }
+}
+
+/// The stop condition and what it needs, known before the run.
+struct Until {
+    condition: StopCondition,
+    time_steps: usize,
+    target: f64,
+    end_x: f64,
+    end_equilibrium: Result<f64, CannotClimb>,
+    criterion_equilibrium_mps: Option<f64>,
+}
+
+impl Until {
+    /// The run's steps under `propulsion` until this condition: one loop for each condition.
+    #[inline(always)]
+    fn run<R: Record, P: Propulsion>(
+        &self,
+        steps: &Steps,
+        out: &mut R,
+        propulsion: P,
+    ) -> Result<StopReason, ModelError> {
+        let (time_steps, target, end_x) = (self.time_steps, self.target, self.end_x);
+        let (end_equilibrium, criterion_equilibrium_mps) =
+            (self.end_equilibrium, self.criterion_equilibrium_mps);
+        let no_check = |_: f64| Ok(());
+        match self.condition {
+            StopCondition::Time { .. } => steps.run(
+                propulsion,
+                out,
+                |k, _, _, _, _| k >= time_steps,
+                StopReason::Time,
+                no_check,
+            ),
+            StopCondition::Distance { .. } => steps.run(
+                propulsion,
+                out,
+                |_, x, _, _, _| x >= target,
+                StopReason::Distance,
+                no_check,
+            ),
+            StopCondition::Speed { speed_kmh } => {
+                let mut checked_end = false;
+                steps.run(
+                propulsion,
                 out,
                 |_, _, v, _, _| v >= target,
                 StopReason::Speed,
@@ -186,33 +252,23 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
                     Ok(())
                 },
             )
+            }
+            // Not during a shift: the engine is off, not in balance.
+            StopCondition::Equilibrium(c) => steps.run(
+                propulsion,
+                out,
+                |_, _, v, a, shifting| !shifting && c.is_met(a, v, criterion_equilibrium_mps),
+                StopReason::Equilibrium,
+                no_check,
+            ),
         }
-        // Not during a shift: the engine is off, not in balance.
-        StopCondition::Equilibrium(c) => steps.run(
-            out,
-            |_, _, v, a, shifting| !shifting && c.is_met(a, v, criterion_equilibrium_mps),
-            StopReason::Equilibrium,
-            no_check,
-        ),
-    }?;
-    let crossover = match extension {
-        None => vehicle.crossover_speed_mps(road.spec().friction_coefficient),
-        // Extended physics (docs/model.md §10): where the run first turns from the friction
-        // limit to the engine's.
-        Some(_) => out.friction_to_power_mps(),
-    };
-    Ok(out.summary(stop, crossover, end_equilibrium.ok()))
+    }
 }
 
 /// What each step of a run reads.
 struct Steps<'a> {
-    vehicle: &'a Vehicle,
-    road: &'a Road,
     grade_profile: &'a GradeProfile,
     dt: f64,
-    gamma: f64,
-    gamma_over_m: f64,
-    extension: Option<&'a Extension>,
     alpha: Option<f64>,
     initial_speed_mps: f64,
     max_steps: usize,
@@ -222,15 +278,15 @@ impl Steps<'_> {
     /// The steps, each row given to `out`, until `met(k, x, v, a, shifting)` holds (then
     /// `reason`) or the vehicle cannot move; `after(x)` checks each row that does not stop.
     #[inline(always)]
-    fn run<R: Record>(
+    fn run<R: Record, P: Propulsion>(
         &self,
+        mut propulsion: P,
         out: &mut R,
         met: impl Fn(usize, f64, f64, f64, bool) -> bool,
         reason: StopReason,
         mut after: impl FnMut(f64) -> Result<(), ModelError>,
     ) -> Result<StopReason, ModelError> {
-        let (vehicle, road, dt) = (self.vehicle, self.road, self.dt);
-        let mut shift = ShiftState::default();
+        let dt = self.dt;
         let (mut x, mut v) = (0.0_f64, self.initial_speed_mps);
         let mut smoothed = 0.0_f64;
         // The grade of a constant profile, read once (the lookup was not inlined: 3 % of a run).
@@ -243,7 +299,7 @@ impl Steps<'_> {
                 return Err(ModelError::Cancelled);
             }
             // Only a record of every row and the shifts read each step's time.
-            let t = if R::TIMES || self.extension.is_some() {
+            let t = if R::TIMES || P::READS_TIME {
                 step_time(k, dt)
             } else {
                 0.0
@@ -252,18 +308,7 @@ impl Steps<'_> {
                 Some(g) => g,
                 None => self.grade_profile.grade_at(x),
             };
-            let (f, raw, shifting) = match self.extension {
-                None => {
-                    let (f, raw) = paper_accel(vehicle, road, v, grade, self.gamma_over_m);
-                    (f, raw, false)
-                }
-                Some(e) => {
-                    shift.select(e, vehicle.spec().power_kw, v, t);
-                    let shifting = shift.is_shifting(t);
-                    let step = traction::traction(vehicle, road, e, &shift, shifting, v, grade);
-                    (step.forces, self.gamma * step.accel_mps2, shifting)
-                }
-            };
+            let (f, raw, shifting) = propulsion.at(v, grade, t);
             let a = smooth(self.alpha, raw, &mut smoothed);
             out.push(k, t, x, v, a, grade, &f);
             if v <= 0.0 && raw <= 0.0 && a <= 0.0 {
@@ -273,25 +318,10 @@ impl Steps<'_> {
                 return Ok(reason);
             }
             after(x)?;
-            v = (v + a * dt).max(0.0); // Eq 24; the speed never goes below 0.
-            x += v * dt; // Eq 25, with the new speed.
+            (x, v) = step(x, v, a, dt); // Eq 24–25
         }
         Err(step_limit(self.max_steps))
     }
-}
-
-/// The forces at a state of the paper's model and the acceleration `γ·(F − R)/M` they give
-/// (Eq 26, 29, 33), `gamma_over_m` being `γ/M`.
-#[inline(always)]
-fn paper_accel(
-    vehicle: &Vehicle,
-    road: &Road,
-    v: f64,
-    grade: f64,
-    gamma_over_m: f64,
-) -> (Forces, f64) {
-    let f = forces(vehicle, road, v, grade);
-    (f, gamma_over_m * f.net_n())
 }
 
 /// The acceleration that drives the step: `raw`, or with smoothing `α·raw + (1 − α)·ã`

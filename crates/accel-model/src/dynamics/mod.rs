@@ -8,7 +8,9 @@
 //! - [`equilibrium`]: the equilibrium speed `u_f` where `F = R` (§3) and when a run has
 //!   reached it;
 //! - [`simulation`]: how a run is integrated and when it stops;
-//! - [`integrate`]: the paper's explicit step (Eq 24–25) from a scenario to a [`Run`];
+//! - `propulsion`: the paper's or the extended traction, one interface for the step loop;
+//! - [`step`]: the paper's explicit step (Eq 24–25), the one update every run makes;
+//! - [`integrate`]: that step from a scenario to a [`Run`];
 //! - [`run`]: what a run holds: its columns and its summary;
 //! - [`tally`]: a run's summary kept step by step, without its columns;
 //! - [`extended`]: physics beyond the paper, opt-in (docs/model.md §10);
@@ -21,18 +23,20 @@ pub mod extended;
 pub mod forces;
 pub mod grade;
 pub mod integrate;
+mod propulsion;
 pub mod road;
 pub mod run;
 pub mod side_by_side;
 pub mod simulation;
 pub mod spline;
+pub mod step;
 pub mod tally;
 pub mod time_to_equilibrium;
 pub mod vehicle;
 
 pub use driver::{alpha_for_step, Driver, PAPER_DT_S};
-pub use equilibrium::{equilibrium_speed_mps, CannotClimb, EquilibriumCriterion};
-pub use forces::{forces, Forces, Limit};
+pub use equilibrium::{equilibrium_speed_mps, EquilibriumCriterion};
+pub use forces::{forces, CannotClimb, Forces, Limit};
 pub use integrate::{simulate, simulate_summary, Scenario};
 pub use run::{Run, StopReason, Summary, Trajectory};
 pub use side_by_side::equilibria;

@@ -2,7 +2,6 @@
 
 use super::forces::{Forces, Limit};
 use crate::numeric::round_half_away;
-use crate::units::kmh_to_mps;
 
 /// Why a run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -163,36 +162,6 @@ pub struct Run {
 }
 
 impl Trajectory {
-    /// The summary of a run that stopped for `stop`, with the vehicle's crossover and
-    /// equilibrium speeds on this road (known before the run).
-    pub(super) fn summarise(
-        &self,
-        stop: StopReason,
-        crossover_speed_mps: Option<f64>,
-        equilibrium_speed_mps: Option<f64>,
-    ) -> Summary {
-        let n = self.len();
-        let top = self.speed_mps.iter().copied().fold(0.0, f64::max);
-        let peak = self
-            .accel_mps2
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        Summary {
-            stop,
-            rows: n,
-            duration_s: self.t_s[n - 1],
-            distance_m: self.x_m[n - 1],
-            final_speed_mps: self.speed_mps[n - 1],
-            top_speed_mps: top,
-            peak_accel_mps2: peak,
-            to_60_kmh: self.first_reaching(kmh_to_mps(60.0)),
-            to_100_kmh: self.first_reaching(kmh_to_mps(100.0)),
-            crossover_speed_mps,
-            equilibrium_speed_mps,
-        }
-    }
-
     /// `(t, x)` where the speed first reaches `v` (m/s), interpolated linearly between rows.
     pub fn first_reaching(&self, v: f64) -> Option<(f64, f64)> {
         if self.speed_mps.first().is_some_and(|&s| s >= v) {

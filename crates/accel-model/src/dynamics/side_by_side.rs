@@ -11,6 +11,7 @@ use super::forces::NetForce;
 use super::grade::GradeProfile;
 use super::integrate::{step_limit, Scenario};
 use super::run::{step_time, StopReason};
+use super::step::step;
 use super::time_to_equilibrium::{equilibrium, Equilibrium, Start};
 use super::EquilibriumCriterion;
 use crate::cancel;
@@ -89,9 +90,7 @@ impl Lanes {
         for i in 0..LANES {
             let f = &self.f[i];
             a[i] = f.gamma_over_m * f.net.net_n(self.v[i]);
-            let next = (self.v[i] + a[i] * f.dt).max(0.0); // Eq 24
-            v[i] = next;
-            x[i] = self.x[i] + next * f.dt; // Eq 25
+            (x[i], v[i]) = step(self.x[i], self.v[i], a[i], f.dt); // Eq 24–25
             let (cannot, met) = Self::ends(self.v[i], a[i], f.below);
             stop |= self.active[i] & (cannot | met);
         }

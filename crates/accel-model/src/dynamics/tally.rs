@@ -1,6 +1,6 @@
-//! A run's summary without its columns: what [`Trajectory::summarise`] reads, kept step by
-//! step. For answers that need no columns (the equilibrium's `t_f`, a summary view, a fleet
-//! row), the same run at none of the columns' memory.
+//! A run's summary, kept step by step: the one summary of every run, with its columns
+//! ([`WithColumns`]) or without them (the equilibrium's `t_f`, a summary view, a fleet row:
+//! the same run at none of the columns' memory).
 
 use super::forces::{Forces, Limit};
 use super::run::{step_time, Record, StopReason, Summary, Trajectory};
@@ -8,8 +8,8 @@ use crate::units::kmh_to_mps;
 
 /// The running summary of a run: row count, the last row, the highest speed and
 /// acceleration, where given speeds were first reached, the first turn from the friction
-/// limit to the engine's. Fed the same rows as a [`Trajectory`], it gives the same
-/// [`Summary`] (a test holds them equal).
+/// limit to the engine's. Its first times at each speed are those of
+/// [`Trajectory::first_reaching`] on the same rows (a test holds them equal).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tally {
     rows: usize,
@@ -89,7 +89,8 @@ impl Tally {
         self.reached.get(i + 2).copied().flatten()
     }
 
-    /// The summary, as [`Trajectory::summarise`] gives it for the same rows.
+    /// The summary of a run that stopped for `stop`, with the vehicle's crossover and
+    /// equilibrium speeds on this road (known before the run).
     pub(super) fn summarise(
         &self,
         stop: StopReason,
@@ -152,26 +153,45 @@ impl Record for Tally {
     }
 }
 
-impl Record for Trajectory {
+/// A run's columns and its tally: every row kept, and the summary made by the tally, the
+/// same one a run without columns makes.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct WithColumns {
+    /// The rows.
+    pub trajectory: Trajectory,
+    /// What the summary reads.
+    pub tally: Tally,
+}
+
+impl WithColumns {
+    /// Nothing recorded yet.
+    pub fn new() -> Self {
+        Self {
+            trajectory: Trajectory::default(),
+            tally: Tally::new(&[]),
+        }
+    }
+}
+
+impl Record for WithColumns {
     const TIMES: bool = true;
 
-    fn start(&mut self, rows: usize, _dt: f64, _track_limits: bool) {
-        *self = Trajectory::with_capacity(rows);
+    fn start(&mut self, rows: usize, dt: f64, track_limits: bool) {
+        self.trajectory = Trajectory::with_capacity(rows);
+        self.tally.start(rows, dt, track_limits);
     }
 
     #[inline]
-    fn push(&mut self, _k: usize, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces) {
-        Trajectory::push(self, t, x, v, a, grade, f);
+    fn push(&mut self, k: usize, t: f64, x: f64, v: f64, a: f64, grade: f64, f: &Forces) {
+        self.trajectory.push(t, x, v, a, grade, f);
+        self.tally.push(k, t, x, v, a, grade, f);
     }
 
     fn friction_to_power_mps(&self) -> Option<f64> {
-        self.limit
-            .windows(2)
-            .position(|w| w[0] == Limit::Friction && w[1] == Limit::Power)
-            .map(|i| self.speed_mps[i + 1])
+        self.tally.friction_to_power_mps()
     }
 
     fn summary(&self, stop: StopReason, crossover: Option<f64>, uf: Option<f64>) -> Summary {
-        self.summarise(stop, crossover, uf)
+        self.tally.summarise(stop, crossover, uf)
     }
 }

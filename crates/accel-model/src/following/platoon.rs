@@ -33,6 +33,7 @@ use crate::cancel;
 use crate::dynamics::extended::steady_traction;
 use crate::dynamics::forces::forces;
 use crate::dynamics::road::Road;
+use crate::dynamics::step::{next_position, next_speed};
 use crate::dynamics::vehicle::Vehicle;
 use crate::dynamics::{Driver, Scenario};
 use crate::error::ModelError;
@@ -258,7 +259,7 @@ pub fn run_platoon(
         let t_next = round_half_away((k + 1) as f64 * dt * 1e9) / 1e9;
         let under_dynamics = |d: &Dynamics, desired: f64| {
             let a = d.max_accel_mps2(v[0], x[0]);
-            let u = (v[0] + a * dt).max(0.0);
+            let u = next_speed(v[0], a, dt); // Eq 24
             if u > desired {
                 (desired, (desired - v[0]) / dt)
             } else {
@@ -282,7 +283,7 @@ pub fn run_platoon(
             }
         };
         next_v[0] = lv;
-        next_x[0] = x[0] + lv * dt;
+        next_x[0] = next_position(x[0], lv, dt); // Eq 25
         accel[0] = la;
         constraints[0] = Constraint::Leader;
         for (i, f) in followers.iter().enumerate() {
@@ -325,7 +326,7 @@ pub fn run_platoon(
                 c = Constraint::Collision;
             }
             next_v[me] = u.max(0.0);
-            next_x[me] = x_prev + next_v[me] * dt; // Eq 25
+            next_x[me] = next_position(x_prev, next_v[me], dt); // Eq 25
             constraints[me] = c;
             // As the dynamics model reports it when the cap binds (Eq 24's a_n).
             accel[me] = if c == Constraint::Dynamics {

@@ -2,8 +2,8 @@
 //! engine allow together, solved exactly, and the equilibrium speed it gives.
 
 use super::Extension;
-use crate::dynamics::equilibrium::CannotClimb;
-use crate::dynamics::forces::{resistances, Forces, Limit};
+use crate::dynamics::forces::{resistances, CannotClimb, Forces, Limit};
+use crate::dynamics::propulsion::Propulsion;
 use crate::dynamics::road::Road;
 use crate::dynamics::vehicle::Vehicle;
 use crate::units::G_MPS2;
@@ -271,4 +271,32 @@ pub fn extended_equilibrium_speed_mps(
         }
     }
     Ok(hi)
+}
+
+/// The extended physics as a run steps it: the gear chosen and the shift carried from step to
+/// step, the traction of [`traction`], `γ` applied.
+pub(crate) struct Geared<'a> {
+    /// The vehicle.
+    pub vehicle: &'a Vehicle,
+    /// The road.
+    pub road: &'a Road,
+    /// Its extension.
+    pub ext: &'a Extension,
+    /// The driver factor γ (Eq 33).
+    pub gamma: f64,
+    /// The gear engaged and the shift in progress.
+    pub shift: ShiftState,
+}
+
+impl Propulsion for Geared<'_> {
+    const READS_TIME: bool = true;
+
+    #[inline(always)]
+    fn at(&mut self, v: f64, grade: f64, t: f64) -> (Forces, f64, bool) {
+        let (vehicle, ext) = (self.vehicle, self.ext);
+        self.shift.select(ext, vehicle.spec().power_kw, v, t);
+        let shifting = self.shift.is_shifting(t);
+        let step = traction(vehicle, self.road, ext, &self.shift, shifting, v, grade);
+        (step.forces, self.gamma * step.accel_mps2, shifting)
+    }
 }
