@@ -1,6 +1,11 @@
-//! The error responses of the OpenAPI document, shared by the endpoints.
+//! What the endpoints share in the OpenAPI document: the error responses, the answers that
+//! are not JSON, and the parts of answers that more than one endpoint gives (`DomainFit`).
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 use super::error::Problem;
+use accel_model::comparison::fit::DomainErrors;
 
 /// The error responses of the endpoints that take a scenario in a JSON body.
 #[derive(utoipa::IntoResponses)]
@@ -161,4 +166,36 @@ text_bodies! {
     /// Prometheus metrics.
     PrometheusText = "text/plain", false,
         "Prometheus text exposition format 0.0.4";
+}
+
+/// RMSE of a model against the reference in the paper's five domains (`null` where no
+/// reference sample gave the model a finite value).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct DomainFit {
+    /// Speed–distance, km/h.
+    pub speed_distance_kmh: Option<f64>,
+    /// Speed–time, km/h.
+    pub speed_time_kmh: Option<f64>,
+    /// Acceleration–speed, m/s².
+    pub accel_speed_mps2: Option<f64>,
+    /// Acceleration–time, m/s².
+    pub accel_time_mps2: Option<f64>,
+    /// Acceleration–distance, m/s².
+    pub accel_distance_mps2: Option<f64>,
+    /// Reference samples used (those where the model's values are finite).
+    pub points: usize,
+}
+
+impl From<DomainErrors> for DomainFit {
+    fn from(e: DomainErrors) -> Self {
+        let fin = |v: f64| v.is_finite().then_some(v);
+        Self {
+            speed_distance_kmh: fin(e.speed_distance_kmh),
+            speed_time_kmh: fin(e.speed_time_kmh),
+            accel_speed_mps2: fin(e.accel_speed_mps2),
+            accel_time_mps2: fin(e.accel_time_mps2),
+            accel_distance_mps2: fin(e.accel_distance_mps2),
+            points: e.points,
+        }
+    }
 }

@@ -2,6 +2,7 @@
 //! top speed, and what explains them, from one run from rest on a flat road.
 
 use crate::dynamics::equilibrium::equilibrium_speed_mps;
+use crate::dynamics::integrate::simulate_summary_knowing;
 use crate::dynamics::road::Road;
 use crate::dynamics::vehicle::Vehicle;
 use crate::dynamics::{simulate_summary, Driver, Scenario, Simulation, StopCondition};
@@ -34,11 +35,11 @@ pub struct Prediction {
 /// [`ModelError::Unreachable`] when the vehicle cannot move on the road;
 /// [`ModelError::StepLimit`] beyond `max_steps`.
 pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Prediction, ModelError> {
-    let uf = equilibrium_speed_mps(vehicle, road, road.grade().grade_at(0.0)).map_err(|e| {
-        ModelError::Unreachable {
-            field: "vehicle".into(),
-            reason: e.to_string(),
-        }
+    let start_grade = road.grade().grade_at(0.0);
+    let start_equilibrium = equilibrium_speed_mps(vehicle, road, start_grade);
+    let uf = start_equilibrium.map_err(|e| ModelError::Unreachable {
+        field: "vehicle".into(),
+        reason: e.to_string(),
     })?;
     let vmax_kmh = mps_to_kmh(uf);
     let target = if vmax_kmh > 100.0 {
@@ -52,15 +53,19 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
         StopCondition::Speed { speed_kmh: target },
         max_steps,
     )?;
-    let (summary, tally) = simulate_summary(
-        &Scenario {
-            vehicle: vehicle.clone(),
-            road: road.clone(),
-            driver: Driver::default(),
-            simulation,
-        },
-        &[kmh_to_mps(MPH60_KMH)],
-    )?;
+    let scenario = Scenario {
+        vehicle: vehicle.clone(),
+        road: road.clone(),
+        driver: Driver::default(),
+        simulation,
+    };
+    let speeds = [kmh_to_mps(MPH60_KMH)];
+    // On a road of one grade (the fleet's flat road) the run's u_f is this one: solved once.
+    let (summary, tally) = if road.grade().end_grade() == start_grade {
+        simulate_summary_knowing(&scenario, &speeds, start_equilibrium)?
+    } else {
+        simulate_summary(&scenario, &speeds)?
+    };
     let to100 = summary.to_100_kmh;
     Ok(Prediction {
         t0_100_s: to100.map(|(t, _)| t),

@@ -8,7 +8,8 @@
 //! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
 //!   the five-domain goodness of fit (its Figure 3);
 //! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
-//! - [`specs`]: vehicles from published specifications, by documented rules;
+//! - [`specs`]: vehicles from published specifications, by documented rules, and
+//!   [`vocabulary`], the words of a fleet table;
 //! - [`calibration`]: fitting parameters of a scenario to observed runs;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
@@ -26,6 +27,7 @@ pub mod numeric;
 pub mod profile;
 pub mod specs;
 pub mod units;
+pub mod vocabulary;
 
 pub use error::ModelError;
 pub use kinematics::Kinematics;

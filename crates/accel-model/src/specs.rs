@@ -141,6 +141,40 @@ pub struct GearingFigures {
     pub rated_rpm: f64,
 }
 
+impl GearingFigures {
+    /// The gearing of a table's row: its ratios, dynamic rolling radius (mm) and rated rpm,
+    /// and its final drive — given, or else from the engine speed at 120 km/h in top gear,
+    /// `i_f = (2π·n_120/60)·r / (v_120·i_top)` (v_120 = 120/3.6 m/s); none without either
+    /// (or without a ratio).
+    ///
+    /// ```
+    /// use accel_model::specs::GearingFigures;
+    /// // 3000 rpm at 120 km/h in a 0.8 top gear on a 0.3 m wheel: i_f = 314.159·0.3/33.333/0.8.
+    /// let g = GearingFigures::from_table(vec![3.5, 0.8], 300.0, 6000.0, None, Some(3000.0)).unwrap();
+    /// assert!((g.final_drive - 3.534_291_7).abs() < 1e-6);
+    /// ```
+    pub fn from_table(
+        gear_ratios: Vec<f64>,
+        r_dyn_mm: f64,
+        rated_rpm: f64,
+        final_drive: Option<f64>,
+        rpm_at_120kmh: Option<f64>,
+    ) -> Option<Self> {
+        let radius = r_dyn_mm / 1000.0;
+        let top = *gear_ratios.last()?;
+        let final_drive = final_drive.or_else(|| {
+            rpm_at_120kmh
+                .map(|n120| n120 * 2.0 * std::f64::consts::PI / 60.0 * radius / (120.0 / 3.6) / top)
+        })?;
+        Some(Self {
+            gear_ratios,
+            final_drive,
+            wheel_radius_m: radius,
+            rated_rpm,
+        })
+    }
+}
+
 /// A value the service estimated, with the rule it used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {

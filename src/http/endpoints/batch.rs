@@ -221,6 +221,26 @@ async fn route(router: Router, call: Call) -> Bytes {
     }
 }
 
+/// Which endpoint's own code answers a call, from its query.
+enum Kind {
+    /// `POST /v1/equilibrium` (no query).
+    Equilibrium,
+    /// `POST /v1/trajectories?view=summary…`: the speeds and decimals of its query.
+    Summary(Vec<f64>, Option<u8>),
+}
+
+/// The endpoints whose own code answers a batch's calls without the router: the path, and
+/// the reading of its query that says whether this call is one (none: through the router).
+const DIRECT: [(&str, fn(Option<&str>) -> Option<Kind>); 2] = [
+    (equilibrium::PATH, |query| {
+        query.is_none().then_some(Kind::Equilibrium)
+    }),
+    (trajectories::PATH, |query| {
+        let (speeds, decimals) = trajectories::summary_query(query?)?;
+        Some(Kind::Summary(speeds, decimals))
+    }),
+];
+
 /// A call answered by its endpoint's own code, without the router.
 enum Direct {
     /// `POST /v1/equilibrium`.
@@ -248,11 +268,8 @@ impl Direct {
             return None;
         }
         let uri: Uri = call.url.parse().ok()?;
-        let summary = match (uri.path(), uri.query()) {
-            ("/v1/equilibrium", None) => None,
-            ("/v1/trajectories", Some(q)) => Some(trajectories::summary_query(q)?),
-            _ => return None,
-        };
+        let (_, kind) = DIRECT.iter().find(|(path, _)| *path == uri.path())?;
+        let kind = kind(uri.query())?;
         let body = call.body.as_ref()?;
         // The router is sent the body written compactly: no longer than 24 bytes for each
         // byte of the text it was read from (a number token of n ≥ 1 bytes is written in at
@@ -267,9 +284,9 @@ impl Direct {
         }
         // Its arrays were checked with the item's (`parse_item`, or the batch's `parse_json`).
         let req = from_value(body).ok()?;
-        Some(match summary {
-            None => Self::Equilibrium(req),
-            Some((speeds, decimals)) => Self::Summary(req, speeds, decimals),
+        Some(match kind {
+            Kind::Equilibrium => Self::Equilibrium(req),
+            Kind::Summary(speeds, decimals) => Self::Summary(req, speeds, decimals),
         })
     }
 

@@ -10,12 +10,12 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::comparisons::DomainFit;
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::ApiJson;
 use crate::http::responses::BodyErrors;
+use crate::http::responses::DomainFit;
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };

@@ -14,13 +14,12 @@ use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, KinematicsColumns, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::ApiJson;
-use crate::http::responses::BodyErrors;
+use crate::http::responses::{BodyErrors, DomainFit};
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
 use accel_model::comparison::compare::{compare, ModelFit, Observed, ReferenceKind};
-use accel_model::comparison::fit::DomainErrors;
 use accel_model::units::kmh_to_mps;
 
 /// Observed samples to compare the models against (time and speed, optionally distance).
@@ -60,38 +59,6 @@ pub struct ComparisonRequest {
     /// Observed samples (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub observations: Option<Observations>,
-}
-
-/// RMSE of a model against the reference in the paper's five domains (`null` where no
-/// reference sample gave the model a finite value).
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-pub struct DomainFit {
-    /// Speed–distance, km/h.
-    pub speed_distance_kmh: Option<f64>,
-    /// Speed–time, km/h.
-    pub speed_time_kmh: Option<f64>,
-    /// Acceleration–speed, m/s².
-    pub accel_speed_mps2: Option<f64>,
-    /// Acceleration–time, m/s².
-    pub accel_time_mps2: Option<f64>,
-    /// Acceleration–distance, m/s².
-    pub accel_distance_mps2: Option<f64>,
-    /// Reference samples used (those where the model's values are finite).
-    pub points: usize,
-}
-
-impl From<DomainErrors> for DomainFit {
-    fn from(e: DomainErrors) -> Self {
-        let fin = |v: f64| v.is_finite().then_some(v);
-        Self {
-            speed_distance_kmh: fin(e.speed_distance_kmh),
-            speed_time_kmh: fin(e.speed_time_kmh),
-            accel_speed_mps2: fin(e.accel_speed_mps2),
-            accel_time_mps2: fin(e.accel_time_mps2),
-            accel_distance_mps2: fin(e.accel_distance_mps2),
-            points: e.points,
-        }
-    }
 }
 
 /// One model of the comparison.

@@ -67,6 +67,9 @@ pub struct EquilibriumResponse {
     pub criterion: CriterionUsed,
 }
 
+/// Its path (as the operation's below; a batch reaches its code through it).
+pub const PATH: &str = "/v1/equilibrium";
+
 /// The equilibrium speed, and the time and distance to reach it.
 ///
 /// The equilibrium (top, or crawl) speed `u_f` where tractive force equals resistance, by

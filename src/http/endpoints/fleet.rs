@@ -17,7 +17,9 @@ use std::time::Duration;
 use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::fleet_rows::{arrow_columns, columns, parse_row, PredictionRow, OUTPUT_HEADER};
+use super::fleet_rows::{
+    arrow_columns, columns, csv_writer, parse_row, PredictionRow, OUTPUT_HEADER,
+};
 use crate::http::common::{Format, ARROW_STREAM};
 use crate::http::encode::arrow::TableStream;
 use crate::http::error::{ApiError, FieldError};
@@ -217,11 +219,13 @@ impl Encoder {
     fn rows(&mut self, rows: &[PredictionRow<'_>]) -> Result<Vec<u8>, ApiError> {
         match self {
             Self::Csv => {
-                let mut out = String::new();
+                let mut out = csv_writer();
                 for row in rows {
-                    row.write_csv(&mut out);
+                    row.write_csv(&mut out)
+                        .map_err(|e| ApiError::Internal(e.to_string()))?;
                 }
-                Ok(out.into_bytes())
+                out.into_inner()
+                    .map_err(|e| ApiError::Internal(e.to_string()))
             }
             Self::Arrow(stream) => {
                 let cells: Vec<_> = rows.iter().map(PredictionRow::cells).collect();

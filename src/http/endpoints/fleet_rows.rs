@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
+use crate::http::common::Rounding;
 use crate::http::encode::arrow::Column;
 use crate::http::error::{ApiError, FieldError};
 use accel_model::dynamics::extended::DrivenAxle;
@@ -13,6 +14,7 @@ use accel_model::fleet::{predict, Prediction};
 use accel_model::specs::{
     vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
 };
+use accel_model::vocabulary;
 
 /// The answer's header row.
 pub const OUTPUT_HEADER: &str = "id,t0_100_s,vmax_kmh,t0_60mph_s,x0_100_m,crossover_kmh,physics,mass_kg,frontal_area_m2,drag_coefficient,tractive_axle_fraction,efficiency,gearing,note";
@@ -159,93 +161,28 @@ pub fn parse_row(
     let fuel = word("fuel", false);
     let transmission = word("transmission", false);
     let ratios = cols.get(record, "gear_ratios");
-    let driven = drive.as_deref().and_then(|d| match d {
-        "front" | "fwd" => Some(DrivenAxle::Front),
-        "rear" | "rwd" => Some(DrivenAxle::Rear),
-        "front+rear" | "all" | "awd" | "4wd" => Some(DrivenAxle::All),
-        _ => {
-            errors.push(FieldError::at_cell(
-                line,
-                "wheel_drive",
-                &format!("must be front, rear or front+rear (got {d:?})"),
-            ));
-            None
-        }
-    });
-    let body = body.as_deref().and_then(|b| match b {
-        "hatchback" => Some(Body::Hatchback),
-        "sedan" | "saloon" => Some(Body::Sedan),
-        "stationwagon" | "estate" | "wagon" => Some(Body::Stationwagon),
-        "suv" | "crossover" | "suv/crossover" => Some(Body::SuvCrossover),
-        "mpv" | "van" => Some(Body::Mpv),
-        "cabriolet" | "convertible" | "roadster" => Some(Body::Cabriolet),
-        "coupe" | "coupé" | "coup?" => Some(Body::Coupe),
-        _ => {
-            errors.push(FieldError::at_cell(
-                line,
-                "carbody",
-                &format!("must be hatchback, sedan, stationwagon, suv/crossover, mpv, cabriolet or coupe (got {b:?})"),
-            ));
-            None
-        }
-    });
-    let fuel = match fuel.as_deref() {
-        None | Some("petrol" | "gasoline") => Some(Fuel::Petrol),
-        Some("diesel") => Some(Fuel::Diesel),
-        Some(f) => {
-            errors.push(FieldError::at_cell(
-                line,
-                "fuel",
-                &format!("must be petrol or diesel (got {f:?})"),
-            ));
-            None
-        }
-    };
-    let transmission = match transmission.as_deref() {
-        None | Some("manual") => Some(Transmission::Manual),
-        Some("automatic" | "auto") => Some(Transmission::Automatic),
-        Some(t) => {
-            errors.push(FieldError::at_cell(
-                line,
-                "transmission",
-                &format!("must be manual or automatic (got {t:?})"),
-            ));
-            None
-        }
-    };
-    let gear_ratios = ratios.and_then(|s| match parse_ratios(s) {
-        Some(v) => Some(v),
-        None => {
-            errors.push(FieldError::at_cell(
-                line,
-                "gear_ratios",
-                &format!("must be 1 to 12 positive ratios, first gear first, as [4.1- 2.16- …] or space-separated (got {s:?})"),
-            ));
-            None
-        }
-    });
+    // Each cell read by the model's vocabulary; a refused word is named by line and column.
+    let e = &mut errors;
+    let driven = drive
+        .as_deref()
+        .and_then(|d| cell(e, line, "wheel_drive", vocabulary::driven_axle(d)));
+    let body = body
+        .as_deref()
+        .and_then(|b| cell(e, line, "carbody", vocabulary::body(b)));
+    let fuel = cell(e, line, "fuel", vocabulary::fuel(fuel.as_deref()));
+    let transmission = cell(
+        e,
+        line,
+        "transmission",
+        vocabulary::transmission(transmission.as_deref()),
+    );
+    let gear_ratios = ratios.and_then(|s| cell(e, line, "gear_ratios", vocabulary::gear_ratios(s)));
     if !errors.is_empty() {
         return Err(errors);
     }
-    // Gearing when ratios, wheel radius and rated rpm are known; the final drive from the
-    // engine speed at 120 km/h in top gear when not given.
+    // Gearing when ratios, wheel radius and rated rpm are known (docs/model.md §11).
     let gearing = match (gear_ratios, r_dyn_mm, rated_rpm) {
-        (Some(g), Some(r), Some(n)) => {
-            let radius = r / 1000.0;
-            let fd = final_drive.or_else(|| {
-                rpm_120.map(|n120| {
-                    n120 * 2.0 * std::f64::consts::PI / 60.0 * radius
-                        / (120.0 / 3.6)
-                        / g[g.len() - 1]
-                })
-            });
-            fd.map(|final_drive| GearingFigures {
-                gear_ratios: g,
-                final_drive,
-                wheel_radius_m: radius,
-                rated_rpm: n,
-            })
-        }
+        (Some(g), Some(r), Some(n)) => GearingFigures::from_table(g, r, n, final_drive, rpm_120),
         _ => None,
     };
     let gearing_note = match (&gearing, final_drive) {
@@ -300,19 +237,15 @@ pub fn parse_row(
     }
 }
 
-/// `[4.1- 2.16- 1.34]`, `4.1 2.16 1.34`, `4.1;2.16;1.34` → the ratios.
-fn parse_ratios(s: &str) -> Option<Vec<f64>> {
-    let inner = s.trim().trim_start_matches('[').trim_end_matches(']');
-    let v: Vec<f64> = inner
-        .split(|c: char| c == '-' || c == ';' || c == '|' || c.is_whitespace())
-        .filter(|p| !p.is_empty())
-        .map(str::parse::<f64>)
-        .collect::<Result<_, _>>()
-        .ok()?;
-    (1..=12)
-        .contains(&v.len())
-        .then_some(v)
-        .filter(|v| v.iter().all(|&g| g.is_finite() && g > 0.0))
+/// The value of a cell the model read, or its refusal recorded at `line`, `column`.
+fn cell<T>(
+    errors: &mut Vec<FieldError>,
+    line: u64,
+    column: &str,
+    read: Result<T, String>,
+) -> Option<T> {
+    read.map_err(|rule| errors.push(FieldError::at_cell(line, column, &rule)))
+        .ok()
 }
 
 impl FleetRow {
@@ -346,7 +279,7 @@ pub struct Cells<'a> {
 impl PredictionRow<'_> {
     /// The row's values.
     pub fn cells(&self) -> Cells<'_> {
-        let four = |v: f64| (v * 1e4).round() / 1e4;
+        let four = |v: f64| Rounding::to(Some(4)).of(v);
         let p = self.prediction.as_ref().ok();
         let s = self.row.vehicle.spec();
         Cells {
@@ -380,36 +313,41 @@ impl PredictionRow<'_> {
         }
     }
 
-    /// Appends the answer row (numbers to 4 decimals; empty where there is no value).
-    pub fn write_csv(&self, out: &mut String) {
+    /// Writes the answer row (numbers to 4 decimals; empty where there is no value; text
+    /// quoted where RFC 4180 needs it).
+    ///
+    /// # Errors
+    /// What the writer's `Vec` cannot take (nothing: it only grows).
+    pub fn write_csv(&self, out: &mut csv::Writer<Vec<u8>>) -> csv::Result<()> {
         let c = self.cells();
-        out.push_str(&csv_text(c.id));
+        let mut number = String::new();
+        let mut write_number = |out: &mut csv::Writer<Vec<u8>>, v: f64| {
+            number.clear();
+            let _ = write!(number, "{v}");
+            out.write_field(&number)
+        };
+        out.write_field(c.id)?;
         for v in c.predicted {
-            out.push(',');
-            if let Some(v) = v {
-                let _ = write!(out, "{v}");
+            match v {
+                Some(v) => write_number(out, v)?,
+                None => out.write_field("")?,
             }
         }
-        out.push(',');
-        out.push_str(c.physics);
+        out.write_field(c.physics)?;
         for v in c.inputs {
-            let _ = write!(out, ",{v}");
+            write_number(out, v)?;
         }
-        out.push(',');
-        out.push_str(c.gearing);
-        out.push(',');
-        out.push_str(&c.note.map(csv_text).unwrap_or_default());
-        out.push('\n');
+        out.write_field(c.gearing)?;
+        out.write_field(c.note.unwrap_or_default())?;
+        out.write_record(None::<&[u8]>)
     }
 }
 
-/// A text cell, quoted when it needs to be (RFC 4180).
-fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_owned()
-    }
+/// A writer of answer rows: fields separated by commas, rows ended by `\n`.
+pub fn csv_writer() -> csv::Writer<Vec<u8>> {
+    csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new())
 }
 
 /// Answer rows as Arrow columns, named and ordered as [`OUTPUT_HEADER`]: text, numbers (null

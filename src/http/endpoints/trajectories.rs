@@ -114,6 +114,9 @@ pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
     Some((speeds, check_decimals(q.decimals).ok()?))
 }
 
+/// Its path (as the operation's below; a batch reaches its code through it).
+pub const PATH: &str = "/v1/trajectories";
+
 /// The maximum-acceleration trajectory of a scenario.
 ///
 /// The maximum-acceleration trajectory of the dynamics model (Rakha–Lucic, Eq 20–35) for a

@@ -59,7 +59,7 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// ```
 pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
     let mut rows = WithColumns::new();
-    let summary = run_into(s, &mut rows)?;
+    let summary = run_into(s, &mut rows, None)?;
     Ok(Run {
         trajectory: rows.trajectory,
         summary,
@@ -74,12 +74,33 @@ pub fn simulate(s: &Scenario) -> Result<Run, ModelError> {
 /// As [`simulate`].
 pub fn simulate_summary(s: &Scenario, speeds_mps: &[f64]) -> Result<(Summary, Tally), ModelError> {
     let mut tally = Tally::new(speeds_mps);
-    let summary = run_into(s, &mut tally)?;
+    let summary = run_into(s, &mut tally, None)?;
     Ok((summary, tally))
 }
 
-/// The integration of [`simulate`], each row given to `out`, and the summary `out` makes.
-fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError> {
+/// [`simulate_summary`] for a caller that has solved `u_f` where the road's profile ends
+/// already (`end_equilibrium`, [`equilibrium_speed_mps`] on the profile's end grade), so
+/// that it is solved once.
+///
+/// # Errors
+/// As [`simulate`].
+pub(crate) fn simulate_summary_knowing(
+    s: &Scenario,
+    speeds_mps: &[f64],
+    end_equilibrium: Result<f64, CannotClimb>,
+) -> Result<(Summary, Tally), ModelError> {
+    let mut tally = Tally::new(speeds_mps);
+    let summary = run_into(s, &mut tally, Some(end_equilibrium))?;
+    Ok((summary, tally))
+}
+
+/// The integration of [`simulate`], each row given to `out`, and the summary `out` makes;
+/// `known_end` is `u_f` on the profile's end grade when the caller has it.
+fn run_into<R: Record>(
+    s: &Scenario,
+    out: &mut R,
+    known_end: Option<Result<f64, CannotClimb>>,
+) -> Result<Summary, ModelError> {
     let (vehicle, road, sim) = (&s.vehicle, &s.road, &s.simulation);
     let grade_profile = road.grade();
     let dt = sim.dt_s();
@@ -89,7 +110,9 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
     let alpha = s.driver.smoothing_alpha().map(|a| alpha_for_step(a, dt));
     // u_f where the profile ends (§3): the summary reports it, and the speed-based criteria
     // and targets need it.
-    let end_equilibrium = equilibrium_speed_mps(vehicle, road, grade_profile.end_grade());
+    let end_grade = grade_profile.end_grade();
+    let end_equilibrium =
+        known_end.unwrap_or_else(|| equilibrium_speed_mps(vehicle, road, end_grade));
 
     // What the stop condition needs to know before the run.
     let mut time_steps = usize::MAX;
@@ -102,8 +125,13 @@ fn run_into<R: Record>(s: &Scenario, out: &mut R) -> Result<Summary, ModelError>
             target = kmh_to_mps(speed_kmh);
             // No run goes faster than the equilibrium speed of the road's least grade.
             let (least, _) = grade_profile.grade_range();
-            let ceiling = equilibrium_speed_mps(vehicle, road, least)
-                .map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
+            // (On a constant grade that is where it ends: u_f solved once.)
+            let ceiling = if least == end_grade {
+                end_equilibrium
+            } else {
+                equilibrium_speed_mps(vehicle, road, least)
+            }
+            .map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
             if target >= ceiling && target > sim.initial_speed_mps() {
                 return Err(unreachable(
                     UNTIL_SPEED,

@@ -1,15 +1,13 @@
 //! The limits through `app()`: load shedding, the request and body timeouts, bodies over the
 //! limit, request ids.
 
-mod support;
-
+use crate::support::*;
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::http::{app, AppState, Settings};
 use axum::body::Body;
 use axum::http::{header, Request, StatusCode};
 use http_body_util::BodyExt;
 use serde_json::{json, Value};
-use support::*;
 use tower::ServiceExt;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

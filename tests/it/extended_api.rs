@@ -1,15 +1,13 @@
 //! The extended physics, published specs, fleet predictions and calibration through the HTTP
 //! API (`app()`): docs/api.md's contract, with numbers checked against the model.
 
-mod support;
-
+use crate::support::cars::{intrepid, rest_resistance, road, run_for};
+use crate::support::*;
 use accel_model::dynamics::equilibrium_speed_mps;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::units::{mps_to_kmh, G_MPS2};
 use approx::assert_relative_eq;
 use serde_json::json;
-use support::cars::{intrepid, rest_resistance, road, run_for};
-use support::*;
 
 #[tokio::test]
 async fn calibrations_endpoint_fits_and_refuses() {

@@ -2,9 +2,7 @@
 //! the fleet rows use) against the run with them: the same steps, so the same summary and the
 //! same first times at each speed, bit for bit, under every kind of scenario.
 
-mod support;
-
-use support::cars::{gearing, intrepid, road};
+use crate::support::cars::{gearing, intrepid, road};
 
 use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
 use accel_model::dynamics::forces::Limit;

@@ -1,9 +1,7 @@
 //! The extended physics (docs/model.md §10) against closed forms and its limit in the paper's
 //! model; calibration (§12) recovering a known η (the HTTP side is in `extended_api.rs`).
 
-mod support;
-
-use support::cars::{gearing, intrepid, rest_resistance, road, run_for};
+use crate::support::cars::{gearing, intrepid, rest_resistance, road, run_for};
 
 use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter};
 use accel_model::comparison::fit::reference_from_observations;

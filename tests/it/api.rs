@@ -2,14 +2,12 @@
 //! error classes are in `errors.rs`, car following, batches, summaries and Arrow in
 //! `outputs.rs`).
 
-mod support;
-
+use crate::support::*;
 use accel_profiles::http::endpoints::equilibrium::EquilibriumResponse;
 use accel_profiles::http::openapi_json;
 use axum::body::Body;
 use axum::http::{header, Request, StatusCode};
 use serde_json::{json, Value};
-use support::*;
 
 #[tokio::test]
 async fn vehicles_list_and_detail() {

@@ -2,11 +2,9 @@
 //! with the endpoint's code but not through the router; here every kind of such call, good
 //! and bad, against the endpoint itself: the same bytes on every line.
 
-mod support;
-
+use crate::support::*;
 use axum::http::StatusCode;
 use serde_json::{json, Value};
-use support::*;
 use tower::ServiceExt;
 
 /// Calls of every kind: catalogue vehicles with overrides, published specs under both

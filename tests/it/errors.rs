@@ -1,12 +1,10 @@
 //! Every error class through `app()` as problem+json naming the field and the rule (the
 //! limits on load, time and request ids are in `limits.rs`).
 
-mod support;
-
+use crate::support::*;
 use axum::body::Body;
 use axum::http::{header, Request};
 use serde_json::{json, Value};
-use support::*;
 
 /// One error case: the request, and the status, problem type and pointers it must give.
 struct ErrorCase {

@@ -1,6 +1,6 @@
 //! What the API tests share: the production router over the built-in catalogue, one request
 //! through it, and its reply.
-#![allow(dead_code)] // each test file uses some of these
+#![allow(dead_code)] // each test module uses some of these
 
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::http::{app, AppState, Settings};

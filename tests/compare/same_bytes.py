@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Two builds of the service answer the same requests with the same bytes.
+
+Replays every request that Schemathesis sent (its NDJSON reports, as
+tests/contract/schemathesis.sh writes them under target/schemathesis/report/) byte for byte
+to two binaries side by side, and compares the status, the headers that carry meaning and
+the body. For a change that must not change behaviour (a refactor): build the old commit's
+release binary, keep a copy, build the new one, then
+
+    python3 tests/compare/same_bytes.py OLD_BINARY NEW_BINARY REPORT.ndjson [REPORT …]
+
+Prints the number of requests compared by operation and every difference (at most 20 shown);
+exits non-zero on any. `/metrics` is compared by status and media type only (its counters
+are the two processes' own), and the OpenAPI document and dashboard by their bytes like any
+other answer.
+"""
+import base64
+import collections
+import http.client
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from urllib.parse import urlsplit
+
+# Headers whose value is part of the answer (the rest — date, request id — are per process).
+COMPARED = ("content-type", "etag", "cache-control", "vary", "allow", "retry-after",
+            "content-length", "location", "content-encoding", "x-accel-cache")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start(binary: str) -> tuple[subprocess.Popen, int]:
+    port = free_port()
+    env = dict(os.environ, ACCEL_BIND=f"127.0.0.1:{port}", RUST_LOG="warn")
+    log = tempfile.TemporaryFile()
+    proc = subprocess.Popen([binary], env=env, stdout=log, stderr=log)
+    for _ in range(300):
+        try:
+            c = http.client.HTTPConnection("127.0.0.1", port, timeout=2)
+            c.request("GET", "/readyz")
+            if c.getresponse().status == 200:
+                return proc, port
+        except OSError:
+            time.sleep(0.1)
+    raise SystemExit(f"{binary} did not start")
+
+
+def interactions(paths: list[str]):
+    """(operation label, method, target, headers, body) of each recorded request, once each."""
+    seen = set()
+    for path in paths:
+        with open(path) as fh:
+            for line in fh:
+                event = json.loads(line)
+                rec = event.get("ScenarioFinished", {}).get("recorder")
+                if not rec:
+                    continue
+                for item in rec.get("interactions", {}).values():
+                    req = item["request"]
+                    url = urlsplit(req["uri"])
+                    target = url.path + (f"?{url.query}" if url.query else "")
+                    body = req.get("body") or {}
+                    data = base64.b64decode(body["$base64"]) if "$base64" in body else (
+                        body.get("string", "").encode() if isinstance(body, dict) else b"")
+                    headers = {k: v[0] for k, v in (req.get("headers") or {}).items()
+                               if k.lower() in ("content-type", "accept", "if-none-match")}
+                    key = (req["method"], target, data, tuple(sorted(headers.items())))
+                    if key in seen:
+                        continue
+                    seen.add(key)
+                    yield rec["label"], req["method"], target, headers, data
+
+
+def ask(conn: http.client.HTTPConnection, method, target, headers, data):
+    conn.request(method, target, body=data or None, headers=headers)
+    r = conn.getresponse()
+    body = r.read()
+    kept = {k: r.getheader(k) for k in COMPARED if r.getheader(k) is not None}
+    return r.status, kept, body
+
+
+def main() -> int:
+    old_bin, new_bin, reports = sys.argv[1], sys.argv[2], sys.argv[3:]
+    (old, old_port), (new, new_port) = start(old_bin), start(new_bin)
+    counts, diffs = collections.Counter(), []
+    try:
+        conns = [http.client.HTTPConnection("127.0.0.1", p, timeout=60) for p in (old_port, new_port)]
+        for label, method, target, headers, data in interactions(reports):
+            headers = {"Accept-Encoding": "identity", **headers}
+            answers = []
+            for i, port in enumerate((old_port, new_port)):
+                # A connection the server closed after its last answer is opened again once.
+                for attempt in (0, 1):
+                    try:
+                        answers.append(ask(conns[i], method, target, headers, data))
+                        break
+                    except (OSError, http.client.HTTPException) as e:
+                        conns[i].close()
+                        conns[i] = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+                        if attempt:
+                            answers.append(("error", type(e).__name__, b""))
+            a, b = answers
+            if target.startswith("/metrics"):
+                a, b = (a[0], a[1].get("content-type")), (b[0], b[1].get("content-type"))
+            counts[label] += 1
+            if a != b:
+                diffs.append((label, method, target, data[:200], a, b))
+    finally:
+        for p in (old, new):
+            p.terminate()
+            p.wait()
+    for label, n in sorted(counts.items()):
+        print(f"{n:6} {label}")
+    total = sum(counts.values())
+    for d in diffs[:20]:
+        label, method, target, data, a, b = d
+        print("DIFF", method, target, data)
+        print("  old:", str(a)[:400])
+        print("  new:", str(b)[:400])
+    print(f"same bytes: {total - len(diffs)} of {total} requests the same, {len(diffs)} different")
+    return 1 if diffs or not total else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

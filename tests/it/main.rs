@@ -1,0 +1,17 @@
+//! The service's integration tests, one binary (one link of the crate): each module a
+//! subject. The tests that must run alone are binaries of their own: `tests/shutdown.rs`
+//! (the real binary's graceful stop) and `tests/metrics.rs` (the process-wide recorder).
+
+mod support;
+
+mod api;
+mod batch;
+mod errors;
+mod extended;
+mod extended_api;
+mod following;
+mod limits;
+mod model;
+mod outputs;
+mod server;
+mod summary_run;
