@@ -229,9 +229,12 @@ enum Kind {
     Summary(Vec<f64>, Option<u8>),
 }
 
+/// Whether a call's query (none, or its text) is one that an endpoint's own code answers.
+type ReadQuery = fn(Option<&str>) -> Option<Kind>;
+
 /// The endpoints whose own code answers a batch's calls without the router: the path, and
 /// the reading of its query that says whether this call is one (none: through the router).
-const DIRECT: [(&str, fn(Option<&str>) -> Option<Kind>); 2] = [
+const DIRECT: [(&str, ReadQuery); 2] = [
     (equilibrium::PATH, |query| {
         query.is_none().then_some(Kind::Equilibrium)
     }),
