@@ -6,6 +6,7 @@ mod support;
 
 mod api;
 mod batch;
+mod docs;
 mod errors;
 mod extended;
 mod extended_api;
