@@ -9,7 +9,8 @@ release binary, keep a copy, build the new one, then
 
     python3 tests/compare/same_bytes.py OLD_BINARY NEW_BINARY REPORT.ndjson [REPORT …]
 
-Prints the number of requests compared by operation and every difference (at most 20 shown);
+Beside them, large answers in every media type (see `extra`). Prints the number of requests
+compared by operation and every difference (at most 20 shown);
 exits non-zero on any. `/metrics` is compared by status and media type only (its counters
 are the two processes' own), and the OpenAPI document and dashboard by their bytes like any
 other answer.
@@ -17,6 +18,7 @@ other answer.
 import base64
 import collections
 import http.client
+import itertools
 import json
 import os
 import socket
@@ -79,6 +81,37 @@ def interactions(paths: list[str]):
                     yield rec["label"], req["method"], target, headers, data
 
 
+ARROW = "application/vnd.apache.arrow.stream"
+
+
+def extra():
+    """Requests beyond Schemathesis': large answers in every media type (the fleet table
+    with both physics as CSV and Arrow, every catalogue vehicle's trajectory as JSON, CSV and
+    Arrow, a batch of 2 000 NDJSON items)."""
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+    with open(os.path.join(root, "tests", "fleet", "fleet-dev.csv"), "rb") as f:
+        table = f.read()
+    for physics in ("paper", "extended"):
+        for accept in ("text/csv", ARROW):
+            yield ("fleet table", "POST", f"/v1/fleet/predictions?physics={physics}",
+                   {"Content-Type": "text/csv", "Accept": accept}, table)
+    ids = sorted(os.path.splitext(n)[0] for n in os.listdir(os.path.join(root, "vehicles")))
+    for vid in ids:
+        for accept in ("application/json", "text/csv", ARROW):
+            for q in ("", "?grade_percent=3&until_time_s=60", "?decimals=2&until_speed_kmh=100"):
+                yield ("catalogue trajectory", "GET", f"/v1/vehicles/{vid}/trajectory{q}",
+                       {"Accept": accept}, b"")
+        yield ("catalogue vType", "GET", f"/v1/vehicles/{vid}/sumo-vtype", {}, b"")
+    lines = []
+    for i in range(2000):
+        vid = ids[i % len(ids)]
+        url = "/v1/equilibrium" if i % 2 else "/v1/trajectories?view=summary"
+        body = {"vehicle": {"id": vid, "mass_kg": 900 + i % 700}, "road": {"grade_percent": i % 7}}
+        lines.append(json.dumps({"id": str(i), "method": "POST", "url": url, "body": body}))
+    yield ("batch of 2 000", "POST", "/v1/batch", {"Content-Type": "application/x-ndjson"},
+           ("\n".join(lines) + "\n").encode())
+
+
 def ask(conn: http.client.HTTPConnection, method, target, headers, data):
     conn.request(method, target, body=data or None, headers=headers)
     r = conn.getresponse()
@@ -93,7 +126,7 @@ def main() -> int:
     counts, diffs = collections.Counter(), []
     try:
         conns = [http.client.HTTPConnection("127.0.0.1", p, timeout=60) for p in (old_port, new_port)]
-        for label, method, target, headers, data in interactions(reports):
+        for label, method, target, headers, data in itertools.chain(interactions(reports), extra()):
             headers = {"Accept-Encoding": "identity", **headers}
             answers = []
             for i, port in enumerate((old_port, new_port)):
