@@ -147,7 +147,7 @@ text_bodies! {
         "CSV (RFC 4180) with a header row: the first column an id, then the columns of published specifications the operation names; one vehicle per row";
     /// A fleet table out.
     FleetCsvOut = "text/csv", false,
-        "CSV (RFC 4180): a header row, then one row per input row in order: `id,t0_100_s,vmax_kmh`, the time to 60 mph, the distance to 100 km/h, the crossover speed and every estimated input";
+        "CSV (RFC 4180): a header row, then one row per input row in order: `id,t0_100_s,vmax_kmh`, the time to 60 mph, the distance to 100 km/h, the crossover speed, the 80 % prediction intervals of the 0–100 km/h time and the top speed (`t0_100_s_low`, `t0_100_s_high`, `vmax_kmh_low`, `vmax_kmh_high`; extended physics) and every estimated input";
     /// A fleet table out as Arrow.
     FleetArrow = "application/vnd.apache.arrow.stream", true,
         "An Apache Arrow IPC stream of the CSV answer's columns, one record batch per chunk of rows";

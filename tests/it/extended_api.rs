@@ -5,6 +5,7 @@ use crate::support::cars::{intrepid, rest_resistance, road, run_for};
 use crate::support::*;
 use accel_model::dynamics::equilibrium_speed_mps;
 use accel_model::dynamics::vehicle::Vehicle;
+use accel_model::intervals;
 use accel_model::units::{mps_to_kmh, G_MPS2};
 use approx::assert_relative_eq;
 use serde_json::json;
@@ -153,6 +154,45 @@ async fn post_csv(uri: &str, body: &str) -> Reply {
             .unwrap(),
     )
     .await
+}
+
+#[tokio::test]
+async fn fleet_predictions_carry_80_percent_intervals_under_the_extended_physics_only() {
+    let body = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\n\
+                a,74,1225,front,hatchback,1.76,1.51\nb,110,1400,rear,sedan,1.8,1.45\n";
+    let header_and = |text: &str| -> Vec<Vec<String>> {
+        text.lines()
+            .map(|l| l.split(',').map(str::to_owned).collect())
+            .collect()
+    };
+    let r = post_csv("/v1/fleet/predictions?physics=extended", body).await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let rows = header_and(&String::from_utf8(r.body).unwrap());
+    let col = |name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    for (row, ratios_t, ratios_v) in [
+        (&rows[1], intervals::T0_100.front, intervals::VMAX.front),
+        (&rows[2], intervals::T0_100.rear, intervals::VMAX.rear),
+    ] {
+        let num = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        // low = p·e^(−upper), high = p·e^(−lower), written to 4 decimals (docs/model.md §11.5).
+        let (t, v) = (num("t0_100_s"), num("vmax_kmh"));
+        assert!((num("t0_100_s_low") - t * (-ratios_t.upper).exp()).abs() < 2e-4);
+        assert!((num("t0_100_s_high") - t * (-ratios_t.lower).exp()).abs() < 2e-4);
+        assert!((num("vmax_kmh_low") - v * (-ratios_v.upper).exp()).abs() < 2e-4);
+        assert!((num("vmax_kmh_high") - v * (-ratios_v.lower).exp()).abs() < 2e-4);
+        assert!(num("t0_100_s_low") < t && t < num("t0_100_s_high"));
+    }
+    // The paper mapping has no calibrated intervals: the cells are empty.
+    let r = post_csv("/v1/fleet/predictions?physics=paper", body).await;
+    let rows = header_and(&String::from_utf8(r.body).unwrap());
+    for name in [
+        "t0_100_s_low",
+        "t0_100_s_high",
+        "vmax_kmh_low",
+        "vmax_kmh_high",
+    ] {
+        assert_eq!(rows[1][col(name)], "", "{name}");
+    }
 }
 
 #[tokio::test]

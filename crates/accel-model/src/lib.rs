@@ -11,6 +11,7 @@
 //! - [`specs`]: vehicles from published specifications, by documented rules, and
 //!   [`vocabulary`], the words of a fleet table;
 //! - [`calibration`]: fitting parameters of a scenario to observed runs;
+//! - [`fleet`]: a fleet row's prediction, and [`intervals`], its 80 % prediction intervals;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
@@ -22,6 +23,7 @@ pub mod dynamics;
 pub mod error;
 pub mod fleet;
 pub mod following;
+pub mod intervals;
 pub mod kinematics;
 pub mod numeric;
 pub mod profile;

@@ -11,13 +11,14 @@ use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::road::Road;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::fleet::{predict, Prediction};
+use accel_model::intervals;
 use accel_model::specs::{
     vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
 };
 use accel_model::vocabulary;
 
 /// The answer's header row.
-pub const OUTPUT_HEADER: &str = "id,t0_100_s,vmax_kmh,t0_60mph_s,x0_100_m,crossover_kmh,physics,mass_kg,frontal_area_m2,drag_coefficient,tractive_axle_fraction,efficiency,gearing,note";
+pub const OUTPUT_HEADER: &str = "id,t0_100_s,vmax_kmh,t0_60mph_s,x0_100_m,crossover_kmh,t0_100_s_low,t0_100_s_high,vmax_kmh_low,vmax_kmh_high,physics,mass_kg,frontal_area_m2,drag_coefficient,tractive_axle_fraction,efficiency,gearing,note";
 
 /// The columns the service reads, by name.
 const KNOWN: [&str; 13] = [
@@ -263,8 +264,10 @@ impl FleetRow {
 pub struct Cells<'a> {
     /// The row's id.
     pub id: &'a str,
-    /// `t0_100_s`, `vmax_kmh`, `t0_60mph_s`, `x0_100_m`, `crossover_kmh`.
-    pub predicted: [Option<f64>; 5],
+    /// `t0_100_s`, `vmax_kmh`, `t0_60mph_s`, `x0_100_m`, `crossover_kmh`, and the 80 %
+    /// intervals `t0_100_s_low`, `t0_100_s_high`, `vmax_kmh_low`, `vmax_kmh_high` (extended
+    /// physics only).
+    pub predicted: [Option<f64>; 9],
     /// `paper` or `extended`.
     pub physics: &'static str,
     /// `mass_kg`, `frontal_area_m2`, `drag_coefficient`, `tractive_axle_fraction`,
@@ -282,6 +285,13 @@ impl PredictionRow<'_> {
         let four = |v: f64| Rounding::to(Some(4)).of(v);
         let p = self.prediction.as_ref().ok();
         let s = self.row.vehicle.spec();
+        // The 80 % intervals (docs/model.md §11.5) are those of the extended physics.
+        let within = match (p, self.row.vehicle.extension()) {
+            (Some(p), Some(ext)) if self.row.physics == Physics::Extended => {
+                Some(intervals::of(ext.axle(), p.t0_100_s, p.vmax_kmh))
+            }
+            _ => None,
+        };
         Cells {
             id: &self.row.id,
             predicted: [
@@ -290,6 +300,10 @@ impl PredictionRow<'_> {
                 p.and_then(|p| p.t0_60mph_s),
                 p.and_then(|p| p.x0_100_m),
                 p.and_then(|p| p.crossover_kmh),
+                within.and_then(|i| i.t0_100_s).map(|(lo, _)| lo),
+                within.and_then(|i| i.t0_100_s).map(|(_, hi)| hi),
+                within.map(|i| i.vmax_kmh.0),
+                within.map(|i| i.vmax_kmh.1),
             ]
             .map(|v| v.map(four)),
             physics: match self.row.physics {
@@ -355,28 +369,28 @@ pub fn csv_writer() -> csv::Writer<Vec<u8>> {
 pub fn arrow_columns<'a>(cells: &[Cells<'a>]) -> Vec<Column<'a>> {
     let names: Vec<&'static str> = OUTPUT_HEADER.split(',').collect();
     let mut columns = vec![Column::Text(names[0], cells.iter().map(|c| c.id).collect())];
-    for i in 0..5 {
+    for i in 0..9 {
         columns.push(Column::MaybeNumbers(
             names[1 + i],
             cells.iter().map(|c| c.predicted[i]).collect(),
         ));
     }
     columns.push(Column::Text(
-        names[6],
+        names[10],
         cells.iter().map(|c| c.physics).collect(),
     ));
     for i in 0..5 {
         columns.push(Column::Numbers(
-            names[7 + i],
+            names[11 + i],
             cells.iter().map(|c| c.inputs[i]).collect(),
         ));
     }
     columns.push(Column::Text(
-        names[12],
+        names[16],
         cells.iter().map(|c| c.gearing).collect(),
     ));
     columns.push(Column::MaybeText(
-        names[13],
+        names[17],
         cells.iter().map(|c| c.note).collect(),
     ));
     columns
