@@ -158,9 +158,16 @@ def main() -> None:
                      headers={"Content-Type": "text/csv", "Accept": "application/vnd.apache.arrow.stream"},
                      timeout=120)
     as_arrow = pa.ipc.open_stream(r.content).read_all().to_pandas()
-    for name in ("t0_100_s", "vmax_kmh", "mass_kg", "crossover_kmh"):
-        # The CSV reader makes whole numbers int64; Arrow's column is float64, as typed.
-        pd.testing.assert_series_equal(as_arrow[name], ext[name].astype("float64"), check_exact=True)
+    assert list(as_arrow.columns) == list(ext.columns)
+    for name in ext.columns:
+        if pd.api.types.is_numeric_dtype(as_arrow[name]):
+            # The CSV reader makes whole numbers int64; Arrow's column is float64, as typed.
+            pd.testing.assert_series_equal(as_arrow[name], ext[name].astype("float64"), check_exact=True)
+        else:  # text: the CSV's empty cells are Arrow's nulls (an all-empty column reads as NaN)
+            assert (as_arrow[name].fillna("") == ext[name].astype(object).fillna("").astype(str)).all(), name
+    # The 80 % intervals hold each prediction (docs/model.md §11.5).
+    assert (ext["t0_100_s_low"] < ext["t0_100_s"]).all() and (ext["t0_100_s"] < ext["t0_100_s_high"]).all()
+    assert paper["t0_100_s_low"].isna().all()
     assert len(ext) == len(cars) and (ext["id"] == cars["db_id"]).all()
     err = lambda p: (p["t0_100_s"] - cars["t0_100_s"]).abs() / cars["t0_100_s"] * 100
     by_drive = pd.DataFrame({"extended": err(ext), "paper": err(paper), "drive": cars["wheel_drive"]})
