@@ -42,8 +42,8 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 
 use endpoints::{
-    batch, calibrations, comparisons, dashboard, equilibrium, fleet, ops, platoons, polynomial,
-    queue_discharge, sumo, trajectories, vehicles,
+    batch, calibrations, comparisons, dashboard, equilibrium, fleet, fleet_sumo, ops, platoons,
+    polynomial, queue_discharge, sumo, trajectories, vehicles,
 };
 use error::ApiError;
 use extract::BodyPolicy;
@@ -76,6 +76,7 @@ fn item_routes() -> OpenApiRouter<AppState> {
         .merge(trajectories::router())
         .merge(equilibrium::router())
         .merge(fleet::router())
+        .merge(fleet_sumo::router())
         .merge(calibrations::router())
         .merge(polynomial::router())
         .merge(comparisons::router())

@@ -10,6 +10,7 @@ mod docs;
 mod errors;
 mod extended;
 mod extended_api;
+mod fleet_sumo;
 mod following;
 mod limits;
 mod model;

@@ -11,3 +11,5 @@ fi
 SUMO_HOME=$("$VENV/bin/python" -c 'import sumo; print(sumo.SUMO_HOME)')
 export SUMO_HOME
 "$VENV/bin/python" tests/sumo/check.py "$BASE" target/sumo
+# A fleet as one vTypeDistribution: the types drawn by weight, each type's 0–100 km/h time.
+"$VENV/bin/python" tests/sumo/fleet.py "$BASE" target/sumo

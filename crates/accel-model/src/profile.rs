@@ -112,6 +112,80 @@ pub fn accel_profile(
     })
 }
 
+/// Most steps of [`AccelProfile::time_to_speed`]'s run (10 000 s at 0.1 s).
+const MAX_STEPS: usize = 100_000;
+
+impl AccelProfile {
+    /// The acceleration at `v` (m/s) as a simulator reads the profile: linear between the
+    /// samples, the first below them, 0 from the equilibrium speed on.
+    pub fn accel_at(&self, v: f64) -> f64 {
+        let (s, a) = (&self.speed_mps, &self.accel_mps2);
+        let i = s.partition_point(|&x| x <= v);
+        match i {
+            0 => a[0],
+            i if i >= s.len() => 0.0,
+            i => {
+                let w = (v - s[i - 1]) / (s[i] - s[i - 1]);
+                a[i - 1] + w * (a[i] - a[i - 1])
+            }
+        }
+    }
+
+    /// The time from rest to `speed_mps` of a simulator that steps the profile: the paper's
+    /// step (Eq 24–25) with the acceleration read at the current speed, `v_n = v_{n−1} +
+    /// a(v_{n−1})·Δt` (SUMO's Krauss model with σ = 0 and this profile does so), the time
+    /// interpolated within the step that reaches it; none if the profile does not reach it.
+    pub fn time_to_speed(&self, speed_mps: f64, dt_s: f64) -> Option<f64> {
+        if speed_mps >= self.equilibrium_speed_mps {
+            return None;
+        }
+        let mut v = 0.0_f64;
+        for n in 1..=MAX_STEPS {
+            let next = crate::dynamics::step::next_speed(v, self.accel_at(v), dt_s);
+            if next >= speed_mps {
+                let w = (speed_mps - v) / (next - v);
+                return Some(((n - 1) as f64 + w) * dt_s);
+            }
+            if next <= v {
+                return None;
+            }
+            v = next;
+        }
+        None
+    }
+
+    /// Every acceleration times `factor` (> 0): the same speeds, the same equilibrium speed
+    /// (where the acceleration is 0), a run `1/factor` as long to any speed.
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            accel_mps2: self.accel_mps2.iter().map(|a| a * factor).collect(),
+            ..self.clone()
+        }
+    }
+
+    /// The factor `k` for [`AccelProfile::scaled`] with which a simulator stepping `dt_s`
+    /// reaches `speed_mps` from rest in `time_s`: how a speed-indexed profile carries on
+    /// average what it cannot hold by speed, such as the gear shifts of a run from rest
+    /// (the engine off for the shift time, the car slowed by its resistance). Found by the
+    /// fixed point `k ← k·t(k)/time_s` to 1e−6 relative; none if the profile does not reach
+    /// the speed or the factor would leave (0.05, 20).
+    pub fn factor_for_time(&self, speed_mps: f64, time_s: f64, dt_s: f64) -> Option<f64> {
+        let mut k = 1.0_f64;
+        for _ in 0..50 {
+            let t = self.scaled(k).time_to_speed(speed_mps, dt_s)?;
+            let next = k * t / time_s;
+            if !(0.05..20.0).contains(&next) {
+                return None;
+            }
+            if (next - k).abs() <= 1e-6 * k {
+                return Some(next);
+            }
+            k = next;
+        }
+        Some(k)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -177,6 +251,61 @@ mod tests {
                 .unwrap_err()
                 .field(),
             "grade"
+        );
+    }
+
+    #[test]
+    fn a_stepped_profile_of_constant_acceleration_takes_v_over_a_and_scales_as_one_over_k() {
+        // a = 2 m/s² up to 40 m/s: 30 m/s in 15 s exactly at any step (Euler is exact here).
+        let p = AccelProfile {
+            speed_mps: vec![0.0, 39.999, 40.0],
+            accel_mps2: vec![2.0, 2.0, 0.0],
+            equilibrium_speed_mps: 40.0,
+            crossover_speed_mps: None,
+        };
+        assert_relative_eq!(p.accel_at(20.0), 2.0);
+        assert_eq!(p.accel_at(41.0), 0.0);
+        assert_relative_eq!(p.time_to_speed(30.0, 0.1).unwrap(), 15.0, epsilon = 1e-9);
+        assert_relative_eq!(
+            p.scaled(0.8).time_to_speed(30.0, 0.1).unwrap(),
+            15.0 / 0.8,
+            epsilon = 1e-9
+        );
+        // The factor that makes it 20 s is 15/20.
+        assert_relative_eq!(
+            p.factor_for_time(30.0, 20.0, 0.1).unwrap(),
+            0.75,
+            epsilon = 1e-6
+        );
+        assert_eq!(p.time_to_speed(40.0, 0.1), None);
+    }
+
+    #[test]
+    fn the_paper_profile_stepped_is_the_integrators_run() {
+        // No shifts, no smoothing: the profile stepped as a simulator steps it reaches
+        // 100 km/h when the integrator's run does (to the profile's linear interpolation).
+        let v = intrepid();
+        let p = accel_profile(&v, &Road::flat(), 0.0, 0.1).unwrap();
+        let run = simulate(&Scenario {
+            vehicle: v,
+            road: Road::flat(),
+            driver: Driver::default(),
+            simulation: Simulation::new(
+                0.1,
+                0.0,
+                StopCondition::Speed { speed_kmh: 100.0 },
+                100_000,
+            )
+            .unwrap(),
+        })
+        .unwrap();
+        let (t_model, _) = run.summary.to_100_kmh.unwrap();
+        let t_profile = p.time_to_speed(100.0 / 3.6, 0.1).unwrap();
+        assert_relative_eq!(t_profile, t_model, max_relative = 2e-3);
+        assert_relative_eq!(
+            p.factor_for_time(100.0 / 3.6, t_model, 0.1).unwrap(),
+            1.0,
+            max_relative = 2e-3
         );
     }
 }

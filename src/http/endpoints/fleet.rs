@@ -206,7 +206,8 @@ async fn post_fleet_predictions(
     Ok(res)
 }
 
-type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
+/// The reader of a fleet table.
+pub type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
 
 /// How answer rows are written: CSV lines, or Arrow record batches of one stream.
 enum Encoder {
@@ -239,7 +240,8 @@ fn io(e: ApiError) -> std::io::Error {
     std::io::Error::other(e.to_string())
 }
 
-fn csv_reader(body: Bytes) -> CsvReader {
+/// A reader of a fleet table's rows: cells trimmed, every row as long as the header.
+pub fn csv_reader(body: Bytes) -> CsvReader {
     csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(false)
@@ -266,7 +268,7 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
             )])
         })?
         .clone();
-    let (cols, ignored) = columns(&header)?;
+    let (cols, ignored) = columns(&header, &[])?;
     let cols = std::sync::Arc::new(cols);
     let mut errors: Vec<FieldError> = Vec::new();
     let mut more = 0usize;

@@ -48,7 +48,8 @@ pub struct Columns {
 }
 
 impl Columns {
-    fn get<'r>(&self, record: &'r csv::StringRecord, name: &str) -> Option<&'r str> {
+    /// The cell of column `name` in `record`, if the column is there and the cell not empty.
+    pub fn get<'r>(&self, record: &'r csv::StringRecord, name: &str) -> Option<&'r str> {
         self.index
             .get(name)
             .and_then(|&i| record.get(i))
@@ -56,16 +57,24 @@ impl Columns {
     }
 }
 
-/// The columns of a header row, and the names of those ignored.
+/// The columns of a header row, and the names of those ignored; `also` names columns an
+/// endpoint reads beside the vehicle's (the SUMO distribution's `weight`).
 ///
 /// # Errors
 /// 422 naming each required column that is missing, or a column given twice.
-pub fn columns(header: &csv::StringRecord) -> Result<(Columns, Vec<String>), ApiError> {
+pub fn columns(
+    header: &csv::StringRecord,
+    also: &[&'static str],
+) -> Result<(Columns, Vec<String>), ApiError> {
     let mut cols = Columns::default();
     let mut ignored = Vec::new();
     let mut errors = Vec::new();
     for (i, name) in header.iter().enumerate().skip(1) {
-        let known = KNOWN.iter().chain(EXTRA.iter()).find(|&&k| k == name);
+        let known = KNOWN
+            .iter()
+            .chain(EXTRA.iter())
+            .chain(also.iter())
+            .find(|&&k| k == name);
         match known {
             Some(&k) => {
                 if cols.index.insert(k, i).is_some() {
@@ -250,6 +259,16 @@ fn cell<T>(
 }
 
 impl FleetRow {
+    /// The row's id (its first cell).
+    pub fn id(&self) -> &str {
+        &self.id
+    }
+
+    /// The row's model vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
     /// The prediction of this row on `road`.
     pub fn predict(&self, road: &Road, max_steps: usize) -> PredictionRow<'_> {
         PredictionRow {

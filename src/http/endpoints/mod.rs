@@ -9,6 +9,7 @@ pub mod dashboard;
 pub mod equilibrium;
 pub mod fleet;
 mod fleet_rows;
+pub mod fleet_sumo;
 pub mod ops;
 mod platoon_leader;
 pub mod platoons;

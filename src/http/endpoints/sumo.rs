@@ -269,6 +269,7 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
             altitude_coefficient: resolved.scenario.road.spec().altitude_coefficient,
             acceleration_factor: resolved.scenario.driver.acceleration_factor(),
             profile,
+            note: None,
         })
         .collect();
     let options = VTypeOptions {
