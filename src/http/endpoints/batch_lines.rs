@@ -3,6 +3,7 @@
 //! are answered (a chunk's task): the memory of a parsed item is then taken and given back
 //! by one thread.
 
+use axum::http::Method;
 use bytes::{Bytes, BytesMut};
 use futures_util::stream::{self, Stream, StreamExt};
 use serde::{Deserialize, Serialize};
@@ -157,4 +158,18 @@ pub struct BatchAnswerLine {
     /// The endpoint's answer: its JSON, a problem+json for a failing item, any other body as
     /// a string (CSV, XML), `null` for an empty one.
     pub body: serde_json::Value,
+}
+
+/// An item checked: its id, method and path; its body as sent.
+pub struct Call {
+    /// The item's id.
+    pub id: String,
+    /// Its method.
+    pub method: Method,
+    /// Its path and query.
+    pub url: String,
+    /// Its body.
+    pub body: Option<serde_json::Value>,
+    /// The length of the item's text, when it came as a line of its own.
+    pub sent: Option<usize>,
 }

@@ -2,6 +2,7 @@
 //! call the model, encode the answer.
 
 pub mod batch;
+mod batch_direct;
 mod batch_lines;
 pub mod calibrations;
 pub mod comparisons;
