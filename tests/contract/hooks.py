@@ -109,10 +109,15 @@ def html_answer(ctx, response):
 # rule between parameters, so the generator is told here): a query with two of a group is
 # refused by the service, whether the generator meant it as valid or not.
 EXCLUSIVE = {
-    "/v1/vehicles/{id}/sumo-vtype": [("grade_percent", "grades_percent"), ("altitude_m", "altitude_coefficient")],
+    "/v1/vehicles/{id}/sumo-vtype": [
+        ("grade_percent", "grades_percent"),
+        ("altitude_m", "altitude_coefficient"),
+        ("friction_coefficient", "surface"),
+    ],
     "/v1/vehicles/{id}/trajectory": [
         ("until_time_s", "until_distance_m", "until_speed_kmh"),
         ("altitude_m", "altitude_coefficient"),
+        ("friction_coefficient", "surface"),
     ],
 }
 

@@ -455,7 +455,7 @@ async fn openapi_document_is_served_and_matches_the_committed_file() {
     .unwrap();
     assert_eq!(
         committed, served,
-        "openapi/openapi.json is stale: run UPDATE_OPENAPI=1 cargo test --test api"
+        "openapi/openapi.json is stale: run UPDATE_OPENAPI=1 cargo test --test it api::openapi"
     );
     for p in [
         "/v1/vehicles",

@@ -288,3 +288,45 @@ async fn the_sumo_export_takes_the_same_vehicles_and_physics() {
     assert!((a_paper - want).abs() < 0.01, "{a_paper} vs {want}");
     assert!(a_ext > a_paper * 1.5, "{a_ext} vs {a_paper}");
 }
+
+#[tokio::test]
+async fn the_get_forms_take_the_physics_choice_as_their_post_forms_do() {
+    // GET with physics, driven wheels and surface is the POST of the same scenario.
+    let q = "physics=extended&driven_wheels=rear&surface=wet&until_speed_kmh=100";
+    let got = get(&format!(
+        "/v1/vehicles/bmw-740i-1995/trajectory?{q}&decimals=6"
+    ))
+    .await;
+    assert_eq!(got.status, 200, "{}", String::from_utf8_lossy(&got.body));
+    let posted = post(
+        "/v1/trajectories?decimals=6",
+        &json!({"vehicle": {"id": "bmw-740i-1995", "physics": {"variant": "extended"},
+                            "driven_wheels": "rear"},
+                "road": {"surface": "wet"}, "simulation": {"until": {"speed_kmh": 100}}}),
+    )
+    .await;
+    assert_eq!(got.json(), posted.json());
+    assert_eq!(got.json()["vehicle"]["physics"], "extended");
+    // The paper's model by default, bit for bit: absent and `paper` give the same answer.
+    let paper = get("/v1/vehicles/bmw-740i-1995/trajectory?physics=paper").await;
+    let absent = get("/v1/vehicles/bmw-740i-1995/trajectory").await;
+    assert_eq!(paper.body, absent.body);
+    // The vType of the extended physics is another profile than the paper's.
+    let ext = get("/v1/vehicles/bmw-740i-1995/sumo-vtype?physics=extended&surface=dry").await;
+    let plain = get("/v1/vehicles/bmw-740i-1995/sumo-vtype").await;
+    assert_eq!(ext.status, 200, "{}", String::from_utf8_lossy(&ext.body));
+    assert_ne!(ext.body, plain.body);
+    // A rule between them is named by the query parameter.
+    let r = get("/v1/vehicles/bmw-740i-1995/trajectory?driven_wheels=rear").await;
+    assert_eq!(
+        r.problem(422, "invalid-input")["errors"][0]["pointer"],
+        "/driven_wheels"
+    );
+    let r = get("/v1/vehicles/bmw-740i-1995/sumo-vtype?surface=dry&friction_coefficient=0.7").await;
+    let p = r.problem(422, "invalid-input");
+    let pointer = p["errors"][0]["pointer"].as_str().unwrap().to_owned();
+    assert!(
+        pointer == "/surface" || pointer == "/friction_coefficient",
+        "{pointer}"
+    );
+}

@@ -19,6 +19,7 @@ use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
+use crate::http::scenario::physics::{DrivenWheels, PhysicsRequest, PhysicsVariant, SurfaceName};
 use crate::http::scenario::{
     DriverRequest, GradeRequest, QueryPointers, RoadRequest, ScenarioRequest, VehicleRequest,
 };
@@ -113,6 +114,18 @@ pub struct SumoQuery {
     pub vtype_id: Option<String>,
     /// `carFollowModel` (default Krauss).
     pub car_follow_model: Option<String>,
+    /// `paper` (default: the paper's model, bit for bit) or `extended` (docs/model.md §10,
+    /// with the defaults of §11).
+    #[param(inline)]
+    pub physics: Option<PhysicsVariant>,
+    /// The driven wheels, for the extended physics: `front`, `rear` or `all` (default: all
+    /// when `tractive_axle_fraction` is 1, else front).
+    #[param(inline)]
+    pub driven_wheels: Option<DrivenWheels>,
+    /// The road surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1,
+    /// `wet` 0.6, `snow` 0.2, `ice` 0.1 (default `paper`, or `dry` with the extended physics).
+    #[param(inline)]
+    pub surface: Option<SurfaceName>,
 }
 
 impl SumoQuery {
@@ -120,6 +133,9 @@ impl SumoQuery {
     pub const POINTERS: QueryPointers = QueryPointers(&[
         ("/vehicle/mass_kg", "/mass_kg"),
         ("/vehicle/power_kw", "/power_kw"),
+        ("/vehicle/physics", "/physics"),
+        ("/vehicle/driven_wheels", "/driven_wheels"),
+        ("/road/surface", "/surface"),
         ("/road/grade", "/grade_percent"),
         ("/road/friction_coefficient", "/friction_coefficient"),
         ("/road/altitude_m", "/altitude_m"),
@@ -375,6 +391,8 @@ async fn get_vtype(
             id: Some(id),
             mass_kg: q.mass_kg,
             power_kw: q.power_kw,
+            physics: q.physics.map(PhysicsRequest::of),
+            driven_wheels: q.driven_wheels,
             ..VehicleRequest::default()
         },
         road: RoadRequest {
@@ -384,6 +402,7 @@ async fn get_vtype(
             friction_coefficient: q.friction_coefficient,
             altitude_m: q.altitude_m,
             altitude_coefficient: q.altitude_coefficient,
+            surface: q.surface,
             ..RoadRequest::default()
         },
         driver: DriverRequest {

@@ -69,6 +69,19 @@ pub struct PhysicsRequest {
     pub shift_time_s: Option<f64>,
 }
 
+impl PhysicsRequest {
+    /// `variant` with every parameter at its default.
+    pub fn of(variant: PhysicsVariant) -> Self {
+        Self {
+            variant,
+            cg_height_to_wheelbase: None,
+            mass_factor: None,
+            mass_factor_per_ratio2: None,
+            shift_time_s: None,
+        }
+    }
+}
+
 /// The model variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]

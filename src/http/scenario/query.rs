@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 use utoipa::IntoParams;
 
+use super::physics::{DrivenWheels, PhysicsRequest, PhysicsVariant, SurfaceName};
 use super::{
     DriverRequest, GradeRequest, RoadRequest, ScenarioRequest, SimulationRequest, UntilRequest,
     VehicleRequest,
@@ -69,6 +70,18 @@ pub struct ScenarioQuery {
     /// Round output values to this many decimals, 0 to 12 (default: full precision).
     #[param(maximum = 12)]
     pub decimals: Option<u8>,
+    /// `paper` (default: the paper's model, bit for bit) or `extended` (docs/model.md §10,
+    /// with the defaults of §11).
+    #[param(inline)]
+    pub physics: Option<PhysicsVariant>,
+    /// The driven wheels, for the extended physics: `front`, `rear` or `all` (default: all
+    /// when `tractive_axle_fraction` is 1, else front).
+    #[param(inline)]
+    pub driven_wheels: Option<DrivenWheels>,
+    /// The road surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1,
+    /// `wet` 0.6, `snow` 0.2, `ice` 0.1 (default `paper`, or `dry` with the extended physics).
+    #[param(inline)]
+    pub surface: Option<SurfaceName>,
 }
 
 impl ScenarioQuery {
@@ -99,6 +112,8 @@ impl ScenarioQuery {
                 tractive_axle_fraction: self.tractive_axle_fraction,
                 frontal_area_m2: self.frontal_area_m2,
                 drag_coefficient: self.drag_coefficient,
+                physics: self.physics.map(PhysicsRequest::of),
+                driven_wheels: self.driven_wheels,
                 ..VehicleRequest::default()
             },
             road: RoadRequest {
@@ -108,6 +123,7 @@ impl ScenarioQuery {
                 friction_coefficient: self.friction_coefficient,
                 altitude_m: self.altitude_m,
                 altitude_coefficient: self.altitude_coefficient,
+                surface: self.surface,
                 ..RoadRequest::default()
             },
             driver: DriverRequest {
@@ -161,6 +177,9 @@ impl ScenarioQuery {
         ("/vehicle/tractive_axle_fraction", "/tractive_axle_fraction"),
         ("/vehicle/frontal_area_m2", "/frontal_area_m2"),
         ("/vehicle/drag_coefficient", "/drag_coefficient"),
+        ("/vehicle/physics", "/physics"),
+        ("/vehicle/driven_wheels", "/driven_wheels"),
+        ("/road/surface", "/surface"),
         ("/road/grade", "/grade_percent"),
         ("/road/friction_coefficient", "/friction_coefficient"),
         ("/road/altitude_m", "/altitude_m"),
