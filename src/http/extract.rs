@@ -133,7 +133,8 @@ pub fn parse_json<T: DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
     if let Some(e) = misplaced_array(&value, None, &mut String::new()) {
         return Err(ApiError::Invalid(vec![e]));
     }
-    serde_path_to_error::deserialize(value).map_err(|e| ApiError::Invalid(vec![data_error(&e, "")]))
+    // The path tracked only when the reading fails (from_value).
+    from_value(&value)
 }
 
 /// The first array where the document has an object, in `value` read as the member `key`

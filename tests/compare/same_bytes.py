@@ -150,8 +150,9 @@ def main() -> int:
         for p in (old, new):
             p.terminate()
             p.wait()
+    differ = collections.Counter(d[0] for d in diffs)
     for label, n in sorted(counts.items()):
-        print(f"{n:6} {label}")
+        print(f"{n:6} {label}" + (f" ({differ[label]} different)" if differ[label] else ""))
     total = sum(counts.values())
     for d in diffs[:20]:
         label, method, target, data, a, b = d
