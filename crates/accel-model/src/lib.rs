@@ -33,3 +33,8 @@ pub mod vocabulary;
 
 pub use error::ModelError;
 pub use kinematics::Kinematics;
+
+/// The README's example, run as a doc test.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;
