@@ -101,16 +101,18 @@ fn served(c: &mut Criterion) {
     let run = |r: &accel_profiles::http::scenario::Resolved| simulate(&r.scenario).unwrap();
     let mut g = c.benchmark_group("trajectory/computed_and_serialised");
     g.bench_function("one_buffer", |b| {
-        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), None).unwrap())
+        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), None, None).unwrap())
     });
     g.bench_function("serde_struct", |b| {
-        b.iter(|| serde_json::to_vec(&respond(&vehicle, &run(black_box(&resolved)), None)).unwrap())
+        b.iter(|| {
+            serde_json::to_vec(&respond(&vehicle, &run(black_box(&resolved)), None, None)).unwrap()
+        })
     });
     g.bench_function("one_buffer_decimals_3", |b| {
-        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), Some(3)).unwrap())
+        b.iter(|| json_body(&vehicle, &run(black_box(&resolved)), Some(3), None).unwrap())
     });
     g.bench_function("arrow", |b| {
-        b.iter(|| arrow_body(&vehicle, &run(black_box(&resolved)), None).unwrap())
+        b.iter(|| arrow_body(&vehicle, &run(black_box(&resolved)), None, None).unwrap())
     });
     g.finish();
 }

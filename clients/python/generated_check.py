@@ -108,6 +108,11 @@ csv_body = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\nx,74
 fleet = httpx.post(f"{BASE}/v1/fleet/predictions", content=csv_body, headers={"content-type": "text/csv"})
 assert fleet.status_code == 200 and fleet.text.splitlines()[1].startswith("x,")
 called.add("post_fleet_predictions")
+# The same table as one SUMO vTypeDistribution (application/xml): the raw bytes too.
+vtypes = httpx.post(f"{BASE}/v1/fleet/sumo-vtypes", params={"distribution_id": "cars"}, content=csv_body,
+                    headers={"content-type": "text/csv"})
+assert vtypes.status_code == 200 and '<vTypeDistribution id="cars">' in vtypes.text, vtypes.text[:300]
+called.add("post_fleet_sumo_vtypes")
 
 # Every operation of the document was called.
 spec = json.loads(pathlib.Path(__file__).resolve().parents[2].joinpath("openapi/openapi.json").read_text())

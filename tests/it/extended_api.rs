@@ -330,3 +330,60 @@ async fn the_get_forms_take_the_physics_choice_as_their_post_forms_do() {
         "{pointer}"
     );
 }
+
+#[tokio::test]
+async fn a_vehicle_from_published_specs_gets_the_fleet_tables_intervals_in_its_summary() {
+    // The fleet table's row and the same car as published specs under the extended physics:
+    // the same prediction, the same 80 % intervals (docs/model.md §11.5).
+    let r = post_csv(
+        "/v1/fleet/predictions",
+        "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\na,110,1400,rear,sedan,1.8,1.45\n",
+    )
+    .await;
+    let text = String::from_utf8(r.body).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let cell = |name: &str| -> f64 {
+        row[head.iter().position(|c| *c == name).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    let specs = json!({"specs": {"power_kw": 110, "empty_mass_kg": 1400, "body": "sedan",
+                                  "width_m": 1.8, "height_m": 1.45, "driven_wheels": "rear"},
+                       "physics": {"variant": "extended"}});
+    let r = post(
+        "/v1/trajectories?view=summary&decimals=4",
+        &json!({"vehicle": specs, "road": {"surface": "dry"},
+                "simulation": {"until": {"speed_kmh": 100}}}),
+    )
+    .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let s = &r.json()["summary"];
+    assert_eq!(s["time_to_100_kmh_s"].as_f64().unwrap(), cell("t0_100_s"));
+    for (field, column) in [
+        ("time_to_100_kmh_s_low", "t0_100_s_low"),
+        ("time_to_100_kmh_s_high", "t0_100_s_high"),
+        ("equilibrium_speed_kmh_low", "vmax_kmh_low"),
+        ("equilibrium_speed_kmh_high", "vmax_kmh_high"),
+    ] {
+        assert_eq!(s[field].as_f64().unwrap(), cell(column), "{field}");
+    }
+    // The full answer carries them too; a catalogue vehicle under the extended physics
+    // (not from published specs: no calibrated interval) does not.
+    let full = post(
+        "/v1/trajectories",
+        &json!({"vehicle": specs, "road": {"surface": "dry"},
+                "simulation": {"until": {"speed_kmh": 100}}}),
+    )
+    .await;
+    assert!(full.json()["summary"]["time_to_100_kmh_s_low"].is_f64());
+    let catalogue = post(
+        "/v1/trajectories?view=summary",
+        &json!({"vehicle": {"id": "bmw-740i-1995", "physics": {"variant": "extended"}}}),
+    )
+    .await;
+    assert!(catalogue.json()["summary"]
+        .get("time_to_100_kmh_s_low")
+        .is_none());
+}

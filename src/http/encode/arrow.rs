@@ -17,6 +17,7 @@ use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::{Rounding, VehicleRef};
 use crate::http::error::ApiError;
 use accel_model::dynamics::{Run, Trajectory};
+use accel_model::intervals::Intervals;
 
 /// The unit of each column, by its name's suffix.
 pub fn unit_of(name: &str) -> &'static str {
@@ -46,7 +47,12 @@ fn internal(e: impl std::fmt::Display) -> ApiError {
 /// # Errors
 /// 500 if Arrow refuses the schema (it does not), or if the limits' names overflow the
 /// 32-bit offsets of a utf8 column (over 268 million rows: no run has the memory for it).
-pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u8>, ApiError> {
+pub fn arrow_body(
+    vehicle: &VehicleRef,
+    run: &Run,
+    d: Option<u8>,
+    within: Option<Intervals>,
+) -> Result<Vec<u8>, ApiError> {
     let t = &run.trajectory;
     let shapes: Vec<Shape> = TRAJECTORY_COLUMNS
         .iter()
@@ -69,7 +75,7 @@ pub fn arrow_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<
         ("vehicle", serde_json::to_string(vehicle).map_err(internal)?),
         (
             "summary",
-            serde_json::to_string(&summary(run, d)).map_err(internal)?,
+            serde_json::to_string(&summary(run, d).with_intervals(within, d)).map_err(internal)?,
         ),
     ];
     let (fields, units) = &*TRAJECTORY_FIELDS;
@@ -303,7 +309,7 @@ mod tests {
         let (vehicle, mut run) = run_of("dodge-intrepid-1995", flat);
         for d in [None, Some(0), Some(3), Some(12)] {
             assert_eq!(
-                arrow_body(&vehicle, &run, d).unwrap(),
+                arrow_body(&vehicle, &run, d, None).unwrap(),
                 by_arrows_writer(&vehicle, &run, d),
                 "{d:?}"
             );
@@ -314,13 +320,13 @@ mod tests {
             *l = [Limit::Power, Limit::Friction, Limit::Shift][i * 3 / n];
         }
         assert_eq!(
-            arrow_body(&vehicle, &run, None).unwrap(),
+            arrow_body(&vehicle, &run, None, None).unwrap(),
             by_arrows_writer(&vehicle, &run, None)
         );
         // A varying grade; and a vehicle that cannot move (one row).
         let (vehicle, run) = run_of("geo-metro-1996", GradeRequest::SmartRoad {});
         assert_eq!(
-            arrow_body(&vehicle, &run, Some(2)).unwrap(),
+            arrow_body(&vehicle, &run, Some(2), None).unwrap(),
             by_arrows_writer(&vehicle, &run, Some(2))
         );
         let steep = GradeRequest::Constant {
@@ -329,7 +335,7 @@ mod tests {
         let (vehicle, run) = run_of("geo-metro-1996", steep);
         assert_eq!(run.trajectory.len(), 1);
         assert_eq!(
-            arrow_body(&vehicle, &run, None).unwrap(),
+            arrow_body(&vehicle, &run, None, None).unwrap(),
             by_arrows_writer(&vehicle, &run, None)
         );
     }

@@ -5,13 +5,19 @@ use super::{limit_name, Values, TRAJECTORY_COLUMNS};
 use crate::http::common::{round, VehicleRef};
 use crate::http::error::ApiError;
 use accel_model::dynamics::Run;
+use accel_model::intervals::Intervals;
 
 /// The JSON body of a run: the same document as `serde_json::to_vec(&respond(..))` (a test
 /// holds them equal), without building the intermediate columns.
 ///
 /// # Errors
 /// 500 if the vehicle or the summary do not serialise (they do).
-pub fn json_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u8>, ApiError> {
+pub fn json_body(
+    vehicle: &VehicleRef,
+    run: &Run,
+    d: Option<u8>,
+    within: Option<Intervals>,
+) -> Result<Vec<u8>, ApiError> {
     let t = &run.trajectory;
     let mut out = Vec::with_capacity(256 + t.len() * 10 * 19);
     let mut num = zmij::Buffer::new();
@@ -44,7 +50,7 @@ pub fn json_body(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> Result<Vec<u
         out.extend_from_slice(b"],");
     }
     out.extend_from_slice(b"\"summary\":");
-    serde_json::to_writer(&mut out, &summary(run, d))
+    serde_json::to_writer(&mut out, &summary(run, d).with_intervals(within, d))
         .map_err(|e| ApiError::Internal(e.to_string()))?;
     out.push(b'}');
     Ok(out)

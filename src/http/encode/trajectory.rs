@@ -5,6 +5,7 @@ use utoipa::ToSchema;
 
 use crate::http::common::{round, LimitName, StopName, VehicleRef};
 use accel_model::dynamics::{Run, StopReason, Summary};
+use accel_model::intervals::Intervals;
 use accel_model::units::mps_to_kmh;
 
 /// What the run amounts to.
@@ -39,6 +40,34 @@ pub struct TrajectorySummary {
     /// Equilibrium speed on the grade where the road's profile ends, km/h (none if the
     /// vehicle cannot climb it).
     pub equilibrium_speed_kmh: Option<f64>,
+    /// The 80 % prediction interval of the published 0–100 km/h time, s, its low end: for a
+    /// vehicle from published specifications under the extended physics only (the fleet
+    /// table's `t0_100_s_low`; docs/model.md §11.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_to_100_kmh_s_low: Option<f64>,
+    /// Its high end (`t0_100_s_high`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_to_100_kmh_s_high: Option<f64>,
+    /// The 80 % prediction interval of the published top speed, km/h, its low end (the
+    /// fleet table's `vmax_kmh_low`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equilibrium_speed_kmh_low: Option<f64>,
+    /// Its high end (`vmax_kmh_high`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equilibrium_speed_kmh_high: Option<f64>,
+}
+
+impl TrajectorySummary {
+    /// With the 80 % intervals of `within` (none: as it is), rounded to `d` decimals.
+    pub fn with_intervals(mut self, within: Option<Intervals>, d: Option<u8>) -> Self {
+        if let Some(i) = within {
+            self.time_to_100_kmh_s_low = i.t0_100_s.map(|(lo, _)| round(lo, d));
+            self.time_to_100_kmh_s_high = i.t0_100_s.map(|(_, hi)| round(hi, d));
+            self.equilibrium_speed_kmh_low = Some(round(i.vmax_kmh.0, d));
+            self.equilibrium_speed_kmh_high = Some(round(i.vmax_kmh.1, d));
+        }
+        self
+    }
 }
 
 /// A dynamics-model run: one value per step in each column (row k is the state at
@@ -106,12 +135,21 @@ pub fn summary_from(sum: &Summary, d: Option<u8>) -> TrajectorySummary {
         distance_to_100_kmh_m: sum.to_100_kmh.map(|p| round(p.1, d)),
         crossover_speed_kmh: sum.crossover_speed_mps.map(|v| round(mps_to_kmh(v), d)),
         equilibrium_speed_kmh: sum.equilibrium_speed_mps.map(|v| round(mps_to_kmh(v), d)),
+        time_to_100_kmh_s_low: None,
+        time_to_100_kmh_s_high: None,
+        equilibrium_speed_kmh_low: None,
+        equilibrium_speed_kmh_high: None,
     }
 }
 
 /// The response for a run as a value, every column rounded to `d` decimals: the document
 /// [`super::json::json_body`] writes (a test holds them equal).
-pub fn respond(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> TrajectoryResponse {
+pub fn respond(
+    vehicle: &VehicleRef,
+    run: &Run,
+    d: Option<u8>,
+    within: Option<Intervals>,
+) -> TrajectoryResponse {
     let t = &run.trajectory;
     let col = |c: &[f64], k: f64| c.iter().map(|v| round(v * k, d)).collect::<Vec<f64>>();
     TrajectoryResponse {
@@ -126,6 +164,6 @@ pub fn respond(vehicle: &VehicleRef, run: &Run, d: Option<u8>) -> TrajectoryResp
         rolling_resistance_n: col(&t.rolling_resistance_n, 1.0),
         grade_resistance_n: col(&t.grade_resistance_n, 1.0),
         limit: t.limit.iter().map(|&l| l.into()).collect(),
-        summary: summary(run, d),
+        summary: summary(run, d).with_intervals(within, d),
     }
 }

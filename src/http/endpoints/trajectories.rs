@@ -19,10 +19,12 @@ use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
 use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
+use crate::http::scenario::Resolved;
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
-use accel_model::dynamics::{simulate, simulate_summary};
-use accel_model::units::kmh_to_mps;
+use accel_model::dynamics::{simulate, simulate_summary, Summary};
+use accel_model::intervals::{self, Intervals};
+use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
 /// Resolves the scenario, runs it, encodes the run as `Accept` asks; errors of a GET are
 /// named by the query parameters (`pointers`).
@@ -51,14 +53,15 @@ async fn answer(
             }
             let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
             let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
+            let within = intervals_of(req, &resolved, &run.summary);
             Ok(match format {
                 Format::Json => (
-                    json::json_body(&VehicleRef::from(&resolved), &run, decimals)?,
+                    json::json_body(&VehicleRef::from(&resolved), &run, decimals, within)?,
                     APPLICATION_JSON,
                 ),
                 Format::Csv => (csv::to_csv(&run.trajectory, decimals), TEXT_CSV),
                 Format::Arrow => (
-                    arrow::arrow_body(&VehicleRef::from(&resolved), &run, decimals)?,
+                    arrow::arrow_body(&VehicleRef::from(&resolved), &run, decimals, within)?,
                     ARROW_STREAM,
                 ),
             })
@@ -98,9 +101,24 @@ pub(crate) fn summary_answer(
         .collect();
     to_json(&SummaryView {
         vehicle: VehicleRef::from(&resolved),
-        summary: summary_from(&sum, decimals),
+        summary: summary_from(&sum, decimals)
+            .with_intervals(intervals_of(req, &resolved, &sum), decimals),
         to_speeds,
     })
+}
+
+/// The 80 % prediction intervals (docs/model.md §11.5) of a run's 0–100 km/h time and top
+/// speed, for a vehicle from published specifications under the extended physics (what
+/// they are calibrated for, as the fleet table's); none for any other vehicle.
+fn intervals_of(req: &ScenarioRequest, resolved: &Resolved, sum: &Summary) -> Option<Intervals> {
+    req.vehicle.specs.as_ref()?;
+    let ext = resolved.scenario.vehicle.extension()?;
+    let vmax_kmh = mps_to_kmh(sum.equilibrium_speed_mps?);
+    Some(intervals::of(
+        ext.axle(),
+        sum.to_100_kmh.map(|(t, _)| t),
+        vmax_kmh,
+    ))
 }
 
 /// The speeds and decimals of a `POST /v1/trajectories` query that asks for `view=summary`,
@@ -275,6 +293,7 @@ mod tests {
     use crate::http::encode::trajectory::respond;
     use crate::http::encode::TRAJECTORY_COLUMNS;
     use crate::http::scenario::{GradeRequest, Limits, VehicleRequest};
+    use accel_model::dynamics::extended::DrivenAxle;
 
     proptest::proptest! {
         /// For any finite value and any `decimals`, the integer-digit writer gives a number
@@ -319,8 +338,18 @@ mod tests {
             ),
         ] {
             let (vehicle, run) = run_of("geo-metro-1996", grade);
-            let fast = json::json_body(&vehicle, &run, decimals).unwrap();
-            let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals)).unwrap();
+            // With and without the intervals of a vehicle from published specs.
+            let within = Some(intervals::of(DrivenAxle::Rear, Some(8.0), 200.0));
+            for within in [None, within] {
+                let fast = json::json_body(&vehicle, &run, decimals, within).unwrap();
+                let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals, within)).unwrap();
+                assert!(
+                    fast == typed,
+                    "the hand-written body differs from the serde one"
+                );
+            }
+            let fast = json::json_body(&vehicle, &run, decimals, None).unwrap();
+            let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals, None)).unwrap();
             assert!(
                 fast == typed,
                 "the hand-written body differs from the serde one"
@@ -342,7 +371,7 @@ mod tests {
         .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
         .unwrap();
         let run = simulate(&resolved.scenario).unwrap();
-        let typed = respond(&VehicleRef::from(&resolved), &run, None);
+        let typed = respond(&VehicleRef::from(&resolved), &run, None, None);
         let text = serde_json::to_string(&typed).unwrap();
         let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
         let mut want = vec!["vehicle"];
