@@ -18,7 +18,7 @@ use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::fleet_rows::{
-    arrow_columns, columns, csv_writer, parse_row, PredictionRow, OUTPUT_HEADER,
+    arrow_columns, csv_writer, not_csv, parse_row, read_header, PredictionRow, OUTPUT_HEADER,
 };
 use crate::http::common::{Format, ARROW_STREAM};
 use crate::http::encode::arrow::TableStream;
@@ -258,17 +258,7 @@ struct Checked {
 /// Checks every row: the table's header, each cell's rule, the row limit.
 fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checked, ApiError> {
     let mut reader = csv_reader(body.clone());
-    let header = reader
-        .headers()
-        .map_err(|e| {
-            ApiError::Invalid(vec![FieldError::at_cell(
-                1,
-                "",
-                &format!("the header row: {e}"),
-            )])
-        })?
-        .clone();
-    let (cols, ignored) = columns(&header, &[])?;
+    let (_, cols, ignored) = read_header(&mut reader, &[])?;
     let cols = std::sync::Arc::new(cols);
     let mut errors: Vec<FieldError> = Vec::new();
     let mut more = 0usize;
@@ -279,12 +269,7 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
             Ok(true) => {}
             Ok(false) => break,
             Err(e) => {
-                let line = e.position().map_or(0, csv::Position::line);
-                errors.push(FieldError::at_cell(
-                    line,
-                    "",
-                    &format!("not a CSV row: {e}"),
-                ));
+                errors.push(not_csv(&e));
                 break;
             }
         }

@@ -100,6 +100,35 @@ pub fn columns(
     }
 }
 
+/// The header row of a table being read, its columns (with `also`, as [`columns`]) and the
+/// names of those ignored.
+///
+/// # Errors
+/// 422 at line 1 for a header that is not CSV, or as [`columns`].
+pub fn read_header<R: std::io::Read>(
+    reader: &mut csv::Reader<R>,
+    also: &[&'static str],
+) -> Result<(csv::StringRecord, Columns, Vec<String>), ApiError> {
+    let header = reader
+        .headers()
+        .map_err(|e| {
+            ApiError::Invalid(vec![FieldError::at_cell(
+                1,
+                "",
+                &format!("the header row: {e}"),
+            )])
+        })?
+        .clone();
+    let (cols, ignored) = columns(&header, also)?;
+    Ok((header, cols, ignored))
+}
+
+/// The refusal of a row that is not CSV, at its line.
+pub fn not_csv(e: &csv::Error) -> FieldError {
+    let line = e.position().map_or(0, csv::Position::line);
+    FieldError::at_cell(line, "", &format!("not a CSV row: {e}"))
+}
+
 /// A checked row: its id and its model vehicle.
 #[derive(Debug, Clone)]
 pub struct FleetRow {

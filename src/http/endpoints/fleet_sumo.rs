@@ -20,7 +20,7 @@ use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::fleet::csv_reader;
-use super::fleet_rows::{columns, parse_row, FleetRow};
+use super::fleet_rows::{not_csv, parse_row, read_header, FleetRow};
 use super::sumo::APPLICATION_XML;
 use crate::export::sumo::{is_vtype_id, write_distribution, Member, VType, VTypeOptions};
 use crate::http::error::{invalid, ApiError, FieldError};
@@ -141,31 +141,14 @@ struct Row {
 /// weight, the id as a vType id, unique.
 fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
     let mut reader = csv_reader(body.clone());
-    let header = reader
-        .headers()
-        .map_err(|e| {
-            ApiError::Invalid(vec![FieldError::at_cell(
-                1,
-                "",
-                &format!("the header row: {e}"),
-            )])
-        })?
-        .clone();
-    let (cols, _ignored) = columns(&header, &["weight"])?;
+    let (header, cols, _ignored) = read_header(&mut reader, &["weight"])?;
     let cols = std::sync::Arc::new(cols);
     let id_column = header.get(0).unwrap_or("").to_owned();
     let mut errors = Vec::new();
     let mut out = Vec::new();
     let mut seen = HashSet::new();
     for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, csv::Position::line);
-            ApiError::Invalid(vec![FieldError::at_cell(
-                line,
-                "",
-                &format!("not a CSV row: {e}"),
-            )])
-        })?;
+        let record = record.map_err(|e| ApiError::Invalid(vec![not_csv(&e)]))?;
         if out.len() + errors.len() >= MAX_TYPES {
             return Err(invalid(
                 "",
