@@ -30,6 +30,8 @@ bash tests/deploy/run.sh
 bash tests/contract/lint.sh
 
 cargo test --workspace --locked
+# The physics crate's reference builds without a broken link.
+RUSTDOCFLAGS="-D warnings" cargo doc -p accel-model --no-deps --locked --quiet
 
 export ACCEL_BIND=${ACCEL_BIND:-127.0.0.1:8080}
 BASE="http://$ACCEL_BIND"

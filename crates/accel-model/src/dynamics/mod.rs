@@ -3,9 +3,9 @@
 //! - [`vehicle`]: the vehicle's parameters and its two traction limits (Eq 26–28);
 //! - [`road`], [`grade`], [`spline`]: the road, its resistance coefficients and altitude
 //!   (Eq 29–30), its grade profile (constant, polynomial, the Smart Road of Eq 34, stations);
-//! - [`forces`]: tractive force and resistance at one state (Eq 26, 29);
+//! - [`mod@forces`]: tractive force and resistance at one state (Eq 26, 29);
 //! - [`driver`]: the driver factor γ (Eq 33) and the smoothing of Eq 35;
-//! - [`equilibrium`]: the equilibrium speed `u_f` where `F = R` (§3) and when a run has
+//! - [`mod@equilibrium`]: the equilibrium speed `u_f` where `F = R` (§3) and when a run has
 //!   reached it;
 //! - [`simulation`]: how a run is integrated and when it stops;
 //! - `propulsion`: the paper's or the extended traction, one interface for the step loop;

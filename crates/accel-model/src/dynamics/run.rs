@@ -68,7 +68,7 @@ impl Trajectory {
         self.t_s.len()
     }
 
-    /// Whether there are no rows (never, for a run of [`simulate`]).
+    /// Whether there are no rows (never, for a run of [`simulate`](super::simulate)).
     pub fn is_empty(&self) -> bool {
         self.t_s.is_empty()
     }

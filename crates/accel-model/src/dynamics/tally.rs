@@ -1,5 +1,5 @@
 //! A run's summary, kept step by step: the one summary of every run, with its columns
-//! ([`WithColumns`]) or without them (the equilibrium's `t_f`, a summary view, a fleet row:
+//! (`WithColumns`) or without them (the equilibrium's `t_f`, a summary view, a fleet row:
 //! the same run at none of the columns' memory).
 
 use super::forces::{Forces, Limit};
