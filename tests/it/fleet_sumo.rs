@@ -113,6 +113,22 @@ async fn every_bad_cell_of_a_fleet_distribution_is_named() {
             pointer
         );
     }
+    // 600 rows of two bad cells each are 600 rows, within the limit: their cells are listed
+    // (the first 1 000, then a count of the rest).
+    let bad_rows: String = (0..600)
+        .map(|_| "a b,-1,74,1225,front,hatchback,1.76,1.51\n")
+        .collect();
+    let p = post_csv(
+        "/v1/fleet/sumo-vtypes",
+        format!(
+            "id,weight,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\n{bad_rows}"
+        ),
+    )
+    .await
+    .problem(422, "invalid-input");
+    let errors = p["errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1001);
+    assert_eq!(errors[1000]["detail"], "and 200 more bad cells, not listed");
     // One row over the limit (short rows: the test service takes 64 KiB bodies).
     let many: String = (0..1001)
         .map(|i| format!("h{i},74,1225,front,hatchback,1.76,1.51\n"))

@@ -136,12 +136,19 @@ impl AccelProfile {
     /// a(v_{n−1})·Δt` (SUMO's Krauss model with σ = 0 and this profile does so), the time
     /// interpolated within the step that reaches it; none if the profile does not reach it.
     pub fn time_to_speed(&self, speed_mps: f64, dt_s: f64) -> Option<f64> {
+        self.time_to_speed_scaled(1.0, speed_mps, dt_s)
+    }
+
+    /// [`AccelProfile::time_to_speed`] of the profile [`AccelProfile::scaled`] by `factor`,
+    /// without making it.
+    fn time_to_speed_scaled(&self, factor: f64, speed_mps: f64, dt_s: f64) -> Option<f64> {
         if speed_mps >= self.equilibrium_speed_mps {
             return None;
         }
         let mut v = 0.0_f64;
         for n in 1..=MAX_STEPS {
-            let next = crate::dynamics::step::next_speed(v, self.accel_at(v), dt_s);
+            let a = factor * self.accel_at(v);
+            let next = crate::dynamics::step::next_speed(v, a, dt_s);
             if next >= speed_mps {
                 let w = (speed_mps - v) / (next - v);
                 return Some(((n - 1) as f64 + w) * dt_s);
@@ -172,7 +179,7 @@ impl AccelProfile {
     pub fn factor_for_time(&self, speed_mps: f64, time_s: f64, dt_s: f64) -> Option<f64> {
         let mut k = 1.0_f64;
         for _ in 0..50 {
-            let t = self.scaled(k).time_to_speed(speed_mps, dt_s)?;
+            let t = self.time_to_speed_scaled(k, speed_mps, dt_s)?;
             let next = k * t / time_s;
             if !(0.05..20.0).contains(&next) {
                 return None;

@@ -18,7 +18,8 @@ use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::fleet_rows::{
-    arrow_columns, csv_writer, not_csv, parse_row, read_header, PredictionRow, OUTPUT_HEADER,
+    arrow_columns, csv_writer, not_csv, parse_row, read_header, BadCells, PredictionRow,
+    OUTPUT_HEADER,
 };
 use crate::http::common::{Format, ARROW_STREAM};
 use crate::http::encode::arrow::TableStream;
@@ -32,8 +33,6 @@ use accel_model::specs::Physics;
 
 /// Rows computed per chunk of the answer.
 const CHUNK_ROWS: usize = 256;
-/// Most bad cells listed in a refusal.
-const MAX_LISTED: usize = 1000;
 
 /// The physics of a fleet table.
 #[derive(Debug, Clone, Copy, Default, Deserialize, utoipa::ToSchema, PartialEq, Eq)]
@@ -260,8 +259,7 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
     let mut reader = csv_reader(body.clone());
     let (_, cols, ignored) = read_header(&mut reader, &[])?;
     let cols = std::sync::Arc::new(cols);
-    let mut errors: Vec<FieldError> = Vec::new();
-    let mut more = 0usize;
+    let mut bad = BadCells::default();
     let mut rows = 0usize;
     let mut record = csv::StringRecord::new();
     loop {
@@ -269,7 +267,7 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
             Ok(true) => {}
             Ok(false) => break,
             Err(e) => {
-                errors.push(not_csv(&e));
+                bad.push(not_csv(&e));
                 break;
             }
         }
@@ -282,37 +280,15 @@ fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checke
         }
         let line = record.position().map_or(0, csv::Position::line);
         if let Err(errs) = parse_row(&record, &cols, line, physics) {
-            for e in errs {
-                if errors.len() < MAX_LISTED {
-                    errors.push(e);
-                } else {
-                    more += 1;
-                }
-            }
+            errs.into_iter().for_each(|e| bad.push(e));
         }
     }
-    if rows == 0 && errors.is_empty() {
-        errors.push(FieldError::at_cell(
-            2,
-            "",
-            "the table has a header but no rows",
-        ));
-    }
-    if more > 0 {
-        errors.push(FieldError::new(
-            "",
-            &format!("and {more} more bad cells, not listed"),
-        ));
-    }
-    if errors.is_empty() {
-        Ok(Checked {
-            columns: cols,
-            ignored,
-            rows,
-        })
-    } else {
-        Err(ApiError::Invalid(errors))
-    }
+    bad.verdict(rows)?;
+    Ok(Checked {
+        columns: cols,
+        ignored,
+        rows,
+    })
 }
 
 /// The router of this resource.

@@ -129,6 +129,53 @@ pub fn not_csv(e: &csv::Error) -> FieldError {
     FieldError::at_cell(line, "", &format!("not a CSV row: {e}"))
 }
 
+/// Most bad cells listed in a refusal.
+pub const MAX_LISTED: usize = 1000;
+
+/// A table's bad cells as they are found: the first [`MAX_LISTED`] kept, the others counted.
+#[derive(Debug, Default)]
+pub struct BadCells {
+    listed: Vec<FieldError>,
+    more: usize,
+}
+
+impl BadCells {
+    /// One more bad cell.
+    pub fn push(&mut self, e: FieldError) {
+        if self.listed.len() < MAX_LISTED {
+            self.listed.push(e);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    /// The table's verdict after `rows` rows: none bad, or the refusal listing them (a table
+    /// of no rows is refused too).
+    ///
+    /// # Errors
+    /// 422 listing the bad cells, then how many more were not listed.
+    pub fn verdict(mut self, rows: usize) -> Result<(), ApiError> {
+        if rows == 0 && self.listed.is_empty() {
+            self.listed.push(FieldError::at_cell(
+                2,
+                "",
+                "the table has a header but no rows",
+            ));
+        }
+        if self.more > 0 {
+            self.listed.push(FieldError::new(
+                "",
+                &format!("and {} more bad cells, not listed", self.more),
+            ));
+        }
+        if self.listed.is_empty() {
+            Ok(())
+        } else {
+            Err(ApiError::Invalid(self.listed))
+        }
+    }
+}
+
 /// A checked row: its id and its model vehicle.
 #[derive(Debug, Clone)]
 pub struct FleetRow {

@@ -20,7 +20,7 @@ use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::fleet::csv_reader;
-use super::fleet_rows::{not_csv, parse_row, read_header, FleetRow};
+use super::fleet_rows::{not_csv, parse_row, read_header, BadCells, FleetRow};
 use super::sumo::APPLICATION_XML;
 use crate::export::sumo::{is_vtype_id, write_distribution, Member, VType, VTypeOptions};
 use crate::http::error::{invalid, ApiError, FieldError};
@@ -144,12 +144,14 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
     let (header, cols, _ignored) = read_header(&mut reader, &["weight"])?;
     let cols = std::sync::Arc::new(cols);
     let id_column = header.get(0).unwrap_or("").to_owned();
-    let mut errors = Vec::new();
+    let mut bad = BadCells::default();
     let mut out = Vec::new();
     let mut seen = HashSet::new();
+    let mut rows = 0;
     for record in reader.records() {
         let record = record.map_err(|e| ApiError::Invalid(vec![not_csv(&e)]))?;
-        if out.len() + errors.len() >= MAX_TYPES {
+        rows += 1;
+        if rows > MAX_TYPES {
             return Err(invalid(
                 "",
                 &format!("more than {MAX_TYPES} rows: one distribution's limit"),
@@ -161,7 +163,7 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
             Some(s) => match s.parse::<f64>() {
                 Ok(w) if w.is_finite() && w > 0.0 && w <= 1e9 => Some(w),
                 _ => {
-                    errors.push(FieldError::at_cell(
+                    bad.push(FieldError::at_cell(
                         line,
                         "weight",
                         &format!("must be a number in (0, 1e9] (got {s:?})"),
@@ -172,13 +174,13 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
         };
         let id = record.get(0).unwrap_or("");
         if !is_vtype_id(id) {
-            errors.push(FieldError::at_cell(
+            bad.push(FieldError::at_cell(
                 line,
                 &id_column,
                 "the id is the vType's: 1–64 characters without spaces or XML markup",
             ));
         } else if !seen.insert(id.to_owned()) {
-            errors.push(FieldError::at_cell(
+            bad.push(FieldError::at_cell(
                 line,
                 &id_column,
                 "the id is given twice (each is a vType of the distribution)",
@@ -186,23 +188,12 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
         }
         match (parse_row(&record, &cols, line, Physics::Extended), weight) {
             (Ok(row), Some(weight)) => out.push(Row { row, weight, line }),
-            (Err(errs), _) => errors.extend(errs),
+            (Err(errs), _) => errs.into_iter().for_each(|e| bad.push(e)),
             _ => {}
         }
     }
-    if out.is_empty() && errors.is_empty() {
-        errors.push(FieldError::at_cell(
-            2,
-            "",
-            "the table has a header but no rows",
-        ));
-    }
-    if errors.is_empty() {
-        Ok(out)
-    } else {
-        errors.truncate(1000);
-        Err(ApiError::Invalid(errors))
-    }
+    bad.verdict(rows)?;
+    Ok(out)
 }
 
 /// The distribution's document.
