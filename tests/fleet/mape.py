@@ -88,7 +88,7 @@ def main():
             ok &= all(abs(a - b) < 0.05 for a, b in zip(got, want))
         if ("extended", "all") in results:
             # The figures of docs/model.md §11.4, to the rounding there.
-            bound = [6.65, 6.65, 9.25, 4.75, 3.75]
+            bound = [5.75, 5.5, 8.1, 4.85, 3.65]
             ok &= all(a <= b for a, b in zip(results[("extended", "all")], bound))
         print("check:", "ok" if ok else "FAILED")
         sys.exit(0 if ok else 1)

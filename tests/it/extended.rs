@@ -5,7 +5,7 @@ use crate::support::cars::{gearing, intrepid, rest_resistance, road, run_for};
 
 use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter};
 use accel_model::comparison::fit::reference_from_observations;
-use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
+use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec, ShiftState};
 use accel_model::dynamics::forces::Limit;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::dynamics::{
@@ -205,6 +205,42 @@ fn shifts_cut_the_traction_for_the_shift_time() {
         i += 1;
     }
     assert!(shifts >= 3, "{shifts} shifts in 30 s");
+}
+
+#[test]
+fn an_upshift_is_not_undone_while_the_lower_gear_has_no_room() {
+    // First to second is a step of 3.55/1.9 = 1.87, wider than max_rpm/launch_rpm =
+    // 6300/4200 = 1.5: just after the upshift at first gear's limiter (v = 6300·2π/60·0.30/
+    // (3.55·4.0) = 13.94 m/s) the engine turns below launch_rpm in second. Going back to
+    // first there would put it at the limiter again, and the two would alternate, each
+    // change a traction cut: the driver keeps second until first has room below 0.9·max_rpm.
+    let v = with(ExtensionSpec {
+        gearing: Some(gearing(6300.0)),
+        shift_time_s: 0.3,
+        ..ExtensionSpec::neutral(DrivenAxle::Front)
+    });
+    let (ext, power) = (v.extension().unwrap(), v.spec().power_kw);
+    let g = ext.gearing().unwrap();
+    let mut state = ShiftState::default();
+    state.select(ext, power, 14.5, 0.0);
+    assert_eq!(
+        state.gear(),
+        Some(1),
+        "second gear just above first's limiter"
+    );
+    // 13.8 m/s: first at 6237 rpm (no room below 5670), second at 3339 rpm (< 4200).
+    assert!(g.engine_rpm(0, 13.8) > 0.9 * g.max_rpm());
+    assert!(g.engine_rpm(1, 13.8) < g.launch_rpm());
+    assert_eq!(
+        g.best_gear(13.8, power).0,
+        0,
+        "first gives more force there"
+    );
+    state.select(ext, power, 13.8, 1.0);
+    assert_eq!(state.gear(), Some(1));
+    // 12 m/s (the speed falling on a grade): first at 5424 rpm has room; second lugs.
+    state.select(ext, power, 12.0, 2.0);
+    assert_eq!(state.gear(), Some(0));
 }
 
 /// xorshift64*: noise for the calibration test, reproducible.

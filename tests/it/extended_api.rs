@@ -112,7 +112,10 @@ async fn published_specs_are_estimated_and_reported() {
     .await;
     let v = r.json();
     assert_eq!(v["vehicle"]["physics"], "extended");
-    assert_eq!(v["vehicle"]["estimated"]["efficiency"]["value"], 0.85);
+    assert_eq!(
+        v["vehicle"]["estimated"]["efficiency"]["value"],
+        accel_model::specs::DRIVELINE_EFFICIENCY
+    );
     assert!(v["vehicle"]["estimated"].get("drag_coefficient").is_none());
     assert_eq!(
         v["vehicle"]["estimated"]["road/friction_coefficient"]["value"],
@@ -386,4 +389,85 @@ async fn a_vehicle_from_published_specs_gets_the_fleet_tables_intervals_in_its_s
     assert!(catalogue.json()["summary"]
         .get("time_to_100_kmh_s_low")
         .is_none());
+}
+
+#[tokio::test]
+async fn a_turbocharged_engine_launches_on_its_boost_plateau() {
+    // 74 kW at 6000 rpm: T_rated = 74000/(2π·100) = 117.77 N·m. At launch (4200 rpm, r = 0.7)
+    // in first (3.55 × 4.0 on 0.30 m wheels) the wheel force is η·T·14.2/0.30 with T = 1.3 ×
+    // T_rated turbocharged (the plateau) and (1 + 0.7 − 0.49) = 1.21 × T_rated without (the
+    // petrol curve); the friction limit (≈ 7.1 kN) is above both.
+    let run = async |extra: serde_json::Value| {
+        let mut vehicle = json!({"specs": {"power_kw": 74, "empty_mass_kg": 1225,
+            "body": "hatchback", "width_m": 1.76, "height_m": 1.51, "driven_wheels": "front"},
+            "physics": {"variant": "extended"},
+            "gearing": {"gear_ratios": [3.55, 1.9, 1.31, 0.97, 0.82], "final_drive": 4.0,
+                        "wheel_radius_m": 0.30, "rated_rpm": 6000}});
+        for (k, v) in extra.as_object().unwrap() {
+            vehicle[k] = v.clone();
+        }
+        let body = json!({"vehicle": vehicle, "simulation": {"until": {"speed_kmh": 100}}});
+        post("/v1/trajectories", &body).await
+    };
+    let eta = accel_model::specs::DRIVELINE_EFFICIENCY;
+    let launch = |tau: f64| eta * tau * 74_000.0 / (200.0 * std::f64::consts::PI) * 14.2 / 0.30;
+    let turbo = run(json!({"turbo": true})).await;
+    assert_eq!(
+        turbo.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&turbo.body)
+    );
+    let t = turbo.json();
+    assert_eq!(t["limit"][0], "power");
+    let f0 = t["tractive_force_n"][0].as_f64().unwrap();
+    assert_relative_eq!(f0, launch(1.3), max_relative = 1e-3);
+    let est = &t["vehicle"]["estimated"]["gearing/boost_torque_ratio"];
+    assert_eq!(est["value"], accel_model::specs::BOOST_TORQUE_RATIO);
+    let plain = run(json!({})).await.json();
+    let f0 = plain["tractive_force_n"][0].as_f64().unwrap();
+    assert_relative_eq!(f0, launch(1.21), max_relative = 1e-3);
+    assert!(plain["vehicle"]["estimated"]
+        .get("gearing/boost_torque_ratio")
+        .is_none());
+    let time = |v: &serde_json::Value| v["summary"]["time_to_100_kmh_s"].as_f64().unwrap();
+    assert!(time(&t) < time(&plain), "{} vs {}", time(&t), time(&plain));
+    // The ratio given is the turbo's, and is not estimated.
+    let mut gearing = json!({"gear_ratios": [3.55, 1.9, 1.31, 0.97, 0.82], "final_drive": 4.0,
+                             "wheel_radius_m": 0.30, "rated_rpm": 6000, "boost_torque_ratio": 1.3});
+    let given = run(json!({"gearing": gearing})).await.json();
+    assert_eq!(given["tractive_force_n"], t["tractive_force_n"]);
+    assert!(given["vehicle"]["estimated"]
+        .get("gearing/boost_torque_ratio")
+        .is_none());
+    // Refused: a ratio with "turbo": false, one out of [1, 2], turbo on the paper's model.
+    let r = run(json!({"turbo": false, "gearing": gearing.clone()})).await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(
+        p["errors"][0]["pointer"],
+        "/vehicle/gearing/boost_torque_ratio"
+    );
+    gearing["boost_torque_ratio"] = json!(2.5);
+    let r = run(json!({"gearing": gearing})).await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(
+        p["errors"][0]["pointer"],
+        "/vehicle/gearing/boost_torque_ratio"
+    );
+    let r = post(
+        "/v1/equilibrium",
+        &json!({"vehicle": {"id": "geo-metro-1996", "turbo": true}}),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(p["errors"][0]["pointer"], "/vehicle/turbo");
+    // In a fleet table: the turbo column, its words checked.
+    let head = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m,turbo";
+    let r = post_csv(
+        "/v1/fleet/predictions",
+        &format!("{head}\na,74,1225,front,hatchback,1.76,1.51,twin\n"),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(p["errors"][0]["pointer"], "/lines/2/turbo");
 }

@@ -63,16 +63,16 @@ impl ByDrive {
 /// The 0–100 km/h time's ratios (48 front-, 11 rear-, 17 all-wheel-drive cars).
 pub const T0_100: ByDrive = ByDrive {
     front: Ratios {
-        lower: -0.12025724784266124,
-        upper: 0.11629773334470246,
+        lower: -0.1062515650817988,
+        upper: 0.10538513073948816,
     },
     rear: Ratios {
-        lower: -0.267466289950925,
-        upper: 0.25283179501603464,
+        lower: -0.24987675255466973,
+        upper: 0.2771055038860357,
     },
     all: Ratios {
-        lower: -0.14248137742983336,
-        upper: 0.048079661620488226,
+        lower: -0.1511847122904138,
+        upper: 0.05695688694343043,
     },
 };
 
@@ -80,16 +80,16 @@ pub const T0_100: ByDrive = ByDrive {
 /// limiter, left out).
 pub const VMAX: ByDrive = ByDrive {
     front: Ratios {
-        lower: -0.049562218883745006,
-        upper: 0.051610613601700425,
+        lower: -0.05517527127359677,
+        upper: 0.03215525967904646,
     },
     rear: Ratios {
-        lower: -0.03240714288974066,
-        upper: 0.1715663959791843,
+        lower: -0.038253247965352136,
+        upper: 0.16938640542238473,
     },
     all: Ratios {
-        lower: -0.01655989065433431,
-        upper: 0.19127138731353915,
+        lower: -0.03189019887036182,
+        upper: 0.17571272948686578,
     },
 };
 

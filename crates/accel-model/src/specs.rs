@@ -22,9 +22,14 @@ pub const OCCUPANT_KG: f64 = 75.0;
 pub const FRONTAL_AREA_FILL: f64 = 0.85;
 /// The paper's efficiency: the mean of its Table 1, used by the paper mapping.
 pub const PAPER_EFFICIENCY: f64 = 0.70;
-/// Driveline efficiency of the extended model (gearbox, final drive, accessories), chosen on
-/// the development data within the physical 0.80–0.92.
-pub const DRIVELINE_EFFICIENCY: f64 = 0.85;
+/// Driveline efficiency of the extended model (gearbox, final drive, accessories), chosen by
+/// cross-validation on the development data within the physical 0.80–0.92 (docs/model.md
+/// §11.4).
+pub const DRIVELINE_EFFICIENCY: f64 = 0.81;
+/// The boost plateau of a turbocharged engine: peak torque over the torque at rated power
+/// (turbocharged petrol and diesel engines 1.2–1.5), chosen by cross-validation on the
+/// development data with [`DRIVELINE_EFFICIENCY`] (docs/model.md §11.4).
+pub const BOOST_TORQUE_RATIO: f64 = 1.3;
 /// Centre-of-gravity height over wheelbase, chosen on the development data within the
 /// physical 0.18–0.27 of passenger cars.
 pub const CG_HEIGHT_TO_WHEELBASE: f64 = 0.25;
@@ -122,6 +127,8 @@ pub struct PublishedSpecs {
     pub fuel: Fuel,
     /// Gearbox.
     pub transmission: Transmission,
+    /// Turbocharged (or supercharged): the full-load curve has a boost plateau.
+    pub turbo: bool,
     /// Gearing, if known: ratios, final drive, dynamic wheel radius (m), rated rpm.
     pub gearing: Option<GearingFigures>,
     /// Peak engine torque, N·m, if known.
@@ -206,6 +213,7 @@ pub fn default_extension(
     driven: DrivenAxle,
     fuel: Fuel,
     transmission: Transmission,
+    turbo: bool,
     gearing: Option<&GearingFigures>,
     max_torque_nm: Option<f64>,
 ) -> Result<ExtensionSpec, ModelError> {
@@ -233,6 +241,7 @@ pub fn default_extension(
                     max_rpm: max_fraction * g.rated_rpm,
                     launch_rpm: LAUNCH_RPM_FRACTION * g.rated_rpm,
                     curve,
+                    boost_torque_ratio: turbo.then_some(BOOST_TORQUE_RATIO),
                     max_torque_nm,
                 })
                 .map_err(|e| e.within("gearing"))?,
@@ -313,7 +322,7 @@ pub fn base_from_specs(
             value: efficiency,
             rule: match physics {
                 Physics::Paper => "0.70, the mean of the paper's Table 1",
-                Physics::Extended => "driveline efficiency 0.85 (gearbox, final drive, accessories)",
+                Physics::Extended => "driveline efficiency 0.81 (gearbox, final drive, accessories)",
             },
         },
     ];
@@ -346,6 +355,7 @@ pub fn vehicle_from_specs(
                 specs.driven,
                 specs.fuel,
                 specs.transmission,
+                specs.turbo,
                 specs.gearing.as_ref(),
                 specs.max_torque_nm,
             )?;
@@ -391,6 +401,13 @@ pub fn extension_estimates(ext: &ExtensionSpec) -> Vec<Estimate> {
             value: g.launch_rpm(),
             rule: "rated rpm × 0.7",
         });
+        if let Some(tau) = g.boost_torque_ratio() {
+            out.push(Estimate {
+                field: "gearing/boost_torque_ratio",
+                value: tau,
+                rule: "turbocharged: peak torque 1.3 × the torque at rated power, held until the power reaches rated",
+            });
+        }
     }
     out
 }

@@ -65,6 +65,25 @@ pub fn transmission(word: Option<&str>) -> Result<Transmission, String> {
     }
 }
 
+/// `yes`/`true`/`1` (turbocharged or supercharged) or `no`/`false`/`0` (also when not given).
+///
+/// ```
+/// use accel_model::vocabulary::turbo;
+/// assert_eq!(turbo(Some("yes")), Ok(true));
+/// assert_eq!(turbo(None), Ok(false));
+/// assert!(turbo(Some("twin")).is_err());
+/// ```
+///
+/// # Errors
+/// The rule, with the word, for any other word.
+pub fn turbo(word: Option<&str>) -> Result<bool, String> {
+    match word {
+        Some("yes" | "true" | "1") => Ok(true),
+        None | Some("no" | "false" | "0") => Ok(false),
+        Some(w) => Err(format!("must be yes or no (got {w:?})")),
+    }
+}
+
 /// `[4.1- 2.16- 1.34]` (the development table's form), `4.1 2.16 1.34` or `4.1;2.16;1.34`:
 /// 1 to [`MAX_GEARS`] positive ratios, first gear first.
 ///

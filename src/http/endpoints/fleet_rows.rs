@@ -21,7 +21,7 @@ use accel_model::vocabulary;
 pub const OUTPUT_HEADER: &str = "id,t0_100_s,vmax_kmh,t0_60mph_s,x0_100_m,crossover_kmh,t0_100_s_low,t0_100_s_high,vmax_kmh_low,vmax_kmh_high,physics,mass_kg,frontal_area_m2,drag_coefficient,tractive_axle_fraction,efficiency,gearing,note";
 
 /// The columns the service reads, by name.
-const KNOWN: [&str; 13] = [
+const KNOWN: [&str; 14] = [
     "power_kw",
     "empty_mass_kg",
     "wheel_drive",
@@ -30,6 +30,7 @@ const KNOWN: [&str; 13] = [
     "height_m",
     "fuel",
     "transmission",
+    "turbo",
     "gear_ratios",
     "final_drive",
     "r_dyn_mm",
@@ -246,6 +247,7 @@ pub fn parse_row(
     let body = word("carbody", true);
     let fuel = word("fuel", false);
     let transmission = word("transmission", false);
+    let turbo = word("turbo", false);
     let ratios = cols.get(record, "gear_ratios");
     // Each cell read by the model's vocabulary; a refused word is named by line and column.
     let e = &mut errors;
@@ -262,6 +264,7 @@ pub fn parse_row(
         "transmission",
         vocabulary::transmission(transmission.as_deref()),
     );
+    let turbo = cell(e, line, "turbo", vocabulary::turbo(turbo.as_deref()));
     let gear_ratios = ratios.and_then(|s| cell(e, line, "gear_ratios", vocabulary::gear_ratios(s)));
     if !errors.is_empty() {
         return Err(errors);
@@ -285,6 +288,7 @@ pub fn parse_row(
         driven: driven.unwrap_or(DrivenAxle::Front),
         fuel: fuel.unwrap_or(Fuel::Petrol),
         transmission: transmission.unwrap_or(Transmission::Manual),
+        turbo: turbo.unwrap_or(false),
         gearing,
         max_torque_nm,
     };

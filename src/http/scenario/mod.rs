@@ -96,6 +96,10 @@ pub struct VehicleRequest {
     /// Gearbox (extended physics: the shift time; default manual).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transmission: Option<physics::TransmissionName>,
+    /// Turbocharged or supercharged engine (extended physics with gearing: the full-load
+    /// curve's boost plateau, `gearing.boost_torque_ratio`; default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbo: Option<bool>,
     /// Gearing (extended physics only): without it the engine gives `η·P/v` as in the
     /// paper.
     #[serde(default, skip_serializing_if = "Option::is_none")]

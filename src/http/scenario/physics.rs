@@ -212,6 +212,11 @@ pub struct GearingRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub max_torque_nm: Option<f64>,
+    /// The boost plateau of a turbocharged engine: peak torque over the torque at rated
+    /// power, in [1, 2] (default 1.3 with `"turbo": true`; given, the engine is turbocharged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(minimum = 1.0, maximum = 2.0)]
+    pub boost_torque_ratio: Option<f64>,
 }
 
 /// A vehicle by its published specifications: the service estimates mass, frontal area,
@@ -249,6 +254,8 @@ pub struct ExtendedInputs<'a> {
     pub fuel: Option<FuelName>,
     /// Gearbox.
     pub transmission: Option<TransmissionName>,
+    /// Turbocharged, if said.
+    pub turbo: Option<bool>,
     /// Gearing.
     pub gearing: Option<&'a GearingRequest>,
 }
@@ -293,10 +300,18 @@ pub fn extension(
     let gbase = format!("{base}/gearing");
     let field_err =
         |prefix: &str, e: accel_model::ModelError| vec![FieldError::from_model(prefix, &e)];
+    let boost = inputs.gearing.and_then(|g| g.boost_torque_ratio);
+    if boost.is_some() && inputs.turbo == Some(false) {
+        return Err(vec![FieldError::new(
+            &format!("{gbase}/boost_torque_ratio"),
+            "is a turbocharged engine's: not with \"turbo\": false",
+        )]);
+    }
     let mut spec: ExtensionSpec = default_extension(
         driven,
         fuel,
         transmission,
+        inputs.turbo.unwrap_or(false) || boost.is_some(),
         figures.as_ref(),
         inputs.gearing.and_then(|g| g.max_torque_nm),
     )
@@ -306,7 +321,7 @@ pub fn extension(
     })?;
     // Explicit gearing speeds replace the defaults.
     if let (Some(g), Some(req)) = (spec.gearing.clone(), inputs.gearing) {
-        if req.max_rpm.is_some() || req.launch_rpm.is_some() {
+        if req.max_rpm.is_some() || req.launch_rpm.is_some() || boost.is_some() {
             spec.gearing = Some(
                 Gearing::new(GearingSpec {
                     gear_ratios: g.gear_ratios().to_vec(),
@@ -316,6 +331,7 @@ pub fn extension(
                     max_rpm: req.max_rpm.unwrap_or(g.max_rpm()),
                     launch_rpm: req.launch_rpm.unwrap_or(g.launch_rpm()),
                     curve: g.curve(),
+                    boost_torque_ratio: boost.or(g.boost_torque_ratio()),
                     max_torque_nm: g.max_torque_nm(),
                 })
                 .map_err(|e| field_err(&gbase, e))?,
@@ -348,6 +364,7 @@ pub fn extension(
         "physics/shift_time_s" => p.shift_time_s.is_some(),
         "gearing/max_rpm" => inputs.gearing.is_some_and(|g| g.max_rpm.is_some()),
         "gearing/launch_rpm" => inputs.gearing.is_some_and(|g| g.launch_rpm.is_some()),
+        "gearing/boost_torque_ratio" => boost.is_some(),
         _ => false,
     };
     estimates.extend(
@@ -365,6 +382,7 @@ pub fn published_specs(
     s: &SpecsRequest,
     fuel: Option<FuelName>,
     transmission: Option<TransmissionName>,
+    turbo: Option<bool>,
 ) -> PublishedSpecs {
     PublishedSpecs {
         power_kw: s.power_kw,
@@ -375,6 +393,7 @@ pub fn published_specs(
         driven: s.driven_wheels.into(),
         fuel: fuel.unwrap_or(FuelName::Petrol).into(),
         transmission: transmission.unwrap_or(TransmissionName::Manual).into(),
+        turbo: turbo.unwrap_or(false),
         gearing: None,
         max_torque_nm: None,
     }

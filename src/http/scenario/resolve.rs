@@ -192,6 +192,7 @@ impl VehicleRequest {
             ),
             ("fuel", self.fuel.is_some()),
             ("transmission", self.transmission.is_some()),
+            ("turbo", self.turbo.is_some()),
             (
                 "physics/cg_height_to_wheelbase",
                 p.is_some_and(|p| p.cg_height_to_wheelbase.is_some()),
@@ -242,7 +243,8 @@ impl VehicleRequest {
                 )]))
             }
             (None, Some(specs)) => {
-                let published = phys::published_specs(specs, self.fuel, self.transmission);
+                let published =
+                    phys::published_specs(specs, self.fuel, self.transmission, self.turbo);
                 let (spec, e) =
                     accel_model::specs::base_from_specs(&published, physics).map_err(|e| {
                         VehicleError::Invalid(vec![FieldError::from_model(&field("specs"), &e)])
@@ -358,6 +360,7 @@ impl VehicleRequest {
                     tractive_axle_fraction: vehicle.spec().tractive_axle_fraction,
                     fuel: self.fuel,
                     transmission: self.transmission,
+                    turbo: self.turbo,
                     gearing: self.gearing.as_ref(),
                 };
                 let (ext, e) = phys::extension(&inputs, base).map_err(VehicleError::Invalid)?;

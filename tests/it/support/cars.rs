@@ -49,6 +49,7 @@ pub fn gearing(max_rpm: f64) -> Gearing {
         max_rpm,
         launch_rpm: 4200.0,
         curve: EngineCurve::Petrol,
+        boost_torque_ratio: None,
         max_torque_nm: None,
     })
     .unwrap()

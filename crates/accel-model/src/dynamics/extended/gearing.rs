@@ -51,6 +51,7 @@ pub struct Gearing {
     max_rpm: f64,
     launch_rpm: f64,
     curve: EngineCurve,
+    boost_torque_ratio: Option<f64>,
     max_torque_nm: Option<f64>,
 }
 
@@ -73,6 +74,9 @@ pub struct GearingSpec {
     pub launch_rpm: f64,
     /// The full-load curve's shape.
     pub curve: EngineCurve,
+    /// Turbocharged: the boost plateau's torque over the torque at rated power, `τ`, in
+    /// [1, 2]; none: naturally aspirated (the curve alone). See [`Gearing::power_fraction`].
+    pub boost_torque_ratio: Option<f64>,
     /// The engine's torque ceiling, N·m, in (0, 5000], if known (the launch limit).
     pub max_torque_nm: Option<f64>,
 }
@@ -111,6 +115,9 @@ impl Gearing {
         if let Some(t) = spec.max_torque_nm {
             check_range("max_torque_nm", t, 0.0, true, 5000.0, false)?;
         }
+        if let Some(tau) = spec.boost_torque_ratio {
+            check_range("boost_torque_ratio", tau, 1.0, false, 2.0, false)?;
+        }
         Ok(Self {
             gear_ratios: spec.gear_ratios,
             final_drive: spec.final_drive,
@@ -119,6 +126,7 @@ impl Gearing {
             max_rpm: spec.max_rpm,
             launch_rpm: spec.launch_rpm,
             curve: spec.curve,
+            boost_torque_ratio: spec.boost_torque_ratio,
             max_torque_nm: spec.max_torque_nm,
         })
     }
@@ -163,6 +171,44 @@ impl Gearing {
         self.max_torque_nm
     }
 
+    /// The boost plateau's torque ratio `τ`, if turbocharged.
+    pub fn boost_torque_ratio(&self) -> Option<f64> {
+        self.boost_torque_ratio
+    }
+
+    /// Full-load power over `P_max` at `r = n/n_rated` (§10.4): the curve's, and for a
+    /// turbocharged engine below rated speed the larger of that and the boost plateau
+    /// `min(τ·r, 1)`. The boost controller holds the torque at `τ` times the torque at rated
+    /// power until the power reaches `P_max`, and then the power, to rated speed (a
+    /// brochure's "110 kW at 5000–6000 rpm, 250 N·m at 1500–3500 rpm"); above rated speed
+    /// the curve alone. Boost only adds torque: with `τ = 1` a petrol curve is unchanged (its
+    /// `P ≥ r·P_max` on [0, 1]). The engine never runs below `launch_rpm` under load (the
+    /// clutch slips there), above any turbocharger's spool-up speed at the defaults.
+    ///
+    /// ```
+    /// use accel_model::dynamics::extended::{EngineCurve, Gearing, GearingSpec};
+    /// let turbo = |tau| Gearing::new(GearingSpec {
+    ///     gear_ratios: vec![3.5, 1.0], final_drive: 4.0, wheel_radius_m: 0.3,
+    ///     rated_rpm: 5000.0, max_rpm: 5250.0, launch_rpm: 3500.0,
+    ///     curve: EngineCurve::Petrol, boost_torque_ratio: tau, max_torque_nm: None,
+    /// }).unwrap();
+    /// // At r = 0.7 the petrol curve gives 0.7 + 0.49 − 0.343 = 0.847; a plateau of
+    /// // 1.3 × the rated torque gives 0.91; from r = 1/1.3 = 0.77 to 1, P_max.
+    /// assert!((turbo(None).power_fraction(0.7) - 0.847).abs() < 1e-12);
+    /// assert!((turbo(Some(1.3)).power_fraction(0.7) - 0.91).abs() < 1e-12);
+    /// assert_eq!(turbo(Some(1.3)).power_fraction(0.85), 1.0);
+    /// // Above rated speed, the curve: 1.05 + 1.1025 − 1.157625.
+    /// assert!((turbo(Some(1.3)).power_fraction(1.05) - 0.994_875).abs() < 1e-12);
+    /// ```
+    #[inline]
+    pub fn power_fraction(&self, r: f64) -> f64 {
+        let curve = self.curve.power_fraction(r);
+        match self.boost_torque_ratio {
+            Some(tau) if r < 1.0 => curve.max((tau * r).min(1.0)),
+            _ => curve,
+        }
+    }
+
     /// The number of gears.
     pub fn gears(&self) -> usize {
         self.gear_ratios.len()
@@ -187,8 +233,8 @@ impl Gearing {
     }
 
     /// Wheel force from the engine in `gear` at `speed_mps`, N, before the driveline's
-    /// efficiency: `T(n)·i_g·i_f/r`, `T(n) = P(n)/ω(n)` from the full-load curve of rated
-    /// power `power_kw` (capped at `max_torque_nm`), with the engine held at `launch_rpm` while
+    /// efficiency: `T(n)·i_g·i_f/r`, `T(n) = P(n)/ω(n)` from the full-load power of rated
+    /// power `power_kw` ([`Gearing::power_fraction`], capped at `max_torque_nm`), with the engine held at `launch_rpm` while
     /// the wheels turn slower than that (clutch or converter slipping). `None` above
     /// `max_rpm`.
     #[inline]
@@ -199,7 +245,7 @@ impl Gearing {
         }
         let n = n.max(self.launch_rpm);
         let omega = n * 2.0 * PI / 60.0;
-        let mut torque = 1000.0 * power_kw * self.curve.power_fraction(n / self.rated_rpm) / omega;
+        let mut torque = 1000.0 * power_kw * self.power_fraction(n / self.rated_rpm) / omega;
         if let Some(t) = self.max_torque_nm {
             torque = torque.min(t);
         }
@@ -294,6 +340,7 @@ mod tests {
             max_rpm: 6300.0,
             launch_rpm: 4200.0,
             curve: EngineCurve::Petrol,
+            boost_torque_ratio: None,
             max_torque_nm: None,
         }
     }
@@ -307,6 +354,41 @@ mod tests {
         assert_eq!(g.best_gear(v * 1.001, 74.0), (4, None));
         // At rest first gear gives the most force.
         assert_eq!(g.best_gear(0.0, 74.0).0, 0);
+    }
+
+    #[test]
+    fn boost_holds_the_torque_then_the_power() {
+        let boosted = Gearing::new(GearingSpec {
+            boost_torque_ratio: Some(1.3),
+            ..five_speed_spec()
+        })
+        .unwrap();
+        let plain = five_speed();
+        let t_rated = 74_000.0 / (6000.0 * 2.0 * PI / 60.0);
+        // At launch (r = 0.7) the plateau: 1.3 × the rated torque, against the petrol
+        // curve's 1 + 0.7 − 0.49 = 1.21 ×.
+        let f = boosted.wheel_force_n(0, 0.0, 74.0).unwrap();
+        assert_relative_eq!(f, 1.3 * t_rated * 3.55 * 4.0 / 0.30, max_relative = 1e-12);
+        let f = plain.wheel_force_n(0, 0.0, 74.0).unwrap();
+        assert_relative_eq!(f, 1.21 * t_rated * 3.55 * 4.0 / 0.30, max_relative = 1e-12);
+        // From 6000/1.3 = 4615 rpm to rated, P_max: F·v = P in every gear at 5000 rpm.
+        for gear in 0..5 {
+            let v = 5000.0 * 2.0 * PI / 60.0 * 0.30 / boosted.overall_ratio(gear);
+            let f = boosted.wheel_force_n(gear, v, 74.0).unwrap();
+            assert_relative_eq!(f * v, 74_000.0, max_relative = 1e-12);
+        }
+        // Above rated speed the curve alone, boosted or not.
+        let v = 6200.0 * 2.0 * PI / 60.0 * 0.30 / boosted.overall_ratio(2);
+        assert_eq!(
+            boosted.wheel_force_n(2, v, 74.0),
+            plain.wheel_force_n(2, v, 74.0)
+        );
+        let err = Gearing::new(GearingSpec {
+            boost_torque_ratio: Some(0.9),
+            ..five_speed_spec()
+        })
+        .unwrap_err();
+        assert_eq!(err.field(), "boost_torque_ratio");
     }
 
     #[test]

@@ -33,10 +33,12 @@ impl ShiftState {
 
     /// Selects the gear for `speed_mps` at `t_s`: the first step engages the best gear at
     /// once; later, a higher best gear starts a shift of `shift_time_s`, a lower one only
-    /// when the engine would lug below `launch_rpm` in the gear engaged, or when that gear
-    /// gives less than [`KICK_DOWN`] of the lower gear's force and the lower gear runs below
-    /// [`KICK_DOWN`] of `max_rpm` (hysteresis: the speed lost during an upshift at the
-    /// limiter must not shift straight back and hunt). Nothing changes during a shift.
+    /// when the lower gear runs below [`KICK_DOWN`] of `max_rpm` and either the engine would
+    /// lug below `launch_rpm` in the gear engaged or that gear gives less than [`KICK_DOWN`]
+    /// of the lower gear's force. The room comes first (hysteresis): the speed lost during an
+    /// upshift at the limiter must not shift straight back, not even when the gear step is
+    /// wider than `max_rpm/launch_rpm` and the engine lugs after the upshift — each change
+    /// back and forth would cut the traction again. Nothing changes during a shift.
     #[inline]
     pub fn select(&mut self, ext: &Extension, power_kw: f64, speed_mps: f64, t_s: f64) {
         let Some(g) = ext.gearing() else { return };
@@ -53,7 +55,7 @@ impl ShiftState {
                 let room = g.engine_rpm(best, speed_mps) <= KICK_DOWN * g.max_rpm();
                 let lugging = g.engine_rpm(current, speed_mps) < g.launch_rpm();
                 let keep = match (g.wheel_force_n(current, speed_mps, power_kw), best_force) {
-                    (Some(f), Some(b)) => !lugging && (f >= KICK_DOWN * b || !room),
+                    (Some(f), Some(b)) => !room || (!lugging && f >= KICK_DOWN * b),
                     (Some(_), None) => true,
                     (None, _) => false,
                 };
