@@ -7,16 +7,22 @@ Each car of the table is run through `POST /v1/trajectories?view=summary` as the
 endpoint runs it (published specs, gearing, the extended physics, a dry road, 0.1 s steps to
 100 km/h), with the constants of a grid given as the request's own fields: μ (road
 `friction_coefficient`), `h/L` (`physics.cg_height_to_wheelbase`), the shift time of manual
-and of automatic gearboxes (`physics.shift_time_s`) and the driveline efficiency
-(`vehicle.efficiency`). The run at the service's defaults is first checked against
-`POST /v1/fleet/predictions` (the same numbers to its 4 decimals).
+and of automatic gearboxes (`physics.shift_time_s`), the driveline efficiency
+(`vehicle.efficiency`) and the boost plateau of turbocharged engines
+(`gearing.boost_torque_ratio`; none: every engine on the naturally aspirated curve). The run
+at the service's defaults is first checked against `POST /v1/fleet/predictions` (the same
+numbers to its 4 decimals).
 
 Then the choice of constants is itself cross-validated, 5-fold repeated 10 times (fixed seed):
-the grid point with the least 0–100 MAPE on four folds is judged on the fifth. Prints the
-in-sample figures of the defaults and of the best grid point, the out-of-fold figures of the
-procedure (overall, by drive type, the 90th percentile of the absolute error) and the points
-it picked. A second grid asks whether an efficiency by gearbox pays. docs/model.md §11.4
-quotes the figures.
+the grid point with the least 0–100 MAPE on four folds is judged on the fifth. For each grid,
+prints the in-sample figures of the defaults and of the best grid point, the out-of-fold
+figures of the procedure (overall, by drive type, the 90th percentile of the absolute error,
+and the top speed's MAPE without the cars listed at 250 km/h) and the points it picked. The
+grids: the four others and η without boost; η alone without boost; η with the boost plateau (the service's choice); the four other
+constants with the boost; an efficiency by gearbox. Last, the 80 % intervals (§11.5) with the
+physics refitted too: on each four fifths the constants chosen and the conformal ratios taken
+from that choice's predictions, the coverage counted on the fifth. docs/model.md §11.4 and
+§11.5 quote the figures.
 """
 import csv
 import io
@@ -32,21 +38,34 @@ import urllib.request
 from collections import Counter
 from concurrent.futures import ThreadPoolExecutor
 
+from intervals import interval, ratios
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 BODY = {"hatchback": "hatchback", "sedan": "sedan", "stationwagon": "stationwagon",
         "suv/crossover": "suv_crossover", "mpv": "mpv", "cabriolet": "cabriolet", "coupe": "coupe"}
 DRIVE = {"front": "front", "rear": "rear", "front+rear": "all"}
 DRIVES = ("front", "rear", "front+rear")
-# (μ, h/L, manual shift s, automatic shift s, η); the service's defaults first.
-DEFAULT = (1.1, 0.25, 0.3, 0.1, 0.85)
-GRID = list(itertools.product([1.0, 1.1, 1.2], [0.2, 0.25, 0.3], [0.2, 0.3, 0.4], [0.05, 0.1, 0.2],
-                              [0.82, 0.85, 0.88]))
-ETAS = [0.80, 0.82, 0.84, 0.85, 0.86, 0.88, 0.90]
-GEARBOX_GRID = [(1.1, 0.25, 0.3, 0.1, (m, a)) for m in ETAS for a in ETAS]
+# (μ, h/L, manual shift s, automatic shift s, η, τ); the service's defaults first.
+DEFAULT = (1.1, 0.25, 0.3, 0.1, 0.81, 1.3)
+ETAS = [0.78, 0.80, 0.81, 0.82, 0.83, 0.84, 0.85, 0.86, 0.88]
+TAUS = [1.2, 1.25, 1.3, 1.35, 1.4, 1.5]
+GRIDS = {
+    "μ, h/L, shift times, η, no boost plateau": list(itertools.product(
+        [1.0, 1.1, 1.2], [0.2, 0.25, 0.3], [0.2, 0.3, 0.4], [0.05, 0.1, 0.2], [0.82, 0.85, 0.88],
+        [None])),
+    "η alone, no boost plateau": [(1.1, 0.25, 0.3, 0.1, e, None) for e in ETAS],
+    "η and the boost plateau τ (kept)": [(1.1, 0.25, 0.3, 0.1, e, t) for e in ETAS for t in TAUS],
+    "μ, h/L, shift times, η with τ 1.3": list(itertools.product(
+        [1.0, 1.1, 1.2], [0.2, 0.25, 0.3], [0.2, 0.3, 0.4], [0.05, 0.1, 0.2], [0.78, 0.81, 0.84],
+        [1.3])),
+    "η by gearbox (manual, automatic) and τ": [(1.1, 0.25, 0.3, 0.1, (m, a), t)
+                                               for m in ETAS[1:7] for a in ETAS[:6]
+                                               for t in (1.25, 1.3, 1.35)],
+}
 
 
 def request(r, constants):
-    mu, hl, shift_manual, shift_auto, eta = constants
+    mu, hl, shift_manual, shift_auto, eta, tau = constants
     manual = r["transmission"] == "manual"
     if isinstance(eta, tuple):
         eta = eta[0] if manual else eta[1]
@@ -64,6 +83,8 @@ def request(r, constants):
             float(r["rpm_at_120kmh"]) * 2 * math.pi / 60 * radius / (120 / 3.6) / g[-1])
         v["gearing"] = {"gear_ratios": g, "final_drive": fd, "wheel_radius_m": radius,
                         "rated_rpm": float(r["rpm_at_pmax"])}
+        if r["turbo"] == "yes" and tau is not None:
+            v["gearing"]["boost_torque_ratio"] = tau
     return {"vehicle": v, "road": {"friction_coefficient": mu},
             "simulation": {"dt_s": 0.1, "until": {"speed_kmh": 100}}}
 
@@ -75,55 +96,67 @@ def main():
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     published = [float(r["t0_100_s"]) for r in rows]
+    top = [float(r["vmax_kmh"]) for r in rows]
     drive = [r["wheel_drive"] for r in rows]
 
-    def t100(job):
+    def run(job):
         r, constants = job
         body = json.dumps(request(r, constants)).encode()
         req = urllib.request.Request(base + "/v1/trajectories?view=summary", data=body,
                                      headers={"content-type": "application/json"})
         try:
             with urllib.request.urlopen(req, timeout=60) as res:
-                return json.loads(res.read())["summary"]["time_to_100_kmh_s"]
+                s = json.loads(res.read())["summary"]
+                return s["time_to_100_kmh_s"], s["equilibrium_speed_kmh"]
         except urllib.error.HTTPError:
-            return None
+            return None, None
 
+    points = list(dict.fromkeys(c for grid in GRIDS.values() for c in grid))
     with ThreadPoolExecutor(3) as ex:
-        table = {c: list(ex.map(t100, [(r, c) for r in rows])) for c in GRID + GEARBOX_GRID}
+        table = {c: list(ex.map(run, [(r, c) for r in rows])) for c in points}
     with open(path, "rb") as f:
         fleet_req = urllib.request.Request(base + "/v1/fleet/predictions", data=f.read(),
                                            headers={"content-type": "text/csv"})
     with urllib.request.urlopen(fleet_req, timeout=120) as res:
-        fleet = [float(p["t0_100_s"]) for p in csv.DictReader(io.StringIO(res.read().decode()))]
-    worst = max(abs(a - b) for a, b in zip(table[DEFAULT], fleet))
-    print(f"{len(rows)} cars; the defaults' runs against /v1/fleet/predictions: at most {worst:.1e} s apart")
+        fleet = [(float(p["t0_100_s"]), float(p["vmax_kmh"]))
+                 for p in csv.DictReader(io.StringIO(res.read().decode()))]
+    worst = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(table[DEFAULT], fleet))
+    print(f"{len(rows)} cars; the defaults' runs against /v1/fleet/predictions: at most {worst:.1e} apart")
     assert worst < 1e-3, "the runs here are not the fleet endpoint's"
 
     def err(i, c):
-        p = table[c][i]
+        p = table[c][i][0]
         return abs(p - published[i]) / published[i] if p else 1.0
+
+    def top_err(i, c):
+        return abs(table[c][i][1] - top[i]) / top[i]
 
     def mape(idx, c):
         return 100 * statistics.mean(err(i, c) for i in idx)
 
     every = range(len(rows))
+    # Cars listed at 250 km/h (the electronic limiter) are left out of the top speed.
+    unlimited = [i for i in every if top[i] != 250]
 
-    def line(label, per_car):
+    def line(label, per_car, per_car_top):
         s = sorted(per_car)
         cells = [f"{100 * statistics.mean(per_car):.2f} %"]
         cells += [f"{100 * statistics.mean(per_car[i] for i in every if drive[i] == d):.2f} %" for d in DRIVES]
         cells.append(f"{100 * s[math.ceil(0.9 * len(s)) - 1]:.1f} %")
+        cells.append(f"{100 * statistics.mean(per_car_top[i] for i in unlimited):.2f} %")
         print(f"| {label} | " + " | ".join(cells) + " |")
 
-    for name, grid in (("μ, h/L, shift times, η", GRID), ("η by gearbox (manual, automatic)", GEARBOX_GRID)):
+    for name, grid in GRIDS.items():
         print(f"\n{name}: {len(grid)} points")
-        print("| constants | 0–100 MAPE | front | rear | all-wheel | 90th pct |")
-        print("| --- | --- | --- | --- | --- | --- |")
-        line(f"defaults {DEFAULT}, in sample", [err(i, DEFAULT) for i in every])
+        print("| constants | 0–100 MAPE | front | rear | all-wheel | 90th pct | top speed |")
+        print("| --- | --- | --- | --- | --- | --- | --- |")
+        line(f"defaults {DEFAULT}, in sample", [err(i, DEFAULT) for i in every],
+             [top_err(i, DEFAULT) for i in every])
         best = min(grid, key=lambda c: mape(every, c))
-        line(f"best point {best}, in sample", [err(i, best) for i in every])
+        line(f"best point {best}, in sample", [err(i, best) for i in every],
+             [top_err(i, best) for i in every])
         rng = random.Random(20261217)
-        oof, picks = {}, Counter()
+        oof, oof_top, picks = {}, {}, Counter()
         for _ in range(10):
             idx = list(every)
             rng.shuffle(idx)
@@ -133,8 +166,40 @@ def main():
                 picks[pick] += 1
                 for i in test:
                     oof.setdefault(i, []).append(err(i, pick))
-        line("chosen on four fifths, out of fold", [statistics.mean(oof[i]) for i in every])
+                    oof_top.setdefault(i, []).append(top_err(i, pick))
+        line("chosen on four fifths, out of fold", [statistics.mean(oof[i]) for i in every],
+             [statistics.mean(oof_top[i]) for i in every])
         print("picked:", ", ".join(f"{c} ×{n}" for c, n in picks.most_common(4)))
+
+    # The intervals out of fold for the physics too: constants and ratios from four fifths.
+    grid = GRIDS["η and the boost plateau τ (kept)"]
+    rng = random.Random(20261217)
+    hits, widths = {}, {"0–100 time": [], "top speed": []}
+    for _ in range(10):
+        idx = list(every)
+        rng.shuffle(idx)
+        for f in range(5):
+            test = set(idx[f::5])
+            train = [i for i in idx if i not in test]
+            pick = min(grid, key=lambda c: mape(train, c))
+            for kind, col, truth, cars in (("0–100 time", 0, published, every),
+                                           ("top speed", 1, top, unlimited)):
+                def log_ratio(i):
+                    return math.log(table[pick][i][col] / truth[i])
+                for d in DRIVES:
+                    pair = ratios([log_ratio(i) for i in train if i in cars and drive[i] == d])
+                    for i in test:
+                        if i in cars and drive[i] == d and table[pick][i][col]:
+                            lo, hi = interval(table[pick][i][col], pair)
+                            for k in ((kind, "all"), (kind, d)):
+                                hits.setdefault(k, []).append(lo <= truth[i] <= hi)
+                            widths[kind].append((hi - lo) / 2 / table[pick][i][col])
+    print("\n80 % intervals, the physics' constants and the ratios chosen on four fifths:")
+    print("| quantity | coverage | front | rear | all-wheel | median half-width |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for kind in widths:
+        cells = [f"{100 * statistics.mean(hits[(kind, d)]):.1f} %" for d in ("all",) + DRIVES]
+        print(f"| {kind} | " + " | ".join(cells) + f" | {100 * statistics.median(widths[kind]):.1f} % |")
 
 
 if __name__ == "__main__":
