@@ -234,9 +234,9 @@ impl Gearing {
 
     /// Wheel force from the engine in `gear` at `speed_mps`, N, before the driveline's
     /// efficiency: `T(n)·i_g·i_f/r`, `T(n) = P(n)/ω(n)` from the full-load power of rated
-    /// power `power_kw` ([`Gearing::power_fraction`], capped at `max_torque_nm`), with the engine held at `launch_rpm` while
-    /// the wheels turn slower than that (clutch or converter slipping). `None` above
-    /// `max_rpm`.
+    /// power `power_kw` ([`Gearing::power_fraction`], capped at `max_torque_nm`), with the
+    /// engine held at `launch_rpm` while the wheels turn slower than that (clutch or
+    /// converter slipping). `None` above `max_rpm`.
     #[inline]
     pub fn wheel_force_n(&self, gear: usize, speed_mps: f64, power_kw: f64) -> Option<f64> {
         let n = self.engine_rpm(gear, speed_mps);
