@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Nested cross-validation of the extended physics' global constants on the development table.
 
-    python3 tests/fleet/constants_cv.py [BASE_URL] [CSV]
+    python3 tests/fleet/constants_cv.py [BASE_URL] [CSV] [--check]
 
 Each car of the table is run through `POST /v1/trajectories?view=summary` as the fleet
 endpoint runs it (published specs, gearing, the extended physics, a dry road, 0.1 s steps to
@@ -22,7 +22,10 @@ grids: the four others and η without boost; η alone without boost; η with the
 constants with the boost; an efficiency by gearbox. Last, the 80 % intervals (§11.5) with the
 physics refitted too: on each four fifths the constants chosen and the conformal ratios taken
 from that choice's predictions, the coverage counted on the fifth. docs/model.md §11.4 and
-§11.5 quote the figures.
+§11.5 quote the figures. With --check (the test command), exits 1 unless the service's
+constants are the point the kept grid picks most often, that grid's out-of-fold 0–100 MAPE is
+at most 6 %, and the intervals' coverage out of fold for the physics too lies in [75, 85] %:
+a change of the physics that moves the choice of η or τ fails here.
 """
 import csv
 import io
@@ -90,7 +93,8 @@ def request(r, constants):
 
 
 def main():
-    args = sys.argv[1:]
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    check = "--check" in sys.argv[1:]
     base = args[0] if args else "http://127.0.0.1:8080"
     path = args[1] if len(args) > 1 else os.path.join(HERE, "fleet-dev.csv")
     with open(path, newline="") as f:
@@ -146,6 +150,7 @@ def main():
         cells.append(f"{100 * statistics.mean(per_car_top[i] for i in unlimited):.2f} %")
         print(f"| {label} | " + " | ".join(cells) + " |")
 
+    verdicts = []
     for name, grid in GRIDS.items():
         print(f"\n{name}: {len(grid)} points")
         print("| constants | 0–100 MAPE | front | rear | all-wheel | 90th pct | top speed |")
@@ -167,9 +172,15 @@ def main():
                 for i in test:
                     oof.setdefault(i, []).append(err(i, pick))
                     oof_top.setdefault(i, []).append(top_err(i, pick))
-        line("chosen on four fifths, out of fold", [statistics.mean(oof[i]) for i in every],
+        per_car = [statistics.mean(oof[i]) for i in every]
+        line("chosen on four fifths, out of fold", per_car,
              [statistics.mean(oof_top[i]) for i in every])
         print("picked:", ", ".join(f"{c} ×{n}" for c, n in picks.most_common(4)))
+        if "(kept)" in name:
+            verdicts.append(("the defaults are the kept grid's most frequent pick",
+                             picks.most_common(1)[0][0] == DEFAULT))
+            verdicts.append(("its out-of-fold 0–100 MAPE is at most 6 %",
+                             100 * statistics.mean(per_car) <= 6.0))
 
     # The intervals out of fold for the physics too: constants and ratios from four fifths.
     grid = GRIDS["η and the boost plateau τ (kept)"]
@@ -200,6 +211,13 @@ def main():
     for kind in widths:
         cells = [f"{100 * statistics.mean(hits[(kind, d)]):.1f} %" for d in ("all",) + DRIVES]
         print(f"| {kind} | " + " | ".join(cells) + f" | {100 * statistics.median(widths[kind]):.1f} % |")
+        verdicts.append((f"the {kind}'s coverage lies in [75, 85] %",
+                         75 <= 100 * statistics.mean(hits[(kind, "all")]) <= 85))
+    if check:
+        for what, ok in verdicts:
+            print("ok  " if ok else "FAIL", what)
+        print("check:", "ok" if all(ok for _, ok in verdicts) else "FAILED")
+        sys.exit(0 if all(ok for _, ok in verdicts) else 1)
 
 
 if __name__ == "__main__":
