@@ -212,6 +212,21 @@ pub fn media_type(headers: &axum::http::HeaderMap) -> String {
         .to_ascii_lowercase()
 }
 
+/// Refuses (415) a request whose body is not `text/csv`: the fleet endpoints take nothing else.
+///
+/// # Errors
+/// [`ApiError::UnsupportedMediaType`] naming the media type sent.
+pub fn require_csv(headers: &axum::http::HeaderMap) -> Result<(), ApiError> {
+    let ctype = media_type(headers);
+    if ctype == "text/csv" {
+        Ok(())
+    } else {
+        Err(ApiError::UnsupportedMediaType(format!(
+            "{ctype} (this endpoint takes text/csv)"
+        )))
+    }
+}
+
 /// How a request body is read: at most `limit` bytes, within `timeout`, its bytes held
 /// against the memory budget (set on each request by `app()` from the settings).
 #[derive(Debug, Clone)]

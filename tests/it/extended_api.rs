@@ -421,12 +421,12 @@ async fn a_turbocharged_engine_launches_on_its_boost_plateau() {
     let t = turbo.json();
     assert_eq!(t["limit"][0], "power");
     let f0 = t["tractive_force_n"][0].as_f64().unwrap();
-    assert_relative_eq!(f0, launch(1.3), max_relative = 1e-3);
+    assert_relative_eq!(f0, launch(1.3), max_relative = 1e-12);
     let est = &t["vehicle"]["estimated"]["gearing/boost_torque_ratio"];
     assert_eq!(est["value"], accel_model::specs::BOOST_TORQUE_RATIO);
     let plain = run(json!({})).await.json();
     let f0 = plain["tractive_force_n"][0].as_f64().unwrap();
-    assert_relative_eq!(f0, launch(1.21), max_relative = 1e-3);
+    assert_relative_eq!(f0, launch(1.21), max_relative = 1e-12);
     assert!(plain["vehicle"]["estimated"]
         .get("gearing/boost_torque_ratio")
         .is_none());

@@ -62,8 +62,8 @@ pub struct FleetQuery {
 /// (other columns are ignored and named in `X-Ignored-Columns`): the first column is an id,
 /// echoed; required `power_kw`, `empty_mass_kg`, `wheel_drive` (`front`, `rear`,
 /// `front+rear`/`all`), `carbody`, `width_m`, `height_m`; optional `fuel`, `transmission`,
-/// `gear_ratios` (`[4.1- 2.16- …]` or space-separated), `final_drive` (or `rpm_at_120kmh`
-/// to derive it), `r_dyn_mm`, `rpm_at_pmax`, `max_torque_nm`. The answer has one row per
+/// `turbo` (`yes`/`no`), `gear_ratios` (`[4.1- 2.16- …]` or space-separated), `final_drive`
+/// (or `rpm_at_120kmh` to derive it), `r_dyn_mm`, `rpm_at_pmax`, `max_torque_nm`. The answer has one row per
 /// input row, in order: `id,t0_100_s,vmax_kmh` and the time to 60 mph, the distance to
 /// 100 km/h, the speed where the engine takes over from friction, and every estimated input.
 #[utoipa::path(post, path = "/v1/fleet/predictions", tag = "models",
@@ -83,13 +83,8 @@ async fn post_fleet_predictions(
     crate::http::extract::ApiQuery(query): crate::http::extract::ApiQuery<FleetQuery>,
     req: Request,
 ) -> Result<Response, ApiError> {
-    let ctype = crate::http::extract::media_type(req.headers());
+    crate::http::extract::require_csv(req.headers())?;
     let arrow = Format::negotiate(req.headers()) == Format::Arrow;
-    if ctype != "text/csv" {
-        return Err(ApiError::UnsupportedMediaType(format!(
-            "{ctype} (this endpoint takes text/csv)"
-        )));
-    }
     let settings = state.settings.clone();
     let policy = BodyPolicy {
         limit: settings.fleet_max_bytes,

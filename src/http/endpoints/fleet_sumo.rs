@@ -24,7 +24,7 @@ use super::fleet_rows::{not_csv, parse_row, read_header, BadCells, FleetRow};
 use super::sumo::APPLICATION_XML;
 use crate::export::sumo::{is_vtype_id, write_distribution, Member, VType, VTypeOptions};
 use crate::http::error::{invalid, ApiError, FieldError};
-use crate::http::extract::{media_type, read_body, ApiQuery, BodyPolicy};
+use crate::http::extract::{read_body, require_csv, ApiQuery, BodyPolicy};
 use crate::http::state::AppState;
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec, Surface};
@@ -85,12 +85,7 @@ async fn post_fleet_sumo_vtypes(
     ApiQuery(query): ApiQuery<FleetSumoQuery>,
     req: Request,
 ) -> Result<Response, ApiError> {
-    let ctype = media_type(req.headers());
-    if ctype != "text/csv" {
-        return Err(ApiError::UnsupportedMediaType(format!(
-            "{ctype} (this endpoint takes text/csv)"
-        )));
-    }
+    require_csv(req.headers())?;
     let grade_percent = query.grade_percent.unwrap_or(0.0);
     if !(-30.0..=30.0).contains(&grade_percent) {
         return Err(invalid("/grade_percent", "must be a number in [-30, 30]"));

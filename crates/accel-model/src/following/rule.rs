@@ -12,6 +12,7 @@
 //!   `c_3·u² − (h − c_1 + c_3·u_f)·u + (h − c_1)·u_f − c_2 = 0`.
 
 use crate::error::{check_range, ModelError};
+use crate::units::mps_to_kmh;
 
 /// A steady-state rule, in SI (m, s, m/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +39,18 @@ pub enum SteadyState {
     },
 }
 
+/// The desired (free) speed, named in km/h as clients give it: in [1, 360] km/h.
+fn check_desired_speed(desired_speed_mps: f64) -> Result<f64, ModelError> {
+    check_range(
+        "desired_speed_kmh",
+        mps_to_kmh(desired_speed_mps),
+        1.0,
+        false,
+        360.0,
+        false,
+    )
+}
+
 impl SteadyState {
     /// Pipes, checked: `h_j` in [2, 50] m, `c_3` in [0.1, 10] s, `u_f` in (0, 100] m/s.
     ///
@@ -50,14 +63,7 @@ impl SteadyState {
     ) -> Result<Self, ModelError> {
         check_range("jam_spacing_m", jam_spacing_m, 2.0, false, 50.0, false)?;
         check_range("time_gap_s", time_gap_s, 0.1, false, 10.0, false)?;
-        check_range(
-            "desired_speed_kmh",
-            desired_speed_mps * 3.6,
-            1.0,
-            false,
-            360.0,
-            false,
-        )?;
+        check_desired_speed(desired_speed_mps)?;
         Ok(Self::Pipes {
             jam_spacing_m,
             time_gap_s,
@@ -76,14 +82,7 @@ impl SteadyState {
         capacity_veh_per_h: f64,
         jam_density_veh_per_km: f64,
     ) -> Result<Self, ModelError> {
-        check_range(
-            "desired_speed_kmh",
-            desired_speed_mps * 3.6,
-            1.0,
-            false,
-            360.0,
-            false,
-        )?;
+        check_desired_speed(desired_speed_mps)?;
         check_range(
             "jam_density_veh_per_km",
             jam_density_veh_per_km,
