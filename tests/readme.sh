@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs every `curl` line of the examples in README.md and docs/api.md against BASE_URL (the
-# examples use http://127.0.0.1:8080) and checks that each succeeds: so that no example can rot.
+# Runs every line of the `sh` examples in README.md and docs/ against BASE_URL (the examples use
+# http://127.0.0.1:8080) and checks that each succeeds: so that no example can rot.
 set -uo pipefail
 BASE=${1:?usage: readme.sh BASE_URL}
 cd "$(dirname "$0")/.."
@@ -19,6 +19,6 @@ while IFS= read -r line; do
     fail=$((fail + 1))
     printf 'FAIL README example: %s\n%s\n' "$line" "$(printf '%s' "$out" | head -c 300)" >&2
   fi
-done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on && /^curl / {print}' README.md docs/api.md docs/guide.md docs/operations.md)
+done < <(awk '/^```sh$/ {on = 1; next} /^```$/ {on = 0} on {print}' README.md docs/api.md docs/guide.md docs/operations.md)
 echo "README and docs examples: $pass passed, $fail failed"
 [ "$fail" -eq 0 ] && [ "$pass" -gt 0 ]

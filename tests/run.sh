@@ -3,7 +3,7 @@
 #   1. cargo test: unit, property, integration (through app()), OpenAPI drift, doc tests,
 #      and the graceful-shutdown test against the real binary;
 #   2. the release binary started by the README's run command, and against it the curl
-#      suite, every curl example of README.md and docs/, the fleet table's error
+#      suite and its load mode, every curl example of README.md and docs/, the fleet table's error
 #      figures (tests/fleet/mape.py), the Python example and the
 #      generated Python client, the dashboard's browser test, and the SUMO
 #      check (the exported vType in a real SUMO run against the model's trajectory).
@@ -49,6 +49,14 @@ done
 curl -fs "$BASE/readyz" > /dev/null || { echo "the service did not start"; cat target/server.log; exit 1; }
 
 bash tests/curl/suite.sh "$BASE"
+# Its load mode (curl's parallel transfers, every answer checked after the run): unpaced with
+# the rows as NDJSON, ramped by rate, for a duration; then its checks shown to fail on planted
+# faults (tests/curl/load_faults.sh, on ports of its own).
+bash tests/curl/suite.sh "$BASE" load 4000 32 --out target/load.ndjson
+[ "$(jq -s 'length == 4000 and all(.ok)' target/load.ndjson)" = true ] || { echo "FAIL the load mode's NDJSON rows"; exit 1; }
+bash tests/curl/suite.sh "$BASE" load 600 8 --ramp 200,400,800 --out target/load-ramp.csv
+bash tests/curl/suite.sh "$BASE" load 1000 16 --duration 3
+bash tests/curl/load_faults.sh 18095
 # Schemathesis against the served document: every operation and phase, no failure, error or
 # warning.
 bash tests/contract/schemathesis.sh "$BASE"

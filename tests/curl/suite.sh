@@ -2,7 +2,7 @@
 # The curl suite: exercises every endpoint and every error class of a running accel-profiles.
 #
 #   tests/curl/suite.sh BASE_URL                  # functional checks
-#   tests/curl/suite.sh BASE_URL load N P         # N requests, P in parallel, each checked
+#   tests/curl/suite.sh BASE_URL load N P [...]   # the load mode: tests/curl/load.sh
 #
 # Prints "N passed, N failed" and exits non-zero on any failure. Needs bash, curl, jq.
 set -uo pipefail
@@ -231,43 +231,10 @@ functional() {
   expect_jq cannot-move '.summary.stop_reason == "cannot_move"'
 }
 
-# load N P: N requests, P at a time, each checked for status 200 and a well-formed answer.
-load() {
-  local n=${1:?N} p=${2:?P}
-  : > "$TMP/results"
-  export BASE TMP
-  seq 1 "$n" | xargs -P "$p" -I{} bash -c '
-    i={}
-    mass=$((1500 + i % 1000))
-    out=$(curl -sS -o "$TMP/b$i" -w "%{http_code} %{time_total}" -H "content-type: application/json" \
-      --data-binary "{\"vehicle\":{\"id\":\"dodge-intrepid-1995\",\"mass_kg\":$mass},\"simulation\":{\"until\":{\"time_s\":30}}}" \
-      "$BASE/v1/trajectories") || out="000 0"
-    status=${out%% *}
-    ok=0
-    if [ "$status" = 200 ] && jq -e "(.t_s | length) == 301 and .summary.stop_reason == \"time\"" "$TMP/b$i" > /dev/null 2>&1; then ok=1; fi
-    rm -f "$TMP/b$i"
-    echo "$ok ${out#* }" >> "$TMP/results"
-  '
-  local start_end
-  pass=$(awk '$1 == 1' "$TMP/results" | wc -l)
-  fail=$(awk '$1 != 1' "$TMP/results" | wc -l)
-  sort -n -k2 "$TMP/results" | awk -v n="$n" '
-    { t[NR] = $2; sum += $2 }
-    END {
-      p50 = t[int(NR * 0.50) > 0 ? int(NR * 0.50) : 1]; p90 = t[int(NR * 0.90) > 0 ? int(NR * 0.90) : 1];
-      p99 = t[int(NR * 0.99) > 0 ? int(NR * 0.99) : 1];
-      printf "latency p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms\n", p50 * 1000, p90 * 1000, p99 * 1000, t[NR] * 1000
-    }'
-}
-
 case "$MODE" in
   functional) functional ;;
-  load)
-    started=$(date +%s.%N)
-    load "${3:-200}" "${4:-8}"
-    ended=$(date +%s.%N)
-    awk -v n="${3:-200}" -v a="$started" -v b="$ended" 'BEGIN { printf "throughput %.1f requests/s over %.2f s\n", n / (b - a), b - a }'
-    ;;
+  # curl's own parallel transfers, every answer checked in bulk (its options: tests/curl/load.sh).
+  load) exec bash "$(dirname "$0")/load.sh" "$BASE" "${@:3}" ;;
   *) echo "unknown mode $MODE" >&2; exit 2 ;;
 esac
 

@@ -148,6 +148,12 @@ for path in ["/v1/equilibrium", "/v1/trajectories?view=summary"]:
             seen.add((hashlib.sha256(r.read()).hexdigest(), r.headers.get("ETag")))
     same.append(len(seen) == 1)
 
+# The curl suite's load mode through nginx, as docs/operations.md shows it: every answer checked.
+load = subprocess.run(["bash", str(ROOT / "tests/curl/suite.sh"), BASE, "load", "2000", "16"],
+                      capture_output=True, text=True, timeout=300)
+print(*(f"replicas: load through nginx: {line}" for line in load.stdout.splitlines()
+        if line.startswith(("throughput", "errors"))), sep="\n")
+
 nginx.terminate()
 nginx.wait(timeout=10)
 for p in replicas.values():
@@ -166,6 +172,8 @@ if hit_share < 0.95:
     failed.append(f"only {100 * hit_share:.1f} % of repeated GETs were cache hits")
 if not all(same):
     failed.append("replicas answered the same request differently")
+if load.returncode != 0:
+    failed.append("the curl load mode through nginx: " + (load.stdout + load.stderr)[-600:])
 if counts["requests"] < 500:
     failed.append(f"only {counts['requests']} requests made")
 for f in failed:
