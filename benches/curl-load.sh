@@ -19,15 +19,10 @@ PORT=18090
 BASE="http://127.0.0.1:$PORT"
 WORK=$(mktemp -d)
 command -v wrk > /dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk > /dev/null; }
-BIN=${ACCEL_BIN:-}
-if [ -z "$BIN" ]; then
-  cargo build --release --locked -q
-  BIN=./target/release/accel-profiles
-fi
-"$BIN" --bind "127.0.0.1:$PORT" > "$WORK/service.log" 2>&1 &
-svc=$!
+# shellcheck source=benches/service.sh
+source benches/service.sh
+start_service "$PORT" "$WORK/service.log"
 trap 'kill -TERM "$svc" 2> /dev/null || true; rm -rf "$WORK"' EXIT
-for _ in $(seq 1 100); do curl -fs "$BASE/readyz" > /dev/null 2>&1 && break; sleep 0.1; done
 
 # wrk replays the mix in order, each thread from its own place; 400 000 requests with masses of
 # their own (SEED 0: 1500–1540 kg), more than 8 s of wrk sends, so none is answered from the cache.

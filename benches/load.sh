@@ -29,20 +29,15 @@ fi
 NGINX=$(command -v nginx || echo /usr/sbin/nginx)
 
 # ACCEL_BIN=path runs that binary instead (to compare two builds side by side in one sitting).
-BIN=${ACCEL_BIN:-}
-if [ -z "$BIN" ]; then
-  cargo build --release --locked -q
-  BIN=./target/release/accel-profiles
-fi
-"$BIN" --bind "127.0.0.1:$PORT" > "$WORK/service.log" 2>&1 &
-svc=$!
+# shellcheck source=benches/service.sh
+source benches/service.sh
+start_service "$PORT" "$WORK/service.log"
 cleanup() {
   kill -TERM "$svc" 2> /dev/null || true
   [ -f "$WORK/nginx.pid" ] && kill "$(cat "$WORK/nginx.pid")" 2> /dev/null || true
   rm -rf "$WORK"
 }
 trap cleanup EXIT
-for _ in $(seq 1 100); do curl -fs "$BASE/readyz" > /dev/null 2>&1 && break; sleep 0.1; done
 
 TRAJ='{"vehicle":{"id":"dodge-intrepid-1995"},"road":{"grade":{"kind":"constant","grade_percent":0}},"simulation":{"dt_s":0.1,"until":{"equilibrium":{}}}}'
 EQ='{"vehicle":{"id":"dodge-intrepid-1995"}}'
