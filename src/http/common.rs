@@ -7,7 +7,6 @@ use utoipa::{IntoParams, ToSchema};
 
 use super::error::{ApiError, FieldError};
 use super::scenario::Resolved;
-use accel_model::dynamics::{Limit, StopReason};
 use accel_model::numeric::round_half_away;
 use accel_model::units::mps_to_kmh;
 use accel_model::Kinematics;
@@ -151,56 +150,6 @@ pub fn to_json<T: Serialize>(v: &T) -> Result<(Vec<u8>, &'static str), ApiError>
     serde_json::to_writer(&mut body, v)
         .map(|()| (body, APPLICATION_JSON))
         .map_err(|e| ApiError::Internal(e.to_string()))
-}
-
-/// Which limit sets the tractive force.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum LimitName {
-    /// Engine power.
-    Power,
-    /// Tyre–pavement friction.
-    Friction,
-    /// No traction while the gear changes (extended physics).
-    Shift,
-}
-
-impl From<Limit> for LimitName {
-    fn from(l: Limit) -> Self {
-        match l {
-            Limit::Power => Self::Power,
-            Limit::Friction => Self::Friction,
-            Limit::Shift => Self::Shift,
-        }
-    }
-}
-
-/// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum StopName {
-    /// `until.time_s` reached.
-    Time,
-    /// `until.distance_m` reached.
-    Distance,
-    /// `until.speed_kmh` reached.
-    Speed,
-    /// The equilibrium criterion met.
-    Equilibrium,
-    /// At rest with F ≤ R: the vehicle cannot move here and stays at rest.
-    CannotMove,
-}
-
-impl From<StopReason> for StopName {
-    fn from(s: StopReason) -> Self {
-        match s {
-            StopReason::Time => Self::Time,
-            StopReason::Distance => Self::Distance,
-            StopReason::Speed => Self::Speed,
-            StopReason::Equilibrium => Self::Equilibrium,
-            StopReason::CannotMove => Self::CannotMove,
-        }
-    }
 }
 
 /// The vehicle a response is about.

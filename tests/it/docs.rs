@@ -8,8 +8,12 @@ use clap::CommandFactory;
 fn every_flag_of_help_is_in_the_operations_guide_with_its_variable_and_default() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/operations.md");
     let doc = std::fs::read_to_string(path).unwrap();
+    // The configuration section's table (other sections have tables of other tools' options).
     let rows: Vec<Vec<String>> = doc
         .lines()
+        .skip_while(|l| *l != "## Configuration")
+        .skip(1)
+        .take_while(|l| !l.starts_with("## "))
         .filter(|l| l.starts_with("| `--"))
         .map(|l| l.split('|').map(|c| c.trim().to_owned()).collect())
         .collect();

@@ -19,28 +19,25 @@ use crate::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
 use crate::error::ModelError;
 use crate::kinematics::Kinematics;
 
-/// A parameter that can be fitted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Parameter {
-    /// The vehicle's efficiency η, in [0.05, 1].
-    Efficiency,
-    /// The road's friction coefficient μ, in [0.05, 1.5].
-    FrictionCoefficient,
-    /// The mass factor δ_0 of the extended physics, in [1, 2].
-    MassFactor,
-    /// The driver factor γ (Eq 33), in [0.05, 1].
-    AccelerationFactor,
+crate::vocabulary::words! {
+    /// A parameter to fit, by the name of the input it sets.
+    #[schema = "ParameterName"]
+    pub enum Parameter {
+        /// `vehicle.efficiency` η, in [0.05, 1].
+        Efficiency = "efficiency",
+        /// `road.friction_coefficient` μ, in [0.05, 1.5].
+        FrictionCoefficient = "friction_coefficient",
+        /// `vehicle.physics.mass_factor` δ_0 of the extended physics, in [1, 2].
+        MassFactor = "mass_factor",
+        /// `driver.acceleration_factor` γ (Eq 33), in [0.05, 1].
+        AccelerationFactor = "acceleration_factor",
+    }
 }
 
 impl Parameter {
     /// The name the request uses (that of the input it sets).
     pub fn name(self) -> &'static str {
-        match self {
-            Self::Efficiency => "efficiency",
-            Self::FrictionCoefficient => "friction_coefficient",
-            Self::MassFactor => "mass_factor",
-            Self::AccelerationFactor => "acceleration_factor",
-        }
+        crate::vocabulary::Words::word(self)
     }
 
     /// The range it is fitted in.

@@ -50,32 +50,36 @@ pub const SHIFT_TIME_MANUAL_S: f64 = 0.3;
 /// Traction interruption per shift, automatic (torque converter or dual clutch), s.
 pub const SHIFT_TIME_AUTOMATIC_S: f64 = 0.1;
 
-/// Which model a vehicle runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Physics {
-    /// The paper's model, bit for bit.
-    Paper,
-    /// The paper's model with the extensions of docs/model.md §10.
-    Extended,
+crate::vocabulary::words! {
+    /// The model variant.
+    #[schema = "PhysicsVariant"]
+    pub enum Physics {
+        /// The paper's model, bit for bit.
+        Paper = "paper",
+        /// The paper's model with the extensions of docs/model.md §10.
+        Extended = "extended",
+    }
 }
 
-/// A body type, for the drag coefficient.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Body {
-    /// Hatchback, 0.30.
-    Hatchback,
-    /// Sedan (saloon), 0.27.
-    Sedan,
-    /// Station wagon (estate), 0.28.
-    Stationwagon,
-    /// SUV or crossover, 0.35.
-    SuvCrossover,
-    /// MPV (people carrier), 0.30.
-    Mpv,
-    /// Cabriolet, 0.28.
-    Cabriolet,
-    /// Coupé, 0.27.
-    Coupe,
+crate::vocabulary::words! {
+    /// Body type, for the drag coefficient.
+    #[schema = "BodyName"]
+    pub enum Body {
+        /// Hatchback, 0.30.
+        Hatchback = "hatchback",
+        /// Sedan (saloon), 0.27.
+        Sedan = "sedan" | "saloon",
+        /// Station wagon (estate), 0.28.
+        Stationwagon = "stationwagon" | "estate" | "wagon",
+        /// SUV or crossover, 0.35.
+        SuvCrossover = "suv_crossover" | "suv/crossover" | "suv" | "crossover",
+        /// MPV (people carrier), 0.30.
+        Mpv = "mpv" | "van",
+        /// Cabriolet, 0.28.
+        Cabriolet = "cabriolet" | "convertible" | "roadster",
+        /// Coupé, 0.27 (`coup?`: the development table's coupé with its accent lost).
+        Coupe = "coupe" | "coupé" | "coup?",
+    }
 }
 
 impl Body {
@@ -90,22 +94,26 @@ impl Body {
     }
 }
 
-/// Fuel: the shape of the full-load curve and the limiter's margin.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fuel {
-    /// Spark ignition.
-    Petrol,
-    /// Compression ignition.
-    Diesel,
+crate::vocabulary::words! {
+    /// Fuel: the shape of the full-load curve and the limiter's margin.
+    #[schema = "FuelName"]
+    pub enum Fuel {
+        /// Spark ignition.
+        Petrol = "petrol" | "gasoline",
+        /// Compression ignition.
+        Diesel = "diesel",
+    }
 }
 
-/// Gearbox: the shift time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Transmission {
-    /// Manual.
-    Manual,
-    /// Automatic (torque converter, dual clutch, automated).
-    Automatic,
+crate::vocabulary::words! {
+    /// Gearbox: the shift time.
+    #[schema = "TransmissionName"]
+    pub enum Transmission {
+        /// Manual.
+        Manual = "manual",
+        /// Automatic (torque converter, dual clutch, automated).
+        Automatic = "automatic" | "auto",
+    }
 }
 
 /// What a brochure gives, unchecked.

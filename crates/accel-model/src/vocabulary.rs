@@ -1,69 +1,210 @@
-//! The words of a fleet table (docs/model.md §11): the cells that name a drive, a body, a
-//! fuel and a transmission, and the gear ratios as brochures and the development table write
-//! them. Each reader takes the cell as written (case folded by the caller) and says, when it
-//! refuses it, which words it takes.
+//! The one vocabulary: every enumerated input and output of the model, each declared once
+//! with [`words!`] beside the type it names, with its canonical wire spelling and the other
+//! spellings it is known by (docs/api.md lists them). Every form reads a word through
+//! [`Words::from_word`]: a JSON body and a query string through the `serde` feature's
+//! `Deserialize`, a fleet table's cell directly; answers and the OpenAPI document (the
+//! `utoipa` feature) use the canonical spelling only. Also here: the fleet table's other cell
+//! readers (the turbo flag, gear ratios).
 
-use crate::dynamics::extended::DrivenAxle;
-use crate::specs::{Body, Fuel, Transmission};
+use std::borrow::Cow;
+
+/// An enumerated input or output, with its words (declared by [`words!`]).
+pub trait Words: Copy + 'static {
+    /// The type's name in the OpenAPI document.
+    const NAME: &'static str;
+    /// Its description (the type's doc comment, one line a line).
+    const DOC: &'static [&'static str];
+    /// Every accepted spelling with its value: the canonical ones first, in declaration order.
+    const WORDS: &'static [(&'static str, Self)];
+    /// The canonical spellings, one a value, in declaration order.
+    const CANONICAL: &'static [&'static str];
+
+    /// The canonical spelling.
+    fn word(self) -> &'static str;
+
+    /// The value a spelling names: exactly as declared, or with its case folded.
+    ///
+    /// ```
+    /// use accel_model::specs::Body;
+    /// use accel_model::vocabulary::Words;
+    /// assert_eq!(Body::from_word("suv/crossover"), Some(Body::SuvCrossover));
+    /// assert_eq!(Body::from_word("Estate"), Some(Body::Stationwagon));
+    /// assert_eq!(Body::SuvCrossover.word(), "suv_crossover");
+    /// assert_eq!(Body::from_word("boat"), None);
+    /// ```
+    fn from_word(word: &str) -> Option<Self> {
+        let exact = Self::WORDS.iter().find(|(w, _)| *w == word);
+        exact
+            .or_else(|| {
+                let folded = word.to_lowercase();
+                Self::WORDS.iter().find(|(w, _)| *w == folded)
+            })
+            .map(|&(_, v)| v)
+    }
+
+    /// The other spellings of `self`.
+    fn aliases(self) -> impl Iterator<Item = &'static str>
+    where
+        Self: PartialEq,
+    {
+        let canonical = self.word();
+        Self::WORDS
+            .iter()
+            .filter(move |(w, v)| *v == self && *w != canonical)
+            .map(|(w, _)| *w)
+    }
+
+    /// The rule for people, with the word refused: `must be a, b or c (also x, y) (got "w")`.
+    fn rule(word: &str) -> String {
+        let canonical = Self::CANONICAL;
+        let listed = match canonical.split_last() {
+            Some((last, [])) => (*last).to_owned(),
+            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+            None => String::new(),
+        };
+        let others: Vec<&str> = Self::WORDS[canonical.len()..]
+            .iter()
+            .map(|(w, _)| *w)
+            .collect();
+        let also = if others.is_empty() {
+            String::new()
+        } else {
+            format!(" (also {})", others.join(", "))
+        };
+        format!("must be {listed}{also} (got {word:?})")
+    }
+
+    /// The description of the document: the doc comment, and the other spellings accepted.
+    fn description() -> Cow<'static, str> {
+        let doc: Vec<&str> = Self::DOC
+            .iter()
+            .map(|l| l.strip_prefix(' ').unwrap_or(l))
+            .collect();
+        let mut text = doc.join("\n");
+        let others: Vec<String> = Self::WORDS[Self::CANONICAL.len()..]
+            .iter()
+            .map(|&(w, v)| format!("`{w}` ({})", v.word()))
+            .collect();
+        if !others.is_empty() {
+            text.push_str(&format!(
+                " Also accepted, in any case: {}.",
+                others.join(", ")
+            ));
+        }
+        Cow::Owned(text)
+    }
+}
+
+/// Declares an enum of the vocabulary: its variants, each with its canonical spelling and
+/// `|` its other spellings, and the name of its schema in the OpenAPI document. Derives
+/// `Debug, Clone, Copy, PartialEq, Eq, Hash` and [`Words`]; with the `serde` feature
+/// `Serialize` (the canonical word) and `Deserialize` (any word, [`Words::from_word`]); with
+/// the `utoipa` feature `ToSchema` (a string of the canonical words).
+macro_rules! words {
+    (
+        $(#[doc = $doc:literal])*
+        #[schema = $schema:literal]
+        $vis:vis enum $name:ident {
+            $(
+                $(#[doc = $vdoc:literal])*
+                $variant:ident = $word:literal $(| $alias:literal)*,
+            )+
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        $vis enum $name {
+            $( $(#[doc = $vdoc])* $variant, )+
+        }
+
+        impl $crate::vocabulary::Words for $name {
+            const NAME: &'static str = $schema;
+            const DOC: &'static [&'static str] = &[$($doc),*];
+            const WORDS: &'static [(&'static str, Self)] =
+                &[$( ($word, Self::$variant), )+ $($( ($alias, Self::$variant), )*)+];
+            const CANONICAL: &'static [&'static str] = &[$($word),+];
+            fn word(self) -> &'static str {
+                match self { $( Self::$variant => $word, )+ }
+            }
+        }
+
+        impl ::std::fmt::Display for $name {
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
+                f.write_str($crate::vocabulary::Words::word(*self))
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl ::serde::Serialize for $name {
+            fn serialize<S: ::serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str($crate::vocabulary::Words::word(*self))
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl<'de> ::serde::Deserialize<'de> for $name {
+            fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                $crate::vocabulary::deserialize(d)
+            }
+        }
+
+        #[cfg(feature = "utoipa")]
+        impl ::utoipa::PartialSchema for $name {
+            fn schema() -> ::utoipa::openapi::RefOr<::utoipa::openapi::schema::Schema> {
+                $crate::vocabulary::schema::<Self>()
+            }
+        }
+
+        #[cfg(feature = "utoipa")]
+        impl ::utoipa::ToSchema for $name {
+            fn name() -> ::std::borrow::Cow<'static, str> {
+                ::std::borrow::Cow::Borrowed($schema)
+            }
+        }
+    };
+}
+pub(crate) use words;
+
+/// A word of `T` as a fleet table's cell gives it.
+///
+/// # Errors
+/// [`Words::rule`], with the word, for any other word.
+pub fn read<T: Words>(word: &str) -> Result<T, String> {
+    T::from_word(word).ok_or_else(|| T::rule(word))
+}
+
+/// Reads any spelling of `T` from a string; anything else is refused with the canonical words.
+///
+/// # Errors
+/// serde's `unknown variant` for a string that is no word of `T`; `invalid type` for the rest.
+#[cfg(feature = "serde")]
+pub fn deserialize<'de, D: serde::Deserializer<'de>, T: Words>(d: D) -> Result<T, D::Error> {
+    struct Visit<T>(std::marker::PhantomData<T>);
+    impl<T: Words> serde::de::Visitor<'_> for Visit<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "one of `{}`", T::CANONICAL.join("`, `"))
+        }
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<T, E> {
+            T::from_word(v).ok_or_else(|| E::unknown_variant(v, T::CANONICAL))
+        }
+    }
+    d.deserialize_str(Visit(std::marker::PhantomData))
+}
+
+/// `T`'s schema: a string of its canonical words, described by its doc and its other words.
+#[cfg(feature = "utoipa")]
+pub fn schema<T: Words>() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    use utoipa::openapi::schema::{ObjectBuilder, SchemaType, Type};
+    ObjectBuilder::new()
+        .schema_type(SchemaType::Type(Type::String))
+        .enum_values(Some(T::CANONICAL.iter().copied()))
+        .description(Some(T::description()))
+        .into()
+}
 
 /// Most gears a gearbox of the table may have.
 pub const MAX_GEARS: usize = 12;
-
-/// `front`/`fwd`, `rear`/`rwd`, `front+rear`/`all`/`awd`/`4wd`.
-///
-/// # Errors
-/// The rule, with the word, for any other word.
-pub fn driven_axle(word: &str) -> Result<DrivenAxle, String> {
-    match word {
-        "front" | "fwd" => Ok(DrivenAxle::Front),
-        "rear" | "rwd" => Ok(DrivenAxle::Rear),
-        "front+rear" | "all" | "awd" | "4wd" => Ok(DrivenAxle::All),
-        _ => Err(format!("must be front, rear or front+rear (got {word:?})")),
-    }
-}
-
-/// The body types of the table, with their common other names (`saloon`, `estate`, …).
-///
-/// # Errors
-/// The rule, with the word, for any other word.
-pub fn body(word: &str) -> Result<Body, String> {
-    match word {
-        "hatchback" => Ok(Body::Hatchback),
-        "sedan" | "saloon" => Ok(Body::Sedan),
-        "stationwagon" | "estate" | "wagon" => Ok(Body::Stationwagon),
-        "suv" | "crossover" | "suv/crossover" => Ok(Body::SuvCrossover),
-        "mpv" | "van" => Ok(Body::Mpv),
-        "cabriolet" | "convertible" | "roadster" => Ok(Body::Cabriolet),
-        "coupe" | "coupé" | "coup?" => Ok(Body::Coupe),
-        _ => Err(format!(
-            "must be hatchback, sedan, stationwagon, suv/crossover, mpv, cabriolet or coupe (got {word:?})"
-        )),
-    }
-}
-
-/// `petrol`/`gasoline` (also when not given) or `diesel`.
-///
-/// # Errors
-/// The rule, with the word, for any other word.
-pub fn fuel(word: Option<&str>) -> Result<Fuel, String> {
-    match word {
-        None | Some("petrol" | "gasoline") => Ok(Fuel::Petrol),
-        Some("diesel") => Ok(Fuel::Diesel),
-        Some(f) => Err(format!("must be petrol or diesel (got {f:?})")),
-    }
-}
-
-/// `manual` (also when not given) or `automatic`/`auto`.
-///
-/// # Errors
-/// The rule, with the word, for any other word.
-pub fn transmission(word: Option<&str>) -> Result<Transmission, String> {
-    match word {
-        None | Some("manual") => Ok(Transmission::Manual),
-        Some("automatic" | "auto") => Ok(Transmission::Automatic),
-        Some(t) => Err(format!("must be manual or automatic (got {t:?})")),
-    }
-}
 
 /// `yes`/`true`/`1` (turbocharged or supercharged) or `no`/`false`/`0` (also when not given).
 ///
@@ -114,18 +255,68 @@ pub fn gear_ratios(cell: &str) -> Result<Vec<f64>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::extended::DrivenAxle;
+    use crate::specs::{Body, Fuel, Transmission};
 
     #[test]
-    fn every_word_of_the_table_is_read_and_others_are_refused_with_the_word() {
-        assert_eq!(driven_axle("4wd"), Ok(DrivenAxle::All));
-        assert_eq!(body("estate"), Ok(Body::Stationwagon));
-        assert_eq!(fuel(None), Ok(Fuel::Petrol));
-        assert_eq!(transmission(Some("auto")), Ok(Transmission::Automatic));
+    fn every_spelling_of_every_form_is_read_and_others_are_refused_with_the_words() {
+        // The fleet table's words and the JSON body's, one vocabulary.
+        assert_eq!(DrivenAxle::from_word("4wd"), Some(DrivenAxle::All));
+        assert_eq!(DrivenAxle::from_word("front+rear"), Some(DrivenAxle::All));
+        assert_eq!(DrivenAxle::from_word("all"), Some(DrivenAxle::All));
+        assert_eq!(Body::from_word("estate"), Some(Body::Stationwagon));
+        assert_eq!(Body::from_word("suv_crossover"), Some(Body::SuvCrossover));
+        assert_eq!(Body::from_word("SUV/Crossover"), Some(Body::SuvCrossover));
+        assert_eq!(Body::from_word("Coupé"), Some(Body::Coupe));
         assert_eq!(
-            driven_axle("both"),
-            Err("must be front, rear or front+rear (got \"both\")".to_owned())
+            Transmission::from_word("auto"),
+            Some(Transmission::Automatic)
         );
-        assert!(fuel(Some("lpg")).unwrap_err().contains("\"lpg\""));
+        assert_eq!(Fuel::from_word("gasoline"), Some(Fuel::Petrol));
+        assert_eq!(DrivenAxle::from_word("both"), None);
+        assert_eq!(
+            DrivenAxle::rule("both"),
+            "must be front, rear or all (also fwd, rwd, front+rear, awd, 4wd) (got \"both\")"
+        );
+        assert_eq!(
+            DrivenAxle::All.aliases().collect::<Vec<_>>(),
+            ["front+rear", "awd", "4wd"]
+        );
+        // Every spelling of every value reads back to it, and the canonical one comes first.
+        fn round_trip<T: Words + PartialEq + std::fmt::Debug>() {
+            for &(w, v) in T::WORDS {
+                assert_eq!(T::from_word(w), Some(v), "{w}");
+                assert_eq!(T::from_word(&w.to_uppercase()), Some(v), "{w}");
+            }
+            for (k, &w) in T::CANONICAL.iter().enumerate() {
+                assert_eq!(T::WORDS[k].0, w);
+                assert_eq!(T::WORDS[k].1.word(), w);
+            }
+            let mut words: Vec<&str> = T::WORDS.iter().map(|(w, _)| *w).collect();
+            words.sort_unstable();
+            words.dedup();
+            assert_eq!(
+                words.len(),
+                T::WORDS.len(),
+                "a word names two values of {}",
+                T::NAME
+            );
+        }
+        round_trip::<Body>();
+        round_trip::<DrivenAxle>();
+        round_trip::<Fuel>();
+        round_trip::<Transmission>();
+        round_trip::<crate::specs::Physics>();
+        round_trip::<crate::dynamics::road::Surface>();
+        round_trip::<crate::dynamics::forces::Limit>();
+        round_trip::<crate::dynamics::run::StopReason>();
+        round_trip::<crate::calibration::Parameter>();
+        round_trip::<crate::following::Rule>();
+    }
+
+    #[test]
+    fn the_table_cells_that_are_no_enumeration_are_read_as_before() {
+        assert_eq!(turbo(Some("1")), Ok(true));
         assert_eq!(
             gear_ratios("4.1;2.16 1.34|1"),
             Ok(vec![4.1, 2.16, 1.34, 1.0])

@@ -3,8 +3,9 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::http::common::{round, LimitName, StopName, VehicleRef};
-use accel_model::dynamics::{Run, StopReason, Summary};
+use crate::http::common::{round, VehicleRef};
+use accel_model::dynamics::{Limit, StopReason};
+use accel_model::dynamics::{Run, Summary};
 use accel_model::intervals::Intervals;
 use accel_model::units::mps_to_kmh;
 
@@ -12,7 +13,7 @@ use accel_model::units::mps_to_kmh;
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct TrajectorySummary {
     /// Why the run stopped.
-    pub stop_reason: StopName,
+    pub stop_reason: StopReason,
     /// Why, for people (e.g. why the vehicle cannot move).
     pub stop_detail: String,
     /// Rows in each column (steps + 1).
@@ -95,7 +96,7 @@ pub struct TrajectoryResponse {
     /// Grade resistance, N (Eq 29).
     pub grade_resistance_n: Vec<f64>,
     /// The active limit of the tractive force.
-    pub limit: Vec<LimitName>,
+    pub limit: Vec<Limit>,
     /// The summary.
     pub summary: TrajectorySummary,
 }
@@ -121,7 +122,7 @@ pub fn summary(run: &Run, d: Option<u8>) -> TrajectorySummary {
 /// The summary of a run's [`Summary`], rounded to `d` decimals.
 pub fn summary_from(sum: &Summary, d: Option<u8>) -> TrajectorySummary {
     TrajectorySummary {
-        stop_reason: sum.stop.into(),
+        stop_reason: sum.stop,
         stop_detail: stop_detail(sum.stop).to_owned(),
         rows: sum.rows,
         duration_s: round(sum.duration_s, d),
@@ -163,7 +164,7 @@ pub fn respond(
         aero_resistance_n: col(&t.aero_resistance_n, 1.0),
         rolling_resistance_n: col(&t.rolling_resistance_n, 1.0),
         grade_resistance_n: col(&t.grade_resistance_n, 1.0),
-        limit: t.limit.iter().map(|&l| l.into()).collect(),
+        limit: t.limit.clone(),
         summary: summary(run, d).with_intervals(within, d),
     }
 }

@@ -24,31 +24,6 @@ use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter}
 use accel_model::comparison::fit::reference_from_observations;
 use accel_model::units::kmh_to_mps;
 
-/// A parameter to fit, by the name of the input it sets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum ParameterName {
-    /// `vehicle.efficiency` η.
-    Efficiency,
-    /// `road.friction_coefficient` μ.
-    FrictionCoefficient,
-    /// `vehicle.physics.mass_factor` δ_0 (extended physics).
-    MassFactor,
-    /// `driver.acceleration_factor` γ.
-    AccelerationFactor,
-}
-
-impl From<ParameterName> for Parameter {
-    fn from(p: ParameterName) -> Self {
-        match p {
-            ParameterName::Efficiency => Self::Efficiency,
-            ParameterName::FrictionCoefficient => Self::FrictionCoefficient,
-            ParameterName::MassFactor => Self::MassFactor,
-            ParameterName::AccelerationFactor => Self::AccelerationFactor,
-        }
-    }
-}
-
 /// An observed run: times with speeds, or times with distances, any sampling.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -89,7 +64,7 @@ pub struct CalibrationRequest {
     pub observations: RunObservations,
     /// The parameters to fit, 1 to 4, each once.
     #[schema(min_items = 1, max_items = 4)]
-    pub parameters: Vec<ParameterName>,
+    pub parameters: Vec<Parameter>,
 }
 
 /// The five-domain RMSE and the residuals, before and after the fit.
@@ -184,10 +159,9 @@ fn calibration(
         ),
         None => (Observed::Distance(reference.x_m.clone()), "distance_m", "m"),
     };
-    let parameters: Vec<Parameter> = req.parameters.iter().map(|&p| p.into()).collect();
     let c = calibrate(
         &resolved.scenario,
-        &parameters,
+        &req.parameters,
         &reference.t_s,
         &observed,
         &reference,

@@ -25,7 +25,6 @@ use crate::http::common::{Format, ARROW_STREAM};
 use crate::http::encode::arrow::TableStream;
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
-use crate::http::scenario::physics::SurfaceName;
 use crate::http::state::AppState;
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec, Surface};
@@ -34,17 +33,6 @@ use accel_model::specs::Physics;
 /// Rows computed per chunk of the answer.
 const CHUNK_ROWS: usize = 256;
 
-/// The physics of a fleet table.
-#[derive(Debug, Clone, Copy, Default, Deserialize, utoipa::ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FleetPhysics {
-    /// The extended physics with the rules of docs/model.md §11 (default).
-    #[default]
-    Extended,
-    /// The paper's model with the baseline mapping (η 0.70, static axle shares, μ 0.6).
-    Paper,
-}
-
 /// The query of `POST /v1/fleet/predictions`.
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
@@ -52,10 +40,10 @@ pub enum FleetPhysics {
 pub struct FleetQuery {
     /// `extended` (default) or `paper` (the paper's model with the baseline mapping).
     #[param(inline)]
-    pub physics: Option<FleetPhysics>,
+    pub physics: Option<Physics>,
     /// Road surface (default: `dry` with the extended physics, `paper` with the paper's).
     #[param(inline)]
-    pub surface: Option<SurfaceName>,
+    pub surface: Option<Surface>,
 }
 
 /// Predicts every row of a CSV table of published specifications. Columns by header name
@@ -93,11 +81,8 @@ async fn post_fleet_predictions(
     };
     // The table's bytes stay held against the memory budget until its answer has gone.
     let (body, held) = read_body(req, policy).await?;
-    let physics = match query.physics.unwrap_or_default() {
-        FleetPhysics::Extended => Physics::Extended,
-        FleetPhysics::Paper => Physics::Paper,
-    };
-    let surface: Surface = query.surface.map(Surface::from).unwrap_or(match physics {
+    let physics = query.physics.unwrap_or(Physics::Extended);
+    let surface = query.surface.unwrap_or(match physics {
         Physics::Extended => Surface::Dry,
         Physics::Paper => Surface::Paper,
     });

@@ -253,16 +253,23 @@ pub fn parse_row(
     let e = &mut errors;
     let driven = drive
         .as_deref()
-        .and_then(|d| cell(e, line, "wheel_drive", vocabulary::driven_axle(d)));
+        .and_then(|d| cell(e, line, "wheel_drive", vocabulary::read(d)));
     let body = body
         .as_deref()
-        .and_then(|b| cell(e, line, "carbody", vocabulary::body(b)));
-    let fuel = cell(e, line, "fuel", vocabulary::fuel(fuel.as_deref()));
+        .and_then(|b| cell(e, line, "carbody", vocabulary::read(b)));
+    let fuel = cell(
+        e,
+        line,
+        "fuel",
+        fuel.as_deref().map_or(Ok(Fuel::Petrol), vocabulary::read),
+    );
     let transmission = cell(
         e,
         line,
         "transmission",
-        vocabulary::transmission(transmission.as_deref()),
+        transmission
+            .as_deref()
+            .map_or(Ok(Transmission::Manual), vocabulary::read),
     );
     let turbo = cell(e, line, "turbo", vocabulary::turbo(turbo.as_deref()));
     let gear_ratios = ratios.and_then(|s| cell(e, line, "gear_ratios", vocabulary::gear_ratios(s)));

@@ -19,12 +19,15 @@ use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
 use crate::http::extract::{ApiJson, ApiPath, ApiQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
-use crate::http::scenario::physics::{DrivenWheels, PhysicsRequest, PhysicsVariant, SurfaceName};
+use crate::http::scenario::physics::PhysicsRequest;
 use crate::http::scenario::{
     DriverRequest, GradeRequest, QueryPointers, RoadRequest, ScenarioRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
+use accel_model::dynamics::extended::DrivenAxle;
+use accel_model::dynamics::road::Surface;
 use accel_model::profile::accel_profile;
+use accel_model::specs::Physics;
 
 /// The media type of the answers.
 pub const APPLICATION_XML: &str = "application/xml; charset=utf-8";
@@ -117,15 +120,15 @@ pub struct SumoQuery {
     /// `paper` (default: the paper's model, bit for bit) or `extended` (docs/model.md §10,
     /// with the defaults of §11).
     #[param(inline)]
-    pub physics: Option<PhysicsVariant>,
+    pub physics: Option<Physics>,
     /// The driven wheels, for the extended physics: `front`, `rear` or `all` (default: all
     /// when `tractive_axle_fraction` is 1, else front).
     #[param(inline)]
-    pub driven_wheels: Option<DrivenWheels>,
+    pub driven_wheels: Option<DrivenAxle>,
     /// The road surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1,
     /// `wet` 0.6, `snow` 0.2, `ice` 0.1 (default `paper`, or `dry` with the extended physics).
     #[param(inline)]
-    pub surface: Option<SurfaceName>,
+    pub surface: Option<Surface>,
 }
 
 impl SumoQuery {

@@ -7,7 +7,7 @@ use utoipa::ToSchema;
 use super::{DriverRequest, GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest};
 use crate::catalogue::Catalogue;
 use crate::http::error::{check_in, invalid, ApiError};
-use accel_model::following::{Dynamics, Follower, SteadyState};
+use accel_model::following::{Dynamics, Follower, Rule, SteadyState};
 use accel_model::units::kmh_to_mps;
 
 /// The steady-state car-following rule (Eq 1) and the driver's timing. Defaults: Pipes with
@@ -21,7 +21,7 @@ pub struct CarFollowingRequest {
     /// `c_1 + c_2/(u_f − u) + c_3·u` from free speed, speed at capacity, capacity and jam
     /// density).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rule: Option<RuleName>,
+    pub rule: Option<Rule>,
     /// Desired (free-flow) speed `u_f`, km/h, in [1, 360] (default 50).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub desired_speed_kmh: Option<f64>,
@@ -51,21 +51,11 @@ pub struct CarFollowingRequest {
     pub braking_mps2: Option<f64>,
 }
 
-/// A steady-state rule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum RuleName {
-    /// Pipes (the paper's Eq 1).
-    Pipes,
-    /// Van Aerde.
-    VanAerde,
-}
-
 /// The car-following parameters used, every default filled in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct CarFollowingUsed {
     /// The rule.
-    pub rule: RuleName,
+    pub rule: Rule,
     /// Desired speed, km/h.
     pub desired_speed_kmh: f64,
     /// Spacing at standstill, m.
@@ -85,11 +75,11 @@ impl CarFollowingRequest {
         &self,
         base: &str,
     ) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
-        let rule = self.rule.unwrap_or(RuleName::Pipes);
+        let rule = self.rule.unwrap_or(Rule::Pipes);
         let p = |name: &str| format!("{base}/{name}");
         let uf_kmh = self.desired_speed_kmh.unwrap_or(50.0);
         let steady = match rule {
-            RuleName::Pipes => {
+            Rule::Pipes => {
                 for (name, given) in [
                     ("speed_at_capacity_kmh", self.speed_at_capacity_kmh.is_some()),
                     ("capacity_veh_per_h", self.capacity_veh_per_h.is_some()),
@@ -105,7 +95,7 @@ impl CarFollowingRequest {
                     kmh_to_mps(uf_kmh),
                 )
             }
-            RuleName::VanAerde => {
+            Rule::VanAerde => {
                 for (name, given) in [
                     ("jam_spacing_m", self.jam_spacing_m.is_some()),
                     ("time_gap_s", self.time_gap_s.is_some()),

@@ -13,6 +13,10 @@ pub use resolve::{Limits, Resolved};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use accel_model::dynamics::extended::DrivenAxle;
+use accel_model::dynamics::road::Surface;
+use accel_model::specs::{Fuel, Transmission};
+
 /// A scenario: a vehicle on a road with a driver, and how to integrate.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -89,13 +93,13 @@ pub struct VehicleRequest {
     /// Driven wheels (extended physics: where the weight transfer goes; default all when
     /// `tractive_axle_fraction` is 1, else front).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub driven_wheels: Option<physics::DrivenWheels>,
+    pub driven_wheels: Option<DrivenAxle>,
     /// Fuel (extended physics: the full-load curve; default petrol).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fuel: Option<physics::FuelName>,
+    pub fuel: Option<Fuel>,
     /// Gearbox (extended physics: the shift time; default manual).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub transmission: Option<physics::TransmissionName>,
+    pub transmission: Option<Transmission>,
     /// Turbocharged or supercharged engine (extended physics with gearing: the full-load
     /// curve's boost plateau, `gearing.boost_torque_ratio`; default false).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -167,7 +171,7 @@ pub struct RoadRequest {
     /// 0.6, `snow` 0.2, `ice` 0.1. Default: `paper`, or `dry` for a vehicle under the
     /// extended physics.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub surface: Option<physics::SurfaceName>,
+    pub surface: Option<Surface>,
 }
 
 /// A grade profile.

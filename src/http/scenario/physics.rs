@@ -12,41 +12,13 @@ use accel_model::specs::{
     PublishedSpecs, Transmission,
 };
 
-/// The road surface, for μ (docs/model.md §10.1).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum SurfaceName {
-    /// The paper's μ = 0.6.
-    Paper,
-    /// Dry asphalt, modern tyres, μ = 1.1.
-    Dry,
-    /// Wet asphalt, μ = 0.6.
-    Wet,
-    /// Packed snow, μ = 0.2.
-    Snow,
-    /// Ice, μ = 0.1.
-    Ice,
-}
-
-impl From<SurfaceName> for accel_model::dynamics::road::Surface {
-    fn from(s: SurfaceName) -> Self {
-        match s {
-            SurfaceName::Paper => Self::Paper,
-            SurfaceName::Dry => Self::Dry,
-            SurfaceName::Wet => Self::Wet,
-            SurfaceName::Snow => Self::Snow,
-            SurfaceName::Ice => Self::Ice,
-        }
-    }
-}
-
 /// Which model the vehicle runs, and the extended physics' parameters (each optional, with
 /// the defaults of docs/model.md §11). Absent: the paper's model, bit for bit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PhysicsRequest {
     /// `paper` (the paper's model) or `extended` (docs/model.md §10).
-    pub variant: PhysicsVariant,
+    pub variant: Physics,
     /// Centre-of-gravity height over wheelbase `h/L`, in [0, 0.5] (default 0.25; 0: no
     /// weight transfer).
     #[schema(minimum = 0.0, maximum = 0.5)]
@@ -71,117 +43,13 @@ pub struct PhysicsRequest {
 
 impl PhysicsRequest {
     /// `variant` with every parameter at its default.
-    pub fn of(variant: PhysicsVariant) -> Self {
+    pub fn of(variant: Physics) -> Self {
         Self {
             variant,
             cg_height_to_wheelbase: None,
             mass_factor: None,
             mass_factor_per_ratio2: None,
             shift_time_s: None,
-        }
-    }
-}
-
-/// The model variant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PhysicsVariant {
-    /// The paper's model.
-    Paper,
-    /// The paper's model with weight transfer, rotating inertia, gearing and shifts.
-    Extended,
-}
-
-/// The driven wheels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum DrivenWheels {
-    /// Front-wheel drive.
-    Front,
-    /// Rear-wheel drive.
-    Rear,
-    /// All-wheel drive.
-    All,
-}
-
-impl From<DrivenWheels> for DrivenAxle {
-    fn from(d: DrivenWheels) -> Self {
-        match d {
-            DrivenWheels::Front => Self::Front,
-            DrivenWheels::Rear => Self::Rear,
-            DrivenWheels::All => Self::All,
-        }
-    }
-}
-
-/// Fuel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum FuelName {
-    /// Petrol (spark ignition).
-    Petrol,
-    /// Diesel.
-    Diesel,
-}
-
-impl From<FuelName> for Fuel {
-    fn from(f: FuelName) -> Self {
-        match f {
-            FuelName::Petrol => Self::Petrol,
-            FuelName::Diesel => Self::Diesel,
-        }
-    }
-}
-
-/// Gearbox.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum TransmissionName {
-    /// Manual.
-    Manual,
-    /// Automatic (torque converter, dual clutch).
-    Automatic,
-}
-
-impl From<TransmissionName> for Transmission {
-    fn from(t: TransmissionName) -> Self {
-        match t {
-            TransmissionName::Manual => Self::Manual,
-            TransmissionName::Automatic => Self::Automatic,
-        }
-    }
-}
-
-/// Body type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum BodyName {
-    /// C_d 0.30.
-    Hatchback,
-    /// C_d 0.27.
-    Sedan,
-    /// C_d 0.28.
-    Stationwagon,
-    /// C_d 0.35.
-    SuvCrossover,
-    /// C_d 0.30.
-    Mpv,
-    /// C_d 0.28.
-    Cabriolet,
-    /// C_d 0.27.
-    Coupe,
-}
-
-impl From<BodyName> for Body {
-    fn from(b: BodyName) -> Self {
-        match b {
-            BodyName::Hatchback => Self::Hatchback,
-            BodyName::Sedan => Self::Sedan,
-            BodyName::Stationwagon => Self::Stationwagon,
-            BodyName::SuvCrossover => Self::SuvCrossover,
-            BodyName::Mpv => Self::Mpv,
-            BodyName::Cabriolet => Self::Cabriolet,
-            BodyName::Coupe => Self::Coupe,
         }
     }
 }
@@ -231,7 +99,7 @@ pub struct SpecsRequest {
     #[schema(minimum = 10.0, maximum = 99000.0)]
     pub empty_mass_kg: f64,
     /// Body type.
-    pub body: BodyName,
+    pub body: Body,
     /// Width, m.
     #[schema(minimum = 0.5, maximum = 3.0)]
     pub width_m: f64,
@@ -239,7 +107,7 @@ pub struct SpecsRequest {
     #[schema(minimum = 0.5, maximum = 4.5)]
     pub height_m: f64,
     /// Driven wheels.
-    pub driven_wheels: DrivenWheels,
+    pub driven_wheels: DrivenAxle,
 }
 
 /// What the extended physics needs of a vehicle besides its model inputs.
@@ -247,13 +115,13 @@ pub struct ExtendedInputs<'a> {
     /// `vehicle.physics`.
     pub physics: &'a PhysicsRequest,
     /// Driven wheels, if known.
-    pub driven: Option<DrivenWheels>,
+    pub driven: Option<DrivenAxle>,
     /// The tractive axle fraction (for the default driven wheels).
     pub tractive_axle_fraction: f64,
     /// Fuel, gearbox, gearing, if known.
-    pub fuel: Option<FuelName>,
+    pub fuel: Option<Fuel>,
     /// Gearbox.
-    pub transmission: Option<TransmissionName>,
+    pub transmission: Option<Transmission>,
     /// Turbocharged, if said.
     pub turbo: Option<bool>,
     /// Gearing.
@@ -271,7 +139,7 @@ pub fn extension(
 ) -> Result<(Extension, Vec<Estimate>), Vec<FieldError>> {
     let mut estimates = Vec::new();
     let driven: DrivenAxle = match inputs.driven {
-        Some(d) => d.into(),
+        Some(d) => d,
         None => {
             let all = inputs.tractive_axle_fraction >= 1.0;
             estimates.push(Estimate {
@@ -286,11 +154,8 @@ pub fn extension(
             }
         }
     };
-    let fuel: Fuel = inputs.fuel.unwrap_or(FuelName::Petrol).into();
-    let transmission: Transmission = inputs
-        .transmission
-        .unwrap_or(TransmissionName::Manual)
-        .into();
+    let fuel: Fuel = inputs.fuel.unwrap_or(Fuel::Petrol);
+    let transmission: Transmission = inputs.transmission.unwrap_or(Transmission::Manual);
     let figures = inputs.gearing.map(|g| GearingFigures {
         gear_ratios: g.gear_ratios.clone(),
         final_drive: g.final_drive,
@@ -380,19 +245,19 @@ pub fn extension(
 /// gearing.
 pub fn published_specs(
     s: &SpecsRequest,
-    fuel: Option<FuelName>,
-    transmission: Option<TransmissionName>,
+    fuel: Option<Fuel>,
+    transmission: Option<Transmission>,
     turbo: Option<bool>,
 ) -> PublishedSpecs {
     PublishedSpecs {
         power_kw: s.power_kw,
         empty_mass_kg: s.empty_mass_kg,
-        body: s.body.into(),
+        body: s.body,
         width_m: s.width_m,
         height_m: s.height_m,
-        driven: s.driven_wheels.into(),
-        fuel: fuel.unwrap_or(FuelName::Petrol).into(),
-        transmission: transmission.unwrap_or(TransmissionName::Manual).into(),
+        driven: s.driven_wheels,
+        fuel: fuel.unwrap_or(Fuel::Petrol),
+        transmission: transmission.unwrap_or(Transmission::Manual),
         turbo: turbo.unwrap_or(false),
         gearing: None,
         max_torque_nm: None,
@@ -402,7 +267,7 @@ pub fn published_specs(
 /// The physics a request asks for (absent: the paper's).
 pub fn variant(p: Option<&PhysicsRequest>) -> Physics {
     match p.map(|p| p.variant) {
-        Some(PhysicsVariant::Extended) => Physics::Extended,
+        Some(Physics::Extended) => Physics::Extended,
         _ => Physics::Paper,
     }
 }

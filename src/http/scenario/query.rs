@@ -4,12 +4,15 @@
 use serde::{Deserialize, Serialize};
 use utoipa::IntoParams;
 
-use super::physics::{DrivenWheels, PhysicsRequest, PhysicsVariant, SurfaceName};
+use super::physics::PhysicsRequest;
 use super::{
     DriverRequest, GradeRequest, RoadRequest, ScenarioRequest, SimulationRequest, UntilRequest,
     VehicleRequest,
 };
 use crate::http::error::{ApiError, FieldError};
+use accel_model::dynamics::extended::DrivenAxle;
+use accel_model::dynamics::road::Surface;
+use accel_model::specs::Physics;
 
 /// The flat scenario of the GET endpoints' query strings (docs/api.md), for a catalogue vehicle.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
@@ -73,15 +76,15 @@ pub struct ScenarioQuery {
     /// `paper` (default: the paper's model, bit for bit) or `extended` (docs/model.md §10,
     /// with the defaults of §11).
     #[param(inline)]
-    pub physics: Option<PhysicsVariant>,
+    pub physics: Option<Physics>,
     /// The driven wheels, for the extended physics: `front`, `rear` or `all` (default: all
     /// when `tractive_axle_fraction` is 1, else front).
     #[param(inline)]
-    pub driven_wheels: Option<DrivenWheels>,
+    pub driven_wheels: Option<DrivenAxle>,
     /// The road surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1,
     /// `wet` 0.6, `snow` 0.2, `ice` 0.1 (default `paper`, or `dry` with the extended physics).
     #[param(inline)]
-    pub surface: Option<SurfaceName>,
+    pub surface: Option<Surface>,
 }
 
 impl ScenarioQuery {

@@ -436,7 +436,7 @@ impl RoadRequest {
                 ))
             }
             (Some(mu), None) => mu,
-            (None, Some(s)) => Surface::from(s).friction_coefficient(),
+            (None, Some(s)) => s.friction_coefficient(),
             (None, None) if extended => {
                 let mu = Surface::Dry.friction_coefficient();
                 estimate = Some(Estimate {

@@ -5,15 +5,17 @@ use super::road::Road;
 use super::vehicle::Vehicle;
 use crate::units::{mps_to_kmh, C1, G_MPS2};
 
-/// Which limit sets the tractive force (Eq 26).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Limit {
-    /// `3600·η·β·P/u`: the engine's power.
-    Power,
-    /// `9.8066·M_ta·μ`: tyre–pavement friction.
-    Friction,
-    /// No traction while the gear changes (extended physics only, docs/model.md §10.5).
-    Shift,
+crate::vocabulary::words! {
+    /// Which limit sets the tractive force (Eq 26).
+    #[schema = "LimitName"]
+    pub enum Limit {
+        /// `3600·η·β·P/u`: the engine's power.
+        Power = "power",
+        /// `9.8066·M_ta·μ`: tyre–pavement friction.
+        Friction = "friction",
+        /// No traction while the gear changes (extended physics only, docs/model.md §10.5).
+        Shift = "shift",
+    }
 }
 
 /// The forces on the vehicle at one speed and grade, N.

@@ -12,22 +12,24 @@ pub const DEFAULT_C2: f64 = 0.0328;
 /// Rolling coefficient `c3`.
 pub const DEFAULT_C3: f64 = 4.575;
 
-/// Tyre–road friction by surface (peak coefficients: Wong, *Theory of Ground Vehicles*,
-/// Table 1.1; docs/model.md §10.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Surface {
-    /// The paper's 0.6 ("good dry asphalt" with its tyres).
-    Paper,
-    /// Dry asphalt with modern tyres, 1.1 (the peak of current passenger tyres, 1.0–1.2;
-    /// Wong's 0.8–0.9 is for the bias-ply tyres of the 1970s); chosen on the development
-    /// data within that range.
-    Dry,
-    /// Wet asphalt, 0.6 (Wong 0.5–0.7).
-    Wet,
-    /// Packed snow, 0.2 (Wong 0.2).
-    Snow,
-    /// Ice, 0.1 (Wong 0.1).
-    Ice,
+crate::vocabulary::words! {
+    /// The road surface, for μ (docs/model.md §10.1).
+    #[schema = "SurfaceName"]
+    pub enum Surface {
+        /// The paper's 0.6 ("good dry asphalt" with its tyres).
+        Paper = "paper",
+        /// Dry asphalt with modern tyres, 1.1 (the peak of current passenger tyres, 1.0–1.2;
+        /// Wong's 0.8–0.9 is for the bias-ply tyres of the 1970s); chosen on the development
+        /// data within that range. Peak coefficients: Wong, *Theory of Ground Vehicles*,
+        /// Table 1.1.
+        Dry = "dry",
+        /// Wet asphalt, 0.6 (Wong 0.5–0.7).
+        Wet = "wet",
+        /// Packed snow, 0.2 (Wong 0.2).
+        Snow = "snow",
+        /// Ice, 0.1 (Wong 0.1).
+        Ice = "ice",
+    }
 }
 
 impl Surface {

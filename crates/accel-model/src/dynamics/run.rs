@@ -3,20 +3,22 @@
 use super::forces::{Forces, Limit};
 use crate::numeric::round_half_away;
 
-/// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StopReason {
-    /// The time of the stop condition was reached.
-    Time,
-    /// The distance of the stop condition was reached.
-    Distance,
-    /// The speed of the stop condition was reached.
-    Speed,
-    /// The equilibrium criterion was met.
-    Equilibrium,
-    /// At rest with `F ≤ R`: the vehicle cannot move here (too steep for its friction or
-    /// power), and stays at rest.
-    CannotMove,
+crate::vocabulary::words! {
+    /// Why a run stopped.
+    #[schema = "StopName"]
+    pub enum StopReason {
+        /// The time of the stop condition was reached.
+        Time = "time",
+        /// The distance of the stop condition was reached.
+        Distance = "distance",
+        /// The speed of the stop condition was reached.
+        Speed = "speed",
+        /// The equilibrium criterion was met.
+        Equilibrium = "equilibrium",
+        /// At rest with `F ≤ R`: the vehicle cannot move here (too steep for its friction or
+        /// power), and stays at rest.
+        CannotMove = "cannot_move",
+    }
 }
 
 /// A run of the dynamics model, one value per step in each column. Row `k` is the state at

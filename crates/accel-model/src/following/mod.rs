@@ -13,4 +13,4 @@ pub mod rule;
 
 pub use platoon::{run_platoon, Constraint, Dynamics, Follower, Leader, PlatoonRun, Track, Until};
 pub use queue::{discharge, Discharge};
-pub use rule::SteadyState;
+pub use rule::{Rule, SteadyState};

@@ -14,7 +14,18 @@
 use crate::error::{check_range, ModelError};
 use crate::units::mps_to_kmh;
 
-/// A steady-state rule, in SI (m, s, m/s).
+crate::vocabulary::words! {
+    /// A steady-state rule.
+    #[schema = "RuleName"]
+    pub enum Rule {
+        /// Pipes (the paper's Eq 1).
+        Pipes = "pipes",
+        /// Van Aerde.
+        VanAerde = "van_aerde",
+    }
+}
+
+/// A steady-state rule with its parameters, in SI (m, s, m/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SteadyState {
     /// Pipes: `h = h_j + c_3·u`, below the desired speed.

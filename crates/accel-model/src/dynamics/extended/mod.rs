@@ -26,15 +26,17 @@ pub use traction::{extended_equilibrium_speed_mps, steady_traction, ShiftState, 
 
 use crate::error::{check_range, ModelError};
 
-/// Which wheels are driven: where the weight transfer goes (§10.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DrivenAxle {
-    /// Front wheels: acceleration unloads them.
-    Front,
-    /// Rear wheels: acceleration loads them.
-    Rear,
-    /// All wheels: the whole weight is on driven wheels whatever the acceleration.
-    All,
+crate::vocabulary::words! {
+    /// The driven wheels: where the weight transfer goes (docs/model.md §10.2).
+    #[schema = "DrivenWheels"]
+    pub enum DrivenAxle {
+        /// Front wheels: acceleration unloads them.
+        Front = "front" | "fwd",
+        /// Rear wheels: acceleration loads them.
+        Rear = "rear" | "rwd",
+        /// All wheels: the whole weight is on driven wheels whatever the acceleration.
+        All = "all" | "front+rear" | "awd" | "4wd",
+    }
 }
 
 impl DrivenAxle {
