@@ -3,6 +3,7 @@
 //! rules between fields that the validators apply and JSON Schema can state (so that a
 //! client, or a generator of test requests, knows them before it sends).
 
+use accel_model::rules;
 use serde_json::{json, Value};
 
 /// What the document states beyond the routes: the API is public (no operation needs
@@ -95,18 +96,10 @@ fn first_clause(text: &str) -> &str {
 pub fn finish(doc: utoipa::openapi::OpenApi) -> String {
     let mut v = serde_json::to_value(&doc).expect("the OpenAPI document serialises");
     cross_field_rules(&mut v);
+    super::bounds::write(&mut v);
     serde_json::to_string_pretty(&v).expect("the OpenAPI document serialises")
 }
 
-/// Fields only the extended physics reads (`check_paper_only` in scenario/resolve.rs).
-const EXTENDED_ONLY: [&str; 4] = ["gearing", "driven_wheels", "fuel", "transmission"];
-/// The same, inside `physics`.
-const EXTENDED_ONLY_PHYSICS: [&str; 4] = [
-    "cg_height_to_wheelbase",
-    "mass_factor",
-    "mass_factor_per_ratio2",
-    "shift_time_s",
-];
 /// An inline vehicle's six parameters (Table 1).
 const SIX: [&str; 6] = [
     "power_kw",
@@ -167,9 +160,9 @@ fn cross_field_rules(doc: &mut Value) {
     // extended physics' fields only with it.
     let paper_only = json!({
         "allOf": [
-            none_of(&EXTENDED_ONLY),
+            none_of(&rules::EXTENDED_ONLY),
             { "properties": { "physics": {
-                "properties": EXTENDED_ONLY_PHYSICS.iter().map(|n| (n.to_string(), json!({ "type": "null" }))).collect::<serde_json::Map<_, _>>()
+                "properties": rules::EXTENDED_PHYSICS.iter().map(|b| (b.name.to_owned(), json!({ "type": "null" }))).collect::<serde_json::Map<_, _>>()
             } } }
         ]
     });

@@ -363,6 +363,24 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequestParts<S> for ApiQuery<T> {
     }
 }
 
+/// The query of an endpoint that takes none: any parameter is refused, named, as
+/// [`ApiQuery`] refuses an unknown one.
+#[derive(Debug, Clone, Copy)]
+pub struct NoQuery;
+
+/// No parameter at all.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Nothing {}
+
+impl<S: Send + Sync> FromRequestParts<S> for NoQuery {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, ApiError> {
+        parse_query::<Nothing>(parts.uri.query().unwrap_or("")).map(|_| NoQuery)
+    }
+}
+
 /// Parses a query string into `T` as [`ApiQuery`] does: unknown parameters refused, every
 /// failure a problem with the parameter's pointer.
 ///

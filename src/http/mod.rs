@@ -11,6 +11,7 @@
 //!   request's head and id, the problem+json errors and their OpenAPI responses, logs and
 //!   metrics.
 
+pub mod bounds;
 pub mod budget;
 pub mod cache;
 pub mod common;

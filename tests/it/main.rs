@@ -15,5 +15,6 @@ mod following;
 mod limits;
 mod model;
 mod outputs;
+mod rule_table;
 mod server;
 mod summary_run;

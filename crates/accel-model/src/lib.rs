@@ -27,6 +27,7 @@ pub mod intervals;
 pub mod kinematics;
 pub mod numeric;
 pub mod profile;
+pub mod rules;
 pub mod specs;
 pub mod units;
 pub mod vocabulary;

@@ -12,7 +12,8 @@ use crate::dynamics::extended::{
     DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
 };
 use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
+use crate::rules;
 
 /// Mass of the driver and fuel added to the empty mass, kg (one 75 kg occupant, the EU
 /// "mass in running order" convention).
@@ -232,14 +233,7 @@ pub fn default_extension(
                 Fuel::Petrol => (EngineCurve::Petrol, MAX_RPM_FRACTION_PETROL),
                 Fuel::Diesel => (EngineCurve::Diesel, MAX_RPM_FRACTION_DIESEL),
             };
-            check_range(
-                "gearing/rated_rpm",
-                g.rated_rpm,
-                1000.0,
-                false,
-                20000.0,
-                false,
-            )?;
+            rules::RATED_RPM.check_as("gearing/rated_rpm", g.rated_rpm)?;
             Some(
                 Gearing::new(GearingSpec {
                     gear_ratios: g.gear_ratios.clone(),
@@ -282,17 +276,10 @@ pub fn base_from_specs(
     specs: &PublishedSpecs,
     physics: Physics,
 ) -> Result<(VehicleSpec, Vec<Estimate>), ModelError> {
-    check_range("power_kw", specs.power_kw, 0.0, true, 5000.0, false)?;
-    check_range(
-        "empty_mass_kg",
-        specs.empty_mass_kg,
-        10.0,
-        false,
-        99_000.0,
-        false,
-    )?;
-    check_range("width_m", specs.width_m, 0.5, false, 3.0, false)?;
-    check_range("height_m", specs.height_m, 0.5, false, 4.5, false)?;
+    rules::POWER_KW.check(specs.power_kw)?;
+    rules::EMPTY_MASS_KG.check(specs.empty_mass_kg)?;
+    rules::WIDTH_M.check(specs.width_m)?;
+    rules::HEIGHT_M.check(specs.height_m)?;
     let mass_kg = specs.empty_mass_kg + OCCUPANT_KG;
     let frontal_area_m2 = FRONTAL_AREA_FILL * specs.width_m * specs.height_m;
     let drag_coefficient = specs.body.drag_coefficient();

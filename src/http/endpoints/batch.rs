@@ -31,7 +31,7 @@ use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item, Call};
 pub use crate::http::endpoints::batch_lines::{BatchAnswerLine, BatchItem};
 use crate::http::endpoints::equilibrium;
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::parse_json;
+use crate::http::extract::{parse_json, NoQuery};
 use crate::http::state::AppState;
 use accel_model::cancel;
 use accel_model::dynamics::equilibria;
@@ -327,6 +327,7 @@ async fn answer_chunk(
         crate::http::responses::BodyErrors,
     ))]
 async fn post_batch(
+    _: NoQuery,
     State(state): State<AppState>,
     Extension(Inner(router)): Extension<Inner>,
     req: Request,

@@ -13,7 +13,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::BodyErrors;
 use crate::http::responses::DomainFit;
 use crate::http::scenario::{
@@ -228,6 +228,7 @@ fn central_speeds(t: &[f64], x: &[f64]) -> Vec<f64> {
     responses((status = 200, description = "The fit", body = CalibrationResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_run_calibration(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<CalibrationRequest>,

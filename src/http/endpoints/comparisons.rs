@@ -13,7 +13,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, KinematicsColumns, VehicleRef};
 use crate::http::error::ApiError;
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::{BodyErrors, DomainFit};
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
@@ -164,6 +164,7 @@ fn comparison(state: &AppState, req: &ComparisonRequest) -> Result<ComparisonRes
     responses((status = 200, description = "The comparison", body = ComparisonResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_comparison(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<ComparisonRequest>,

@@ -10,7 +10,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::ApiError;
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::{Resolved, ScenarioRequest};
 use crate::http::state::AppState;
@@ -82,6 +82,7 @@ pub const PATH: &str = "/v1/equilibrium";
     responses((status = 200, description = "The equilibrium", body = EquilibriumResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_equilibrium(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<ScenarioRequest>,

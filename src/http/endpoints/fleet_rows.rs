@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
+use crate::http::bounds::{RPM_AT_PMAX, R_DYN_MM};
 use crate::http::common::Rounding;
 use crate::http::encode::arrow::Column;
 use crate::http::error::{ApiError, FieldError};
@@ -12,6 +13,7 @@ use accel_model::dynamics::road::Road;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::fleet::{predict, Prediction};
 use accel_model::intervals;
+use accel_model::rules::{self, Bound};
 use accel_model::specs::{
     vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
 };
@@ -204,7 +206,9 @@ pub fn parse_row(
 ) -> Result<FleetRow, Vec<FieldError>> {
     let mut errors = Vec::new();
     let id = record.get(0).unwrap_or("").to_owned();
-    let mut number = |name: &str, lo: f64, hi: f64, required: bool| -> Option<f64> {
+    // Each column's range is the model input's (accel_model::rules), in the column's unit.
+    let mut number = |bound: Bound, required: bool| -> Option<f64> {
+        let name = bound.name;
         match cols.get(record, name) {
             None => {
                 if required {
@@ -213,27 +217,24 @@ pub fn parse_row(
                 None
             }
             Some(s) => match s.parse::<f64>() {
-                Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Some(v),
+                Ok(v) if bound.holds(v) => Some(v),
                 _ => {
-                    errors.push(FieldError::at_cell(
-                        line,
-                        name,
-                        &format!("must be a number in [{lo}, {hi}] (got {s:?})"),
-                    ));
+                    let rule = format!("must be a number in {} (got {s:?})", bound.interval());
+                    errors.push(FieldError::at_cell(line, name, &rule));
                     None
                 }
             },
         }
     };
-    let power_kw = number("power_kw", 1.0, 5000.0, true);
-    let empty_mass_kg = number("empty_mass_kg", 100.0, 99_000.0, true);
-    let width_m = number("width_m", 0.5, 3.0, true);
-    let height_m = number("height_m", 0.5, 4.5, true);
-    let final_drive = number("final_drive", 0.5, 10.0, false);
-    let r_dyn_mm = number("r_dyn_mm", 150.0, 800.0, false);
-    let rated_rpm = number("rpm_at_pmax", 1000.0, 20000.0, false);
-    let rpm_120 = number("rpm_at_120kmh", 500.0, 20000.0, false);
-    let max_torque_nm = number("max_torque_nm", 1.0, 5000.0, false);
+    let power_kw = number(rules::POWER_KW, true);
+    let empty_mass_kg = number(rules::EMPTY_MASS_KG, true);
+    let width_m = number(rules::WIDTH_M, true);
+    let height_m = number(rules::HEIGHT_M, true);
+    let final_drive = number(rules::FINAL_DRIVE, false);
+    let r_dyn_mm = number(R_DYN_MM, false);
+    let rated_rpm = number(RPM_AT_PMAX, false);
+    let rpm_120 = number(rules::RPM_AT_120KMH, false);
+    let max_torque_nm = number(rules::MAX_TORQUE_NM, false);
     let mut word = |name: &str, required: bool| -> Option<String> {
         match cols.get(record, name) {
             None if required => {

@@ -14,6 +14,7 @@ use utoipa_swagger_ui::{Config, SwaggerUi};
 use bytes::Bytes;
 
 use crate::http::error::{ApiError, Problem};
+use crate::http::extract::NoQuery;
 use crate::http::state::AppState;
 
 /// The OpenAPI document, serialised once by `app` and handed to the handler.
@@ -33,7 +34,7 @@ pub struct Health {
 
 /// Liveness: the process answers.
 #[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, description = "Alive", body = Health), crate::http::responses::HeadErrors))]
-async fn healthz(State(state): State<AppState>) -> axum::Json<Health> {
+async fn healthz(_: NoQuery, State(state): State<AppState>) -> axum::Json<Health> {
     axum::Json(Health {
         status: "ok".into(),
         vehicles: state.catalogue.entries().len(),
@@ -46,7 +47,7 @@ async fn healthz(State(state): State<AppState>) -> axum::Json<Health> {
     (status = 200, description = "Ready", body = Health),
     (status = 503, description = "Shutting down", body = Health),
     crate::http::responses::HeadErrors))]
-async fn readyz(State(state): State<AppState>) -> Response {
+async fn readyz(_: NoQuery, State(state): State<AppState>) -> Response {
     let ready = state.ready.load(Ordering::SeqCst);
     let body = axum::Json(Health {
         status: if ready { "ok" } else { "shutting_down" }.into(),
@@ -67,7 +68,7 @@ async fn readyz(State(state): State<AppState>) -> Response {
 #[utoipa::path(get, path = "/metrics", tag = "operations", responses(
     (status = 200, description = "Prometheus text format", body = crate::http::responses::PrometheusText, content_type = "text/plain; version=0.0.4"),
     crate::http::responses::HeadErrors))]
-async fn metrics_text(State(state): State<AppState>) -> Response {
+async fn metrics_text(_: NoQuery, State(state): State<AppState>) -> Response {
     state.cache.run_pending_tasks();
     metrics::gauge!("cache_entries").set(state.cache.entry_count() as f64);
     metrics::gauge!("cache_weighted_bytes").set(state.cache.weighted_size() as f64);
@@ -88,6 +89,7 @@ async fn metrics_text(State(state): State<AppState>) -> Response {
     (status = 500, description = "Never: listed for completeness", body = Problem, content_type = "application/problem+json"),
     crate::http::responses::HeadErrors))]
 async fn openapi_json(
+    _: NoQuery,
     axum::Extension(document): axum::Extension<OpenApiJson>,
 ) -> Result<Response, ApiError> {
     Ok(([(header::CONTENT_TYPE, "application/json")], document.0).into_response())

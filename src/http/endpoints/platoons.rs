@@ -13,7 +13,7 @@ use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, Format, VehicleRef, ARROW_STREAM};
 use crate::http::encode::arrow::{self, Column};
 use crate::http::error::{check_in, invalid, ApiError};
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::following::{
     dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
@@ -368,6 +368,7 @@ fn platoon_arrow(p: &PlatoonResponse) -> Result<Vec<u8>, ApiError> {
         ),
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_platoon(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<PlatoonRequest>,

@@ -10,7 +10,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, KinematicsColumns};
 use crate::http::error::{ApiError, FieldError};
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
@@ -217,6 +217,7 @@ fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResp
     responses((status = 200, description = "The calibrated model", body = PolynomialResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_calibration(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<PolynomialRequest>,

@@ -12,7 +12,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::cache::{cached_request, Hand};
 use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{check_in, invalid, ApiError};
-use crate::http::extract::ApiJson;
+use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::responses::BodyErrors;
 use crate::http::scenario::following::{
     dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
@@ -221,6 +221,7 @@ fn queue(
     responses((status = 200, description = "The discharge per grade", body = QueueDischargeResponse,
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_queue_discharge(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<QueueDischargeRequest>,

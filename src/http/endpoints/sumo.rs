@@ -17,7 +17,7 @@ use crate::export::sumo::{
 };
 use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
-use crate::http::extract::{ApiJson, ApiPath, ApiQuery};
+use crate::http::extract::{ApiJson, ApiPath, ApiQuery, NoQuery};
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::physics::PhysicsRequest;
 use crate::http::scenario::{
@@ -87,7 +87,6 @@ pub struct SumoRequest {
 #[into_params(parameter_in = Query)]
 pub struct SumoQuery {
     /// One constant grade, percent (default 0).
-    #[param(minimum = -50.0, maximum = 50.0)]
     pub grade_percent: Option<f64>,
     /// Several grades, percent, comma-separated (`0,3,6`): one vType per grade (not with
     /// `grade_percent`).
@@ -96,22 +95,16 @@ pub struct SumoQuery {
     #[param(minimum = 0.01, maximum = 10.0)]
     pub speed_step_mps: Option<f64>,
     /// γ, scaling `desAccelProfile` (default 1).
-    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub acceleration_factor: Option<f64>,
     /// Altitude, m.
-    #[param(minimum = -1000.0, maximum = 5000.0)]
     pub altitude_m: Option<f64>,
     /// Altitude coefficient `C_h` (not with `altitude_m`).
-    #[param(exclusive_minimum = 0.5, maximum = 1.1)]
     pub altitude_coefficient: Option<f64>,
     /// Friction coefficient μ.
-    #[param(exclusive_minimum = 0.0, maximum = 1.5)]
     pub friction_coefficient: Option<f64>,
     /// Override: mass, kg.
-    #[param(minimum = 10.0, maximum = 100000.0)]
     pub mass_kg: Option<f64>,
     /// Override: engine power, kW.
-    #[param(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub power_kw: Option<f64>,
     /// The vType id.
     pub vtype_id: Option<String>,
@@ -333,6 +326,7 @@ async fn answer(
     responses((status = 200, description = "A `<vType>`, or an `<additional>` of several", body = crate::http::responses::SumoXml, content_type = "application/xml",
         headers(("ETag" = String, description = "Entity tag of the body"))), BodyErrors))]
 async fn post_vtype(
+    _: NoQuery,
     State(state): State<AppState>,
     headers: HeaderMap,
     ApiJson(req): ApiJson<SumoRequest>,

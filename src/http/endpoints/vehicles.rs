@@ -8,7 +8,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::catalogue::Entry;
 use crate::http::error::{ApiError, Problem};
-use crate::http::extract::ApiPath;
+use crate::http::extract::{ApiPath, NoQuery};
 use crate::http::state::AppState;
 use accel_model::dynamics::equilibrium_speed_mps;
 use accel_model::dynamics::road::Road;
@@ -97,7 +97,7 @@ fn flat_uf_kmh(e: &Entry) -> f64 {
 #[utoipa::path(get, path = "/v1/vehicles", tag = "vehicles",
     responses((status = 200, description = "The catalogue", body = VehicleList),
         crate::http::responses::HeadErrors))]
-async fn list(State(state): State<AppState>) -> Json<VehicleList> {
+async fn list(_: NoQuery, State(state): State<AppState>) -> Json<VehicleList> {
     let vehicles: Vec<VehicleSummary> = state
         .catalogue
         .entries()
@@ -127,6 +127,7 @@ async fn list(State(state): State<AppState>) -> Json<VehicleList> {
         (status = 404, description = "No such vehicle", body = Problem, content_type = "application/problem+json"),
     ))]
 async fn detail(
+    _: NoQuery,
     State(state): State<AppState>,
     ApiPath(id): ApiPath<String>,
 ) -> Result<Json<VehicleDetail>, ApiError> {

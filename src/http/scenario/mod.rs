@@ -55,27 +55,21 @@ pub struct VehicleRequest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Engine power, kW, in (0, 5000].
-    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_kw: Option<f64>,
     /// Efficiency η, in (0, 1].
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub efficiency: Option<f64>,
     /// Mass with passengers, kg, in [10, 100000].
-    #[schema(minimum = 10.0, maximum = 100000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass_kg: Option<f64>,
     /// Fraction of the mass on the tractive axle, in (0, 1] (1 for 4WD).
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tractive_axle_fraction: Option<f64>,
     /// Frontal area, m², in (0, 50].
-    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frontal_area_m2: Option<f64>,
     /// Drag coefficient, in (0, 3].
-    #[schema(exclusive_minimum = 0.0, maximum = 3.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drag_coefficient: Option<f64>,
     /// Power factor β (default constant 1.0).
@@ -143,7 +137,6 @@ pub struct RoadRequest {
     #[serde(default)]
     pub grade: GradeRequest,
     /// Tyre–pavement friction μ, in (0, 1.5] (default 0.6).
-    #[schema(exclusive_minimum = 0.0, maximum = 1.5)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<f64>,
     /// Rolling coefficient `C_r`, in [0, 20] (default 1.25).
@@ -160,11 +153,9 @@ pub struct RoadRequest {
     pub rolling_c3: Option<f64>,
     /// Altitude, m, in [−1000, 5000] (default 0): `C_h = 1 − 8.5e−5·H`. Not with
     /// `altitude_coefficient`.
-    #[schema(minimum = -1000.0, maximum = 5000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_m: Option<f64>,
     /// Altitude coefficient `C_h` directly, in (0.5, 1.1] (the paper's Smart Road: 0.95).
-    #[schema(exclusive_minimum = 0.5, maximum = 1.1)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_coefficient: Option<f64>,
     /// The surface, for μ (not with `friction_coefficient`): `paper` 0.6, `dry` 1.1, `wet`
@@ -181,7 +172,6 @@ pub enum GradeRequest {
     /// The same grade everywhere.
     Constant {
         /// Grade, percent, in [−50, 50] (positive uphill).
-        #[schema(minimum = -50.0, maximum = 50.0)]
         grade_percent: f64,
     },
     /// The paper's Smart Road test section (Eq 34 on 0–1600 m, 5.96 % to 2.608 %), held at
@@ -227,12 +217,10 @@ pub struct Station {
 #[serde(deny_unknown_fields)]
 pub struct DriverRequest {
     /// γ of Eq 33, in (0, 1] (default 1: maximum acceleration).
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub acceleration_factor: Option<f64>,
     /// α of Eq 35 per 0.1 s step, in (0, 1] (the paper's 0.08); default off. Rescaled for
     /// other steps so that the physics does not depend on `dt_s`.
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub smoothing_alpha: Option<f64>,
 }
@@ -242,11 +230,9 @@ pub struct DriverRequest {
 #[serde(deny_unknown_fields)]
 pub struct SimulationRequest {
     /// Time step, s, in [0.001, 1] (default 0.1, the paper's).
-    #[schema(minimum = 0.001, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_s: Option<f64>,
     /// Initial speed, km/h, in [0, 400] (default 0).
-    #[schema(minimum = 0.0, maximum = 400.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_speed_kmh: Option<f64>,
     /// When to stop (default: the equilibrium criterion).

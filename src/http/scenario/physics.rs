@@ -21,22 +21,18 @@ pub struct PhysicsRequest {
     pub variant: Physics,
     /// Centre-of-gravity height over wheelbase `h/L`, in [0, 0.5] (default 0.25; 0: no
     /// weight transfer).
-    #[schema(minimum = 0.0, maximum = 0.5)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cg_height_to_wheelbase: Option<f64>,
     /// Mass factor `δ_0` (rotating inertia of wheels and driveline), in [1, 2] (default
     /// 1.04).
-    #[schema(minimum = 1.0, maximum = 2.0)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_factor: Option<f64>,
     /// The engine's share `k` of `δ = δ_0 + k·(i_g·i_f)²`, in [0, 0.01] (default 0.001 with
     /// gearing; needs gearing unless 0).
-    #[schema(minimum = 0.0, maximum = 0.01)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_factor_per_ratio2: Option<f64>,
     /// Time without traction at each gear change, s, in [0, 3] (default: manual 0.3,
     /// automatic 0.1).
-    #[schema(minimum = 0.0, maximum = 3.0)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift_time_s: Option<f64>,
 }
@@ -62,13 +58,10 @@ pub struct GearingRequest {
     #[schema(min_items = 1, max_items = 12)]
     pub gear_ratios: Vec<f64>,
     /// Final drive ratio, in (0, 10].
-    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     pub final_drive: f64,
     /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
-    #[schema(minimum = 0.15, maximum = 0.8)]
     pub wheel_radius_m: f64,
     /// Engine speed at rated power, rpm, in [1000, 20000].
-    #[schema(minimum = 1000.0, maximum = 20000.0)]
     pub rated_rpm: f64,
     /// Highest engine speed, rpm (default: rated × 1.05 petrol, × 1.2 diesel).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -78,12 +71,10 @@ pub struct GearingRequest {
     pub launch_rpm: Option<f64>,
     /// Peak engine torque, N·m (the launch limit), if known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub max_torque_nm: Option<f64>,
     /// The boost plateau of a turbocharged engine: peak torque over the torque at rated
     /// power, in [1, 2] (default 1.3 with `"turbo": true`; given, the engine is turbocharged).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 1.0, maximum = 2.0)]
     pub boost_torque_ratio: Option<f64>,
 }
 
@@ -93,18 +84,14 @@ pub struct GearingRequest {
 #[serde(deny_unknown_fields)]
 pub struct SpecsRequest {
     /// Rated engine power, kW.
-    #[schema(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub power_kw: f64,
     /// Empty mass, kg (75 kg are added for driver and fuel).
-    #[schema(minimum = 10.0, maximum = 99000.0)]
     pub empty_mass_kg: f64,
     /// Body type.
     pub body: Body,
     /// Width, m.
-    #[schema(minimum = 0.5, maximum = 3.0)]
     pub width_m: f64,
     /// Height, m.
-    #[schema(minimum = 0.5, maximum = 4.5)]
     pub height_m: f64,
     /// Driven wheels.
     pub driven_wheels: DrivenAxle,

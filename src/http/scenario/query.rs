@@ -20,55 +20,38 @@ use accel_model::specs::Physics;
 #[into_params(parameter_in = Query)]
 pub struct ScenarioQuery {
     /// Constant grade, percent, in [−50, 50] (default 0).
-    #[param(minimum = -50.0, maximum = 50.0)]
     pub grade_percent: Option<f64>,
     /// Altitude, m (default 0). Not with `altitude_coefficient`.
-    #[param(minimum = -1000.0, maximum = 5000.0)]
     pub altitude_m: Option<f64>,
     /// Altitude coefficient `C_h`, in (0.5, 1.1] (not with `altitude_m`).
-    #[param(exclusive_minimum = 0.5, maximum = 1.1)]
     pub altitude_coefficient: Option<f64>,
     /// Friction coefficient μ (default 0.6).
-    #[param(exclusive_minimum = 0.0, maximum = 1.5)]
     pub friction_coefficient: Option<f64>,
     /// Override: engine power, kW.
-    #[param(exclusive_minimum = 0.0, maximum = 5000.0)]
     pub power_kw: Option<f64>,
     /// Override: efficiency.
-    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub efficiency: Option<f64>,
     /// Override: mass, kg.
-    #[param(minimum = 10.0, maximum = 100000.0)]
     pub mass_kg: Option<f64>,
     /// Override: fraction of mass on the tractive axle.
-    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub tractive_axle_fraction: Option<f64>,
     /// Override: frontal area, m².
-    #[param(exclusive_minimum = 0.0, maximum = 50.0)]
     pub frontal_area_m2: Option<f64>,
     /// Override: drag coefficient.
-    #[param(exclusive_minimum = 0.0, maximum = 3.0)]
     pub drag_coefficient: Option<f64>,
     /// γ, in (0, 1] (default 1).
-    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub acceleration_factor: Option<f64>,
     /// α per 0.1 s, in (0, 1] (default off).
-    #[param(exclusive_minimum = 0.0, maximum = 1.0)]
     pub smoothing_alpha: Option<f64>,
     /// Time step, s (default 0.1).
-    #[param(minimum = 0.001, maximum = 1.0)]
     pub dt_s: Option<f64>,
     /// Initial speed, km/h (default 0).
-    #[param(minimum = 0.0, maximum = 400.0)]
     pub initial_speed_kmh: Option<f64>,
     /// Stop after this time, s (at most one of the `until_` parameters).
-    #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_time_s: Option<f64>,
     /// Stop at this distance, m (at most one of the `until_` parameters).
-    #[param(exclusive_minimum = 0.0, maximum = 10000000.0)]
     pub until_distance_m: Option<f64>,
     /// Stop at this speed, km/h (at most one of the `until_` parameters).
-    #[param(exclusive_minimum = 0.0, maximum = 400.0)]
     pub until_speed_kmh: Option<f64>,
     /// Round output values to this many decimals, 0 to 12 (default: full precision).
     #[param(maximum = 12)]

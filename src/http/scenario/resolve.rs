@@ -16,6 +16,7 @@ use accel_model::dynamics::road::{
 use accel_model::dynamics::spline::MAX_STATIONS;
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use accel_model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
+use accel_model::rules;
 use accel_model::specs::{Estimate, Physics};
 use accel_model::ModelError;
 
@@ -184,32 +185,26 @@ impl VehicleRequest {
         let rule =
             "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
         let p = self.physics.as_ref();
-        for (name, given) in [
-            ("gearing", self.gearing.is_some()),
-            (
-                "driven_wheels",
-                self.driven_wheels.is_some() && self.specs.is_none(),
-            ),
-            ("fuel", self.fuel.is_some()),
-            ("transmission", self.transmission.is_some()),
-            ("turbo", self.turbo.is_some()),
-            (
-                "physics/cg_height_to_wheelbase",
-                p.is_some_and(|p| p.cg_height_to_wheelbase.is_some()),
-            ),
-            (
-                "physics/mass_factor",
-                p.is_some_and(|p| p.mass_factor.is_some()),
-            ),
-            (
-                "physics/mass_factor_per_ratio2",
-                p.is_some_and(|p| p.mass_factor_per_ratio2.is_some()),
-            ),
-            (
-                "physics/shift_time_s",
-                p.is_some_and(|p| p.shift_time_s.is_some()),
-            ),
-        ] {
+        let extended_only = [
+            self.gearing.is_some(),
+            self.driven_wheels.is_some() && self.specs.is_none(),
+            self.fuel.is_some(),
+            self.transmission.is_some(),
+            self.turbo.is_some(),
+        ];
+        let extended_physics = [
+            p.is_some_and(|p| p.cg_height_to_wheelbase.is_some()),
+            p.is_some_and(|p| p.mass_factor.is_some()),
+            p.is_some_and(|p| p.mass_factor_per_ratio2.is_some()),
+            p.is_some_and(|p| p.shift_time_s.is_some()),
+        ];
+        let physics_names = rules::EXTENDED_PHYSICS.map(|b| format!("physics/{}", b.name));
+        for (name, given) in rules::EXTENDED_ONLY
+            .iter()
+            .map(|n| (*n).to_owned())
+            .zip(extended_only)
+            .chain(physics_names.into_iter().zip(extended_physics))
+        {
             if given {
                 errors.push(FieldError::new(&format!("{base}/{name}"), rule));
             }
@@ -415,15 +410,11 @@ impl RoadRequest {
                     "give altitude_m or altitude_coefficient, not both",
                 ))
             }
-            (Some(h), None) => {
-                if !(h.is_finite() && (-1000.0..=5000.0).contains(&h)) {
-                    return Err(FieldError::new(
-                        &format!("{base}/altitude_m"),
-                        &format!("must be a finite number in [-1000, 5000] (got {h})"),
-                    ));
-                }
-                altitude_coefficient(h)
-            }
+            (Some(h), None) => altitude_coefficient(
+                rules::ALTITUDE_M
+                    .check(h)
+                    .map_err(|e| FieldError::from_model(base, &e))?,
+            ),
             (None, Some(c)) => c,
             (None, None) => 1.0,
         };

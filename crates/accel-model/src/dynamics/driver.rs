@@ -1,7 +1,8 @@
 //! The driver (Eq 33, 35): the share γ of the maximum acceleration used, and the optional
 //! exponential smoothing of the acceleration.
 
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
+use crate::rules;
 
 /// The paper's step, s: smoothing factors are given per step of this length (Eq 35).
 pub const PAPER_DT_S: f64 = 0.1;
@@ -29,16 +30,9 @@ impl Driver {
     /// # Errors
     /// [`ModelError::Invalid`] naming `acceleration_factor` or `smoothing_alpha`.
     pub fn new(acceleration_factor: f64, smoothing_alpha: Option<f64>) -> Result<Self, ModelError> {
-        check_range(
-            "acceleration_factor",
-            acceleration_factor,
-            0.0,
-            true,
-            1.0,
-            false,
-        )?;
+        rules::ACCELERATION_FACTOR.check(acceleration_factor)?;
         if let Some(a) = smoothing_alpha {
-            check_range("smoothing_alpha", a, 0.0, true, 1.0, false)?;
+            rules::SMOOTHING_ALPHA.check(a)?;
         }
         Ok(Self {
             acceleration_factor,

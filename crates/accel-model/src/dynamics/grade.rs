@@ -6,6 +6,7 @@
 use super::spline::CubicSpline;
 use crate::error::{check_range, ModelError};
 use crate::numeric::golden_section_min;
+use crate::rules;
 
 /// The steepest grade accepted anywhere, as a fraction (50 %): beyond it the small-angle form
 /// of Eq 29 is no longer a fair model.
@@ -49,8 +50,7 @@ impl GradeProfile {
     /// # Errors
     /// `grade_percent` not finite or beyond ±50 %.
     pub fn constant_percent(grade_percent: f64) -> Result<Self, ModelError> {
-        let limit = MAX_ABS_GRADE * 100.0;
-        check_range("grade_percent", grade_percent, -limit, false, limit, false)?;
+        rules::GRADE_PERCENT.check(grade_percent)?;
         Ok(Self::Constant(grade_percent / 100.0))
     }
 

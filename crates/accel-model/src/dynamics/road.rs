@@ -2,6 +2,7 @@
 
 use super::grade::GradeProfile;
 use crate::error::{check_range, ModelError};
+use crate::rules;
 
 /// The paper's tyre–pavement friction coefficient for good dry asphalt.
 pub const DEFAULT_FRICTION: f64 = 0.6;
@@ -102,25 +103,11 @@ impl Road {
     /// # Errors
     /// [`ModelError::Invalid`] naming the first field out of range.
     pub fn new(spec: RoadSpec) -> Result<Self, ModelError> {
-        check_range(
-            "friction_coefficient",
-            spec.friction_coefficient,
-            0.0,
-            true,
-            1.5,
-            false,
-        )?;
+        rules::FRICTION_COEFFICIENT.check(spec.friction_coefficient)?;
         check_range("rolling_cr", spec.rolling_cr, 0.0, false, 20.0, false)?;
         check_range("rolling_c2", spec.rolling_c2, 0.0, false, 1.0, false)?;
         check_range("rolling_c3", spec.rolling_c3, 0.0, false, 50.0, false)?;
-        check_range(
-            "altitude_coefficient",
-            spec.altitude_coefficient,
-            0.5,
-            true,
-            1.1,
-            false,
-        )?;
+        rules::ALTITUDE_COEFFICIENT.check(spec.altitude_coefficient)?;
         Ok(Self { spec })
     }
 

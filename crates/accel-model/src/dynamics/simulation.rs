@@ -2,7 +2,8 @@
 
 use super::driver::PAPER_DT_S;
 use super::equilibrium::EquilibriumCriterion;
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
+use crate::rules;
 use crate::units::{kmh_to_mps, mps_to_kmh};
 
 /// Default bound on the number of integration steps of one run.
@@ -53,21 +54,14 @@ impl Simulation {
         until: StopCondition,
         max_steps: usize,
     ) -> Result<Self, ModelError> {
-        check_range("dt_s", dt_s, 0.001, false, 1.0, false)?;
-        check_range(
-            "initial_speed_kmh",
-            initial_speed_kmh,
-            0.0,
-            false,
-            400.0,
-            false,
-        )?;
+        rules::DT_S.check(dt_s)?;
+        rules::INITIAL_SPEED_KMH.check(initial_speed_kmh)?;
         if !(1..=10_000_000).contains(&max_steps) {
             return Err(ModelError::invalid("max_steps", "must be in [1, 10000000]"));
         }
         match until {
             StopCondition::Time { t_s } => {
-                check_range("until/time_s", t_s, 0.0, true, 1.0e7, false)?;
+                rules::UNTIL_TIME_S.check(t_s)?;
                 let steps = steps_for_time(t_s, dt_s);
                 if steps > max_steps {
                     return Err(ModelError::StepLimit {
@@ -77,10 +71,10 @@ impl Simulation {
                 }
             }
             StopCondition::Distance { x_m } => {
-                check_range("until/distance_m", x_m, 0.0, true, 1.0e7, false)?;
+                rules::UNTIL_DISTANCE_M.check(x_m)?;
             }
             StopCondition::Speed { speed_kmh } => {
-                check_range("until/speed_kmh", speed_kmh, 0.0, true, 400.0, false)?;
+                rules::UNTIL_SPEED_KMH.check(speed_kmh)?;
                 if speed_kmh <= initial_speed_kmh {
                     return Err(ModelError::invalid(
                         "until/speed_kmh",

@@ -3,6 +3,7 @@
 
 use super::extended::Extension;
 use crate::error::{check_range, ModelError};
+use crate::rules;
 use crate::units::{kmh_to_mps, mps_to_kmh, G_MPS2};
 use std::sync::Arc;
 
@@ -105,33 +106,12 @@ impl Vehicle {
     /// assert_eq!(err.field(), "mass_kg");
     /// ```
     pub fn new(spec: VehicleSpec) -> Result<Self, ModelError> {
-        check_range("power_kw", spec.power_kw, 0.0, true, 5000.0, false)?;
-        check_range("efficiency", spec.efficiency, 0.0, true, 1.0, false)?;
-        check_range("mass_kg", spec.mass_kg, 10.0, false, 100_000.0, false)?;
-        check_range(
-            "tractive_axle_fraction",
-            spec.tractive_axle_fraction,
-            0.0,
-            true,
-            1.0,
-            false,
-        )?;
-        check_range(
-            "frontal_area_m2",
-            spec.frontal_area_m2,
-            0.0,
-            true,
-            50.0,
-            false,
-        )?;
-        check_range(
-            "drag_coefficient",
-            spec.drag_coefficient,
-            0.0,
-            true,
-            3.0,
-            false,
-        )?;
+        rules::POWER_KW.check(spec.power_kw)?;
+        rules::EFFICIENCY.check(spec.efficiency)?;
+        rules::MASS_KG.check(spec.mass_kg)?;
+        rules::TRACTIVE_AXLE_FRACTION.check(spec.tractive_axle_fraction)?;
+        rules::FRONTAL_AREA_M2.check(spec.frontal_area_m2)?;
+        rules::DRAG_COEFFICIENT.check(spec.drag_coefficient)?;
         match spec.power_factor {
             PowerFactor::Constant { beta } => {
                 check_range("power_factor/beta", beta, 0.0, true, 1.0, false)?;

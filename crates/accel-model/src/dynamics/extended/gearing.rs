@@ -2,6 +2,7 @@
 //! engine can give at a speed in each gear, and the gear an ideal driver selects.
 
 use crate::error::{check_range, ModelError};
+use crate::rules;
 use std::f64::consts::PI;
 
 /// The shape of the engine's full-load power curve, `P(n)/P_max = c1·r + c2·r² − c3·r³` with
@@ -97,26 +98,19 @@ impl Gearing {
             let field = format!("gear_ratios/{i}");
             // Not necessarily falling: gearboxes with two output shafts and two final drives
             // list ratios against one of them (the development data has ten such cars).
-            check_range(&field, g, 0.0, true, 10.0, false)?;
+            rules::GEAR_RATIO.check_as(&field, g)?;
         }
-        check_range("final_drive", spec.final_drive, 0.0, true, 10.0, false)?;
-        check_range(
-            "wheel_radius_m",
-            spec.wheel_radius_m,
-            0.15,
-            false,
-            0.8,
-            false,
-        )?;
-        check_range("rated_rpm", spec.rated_rpm, 1000.0, false, 20000.0, false)?;
+        rules::FINAL_DRIVE.check(spec.final_drive)?;
+        rules::WHEEL_RADIUS_M.check(spec.wheel_radius_m)?;
+        rules::RATED_RPM.check(spec.rated_rpm)?;
         let n = spec.rated_rpm;
         check_range("max_rpm", spec.max_rpm, n, false, 1.5 * n, false)?;
         check_range("launch_rpm", spec.launch_rpm, 0.2 * n, false, n, false)?;
         if let Some(t) = spec.max_torque_nm {
-            check_range("max_torque_nm", t, 0.0, true, 5000.0, false)?;
+            rules::MAX_TORQUE_NM.check(t)?;
         }
         if let Some(tau) = spec.boost_torque_ratio {
-            check_range("boost_torque_ratio", tau, 1.0, false, 2.0, false)?;
+            rules::BOOST_TORQUE_RATIO.check(tau)?;
         }
         Ok(Self {
             gear_ratios: spec.gear_ratios,

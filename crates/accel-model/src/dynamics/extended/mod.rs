@@ -24,7 +24,8 @@ pub mod traction;
 pub use gearing::{EngineCurve, Gearing, GearingSpec};
 pub use traction::{extended_equilibrium_speed_mps, steady_traction, ShiftState, Traction};
 
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
+use crate::rules;
 
 crate::vocabulary::words! {
     /// The driven wheels: where the weight transfer goes (docs/model.md §10.2).
@@ -99,24 +100,10 @@ impl Extension {
     /// # Errors
     /// [`ModelError::Invalid`] naming the first field out of range.
     pub fn new(spec: ExtensionSpec) -> Result<Self, ModelError> {
-        check_range(
-            "cg_height_to_wheelbase",
-            spec.cg_height_to_wheelbase,
-            0.0,
-            false,
-            0.5,
-            false,
-        )?;
-        check_range("mass_factor", spec.mass_factor_base, 1.0, false, 2.0, false)?;
-        check_range(
-            "mass_factor_per_ratio2",
-            spec.mass_factor_per_ratio2,
-            0.0,
-            false,
-            0.01,
-            false,
-        )?;
-        check_range("shift_time_s", spec.shift_time_s, 0.0, false, 3.0, false)?;
+        rules::CG_HEIGHT_TO_WHEELBASE.check(spec.cg_height_to_wheelbase)?;
+        rules::MASS_FACTOR.check(spec.mass_factor_base)?;
+        rules::MASS_FACTOR_PER_RATIO2.check(spec.mass_factor_per_ratio2)?;
+        rules::SHIFT_TIME_S.check(spec.shift_time_s)?;
         Ok(Self {
             axle: spec.axle,
             cg_height_to_wheelbase: spec.cg_height_to_wheelbase,
@@ -157,7 +144,7 @@ impl Extension {
     /// # Errors
     /// [`ModelError::Invalid`] naming `mass_factor` outside [1, 2].
     pub fn with_mass_factor_base(&self, mass_factor_base: f64) -> Result<Self, ModelError> {
-        check_range("mass_factor", mass_factor_base, 1.0, false, 2.0, false)?;
+        rules::MASS_FACTOR.check(mass_factor_base)?;
         Ok(Self {
             mass_factor_base,
             ..self.clone()

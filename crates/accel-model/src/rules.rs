@@ -1,0 +1,277 @@
+//! The rule table: the range of every bounded input that more than one form takes (a JSON
+//! field, a query parameter, a fleet table's column), declared once with its unit and which
+//! physics reads it. The model's checks are these bounds' [`Bound::check`]; the service's
+//! fleet table reader, its OpenAPI document and its test of every form at every bound read
+//! the same constants.
+
+use crate::error::{check_range, ModelError};
+
+/// Which physics reads an input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reads {
+    /// Both the paper's model and the extended physics.
+    Both,
+    /// The extended physics only (refused under the paper's).
+    Extended,
+}
+
+/// One input's range, open or closed at each end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bound {
+    /// The input's name (its path relative to its owner, as errors name it).
+    pub name: &'static str,
+    /// Its unit (`""` for a ratio).
+    pub unit: &'static str,
+    /// The low end.
+    pub low: f64,
+    /// Whether the low end is excluded.
+    pub low_open: bool,
+    /// The high end.
+    pub high: f64,
+    /// Whether the high end is excluded.
+    pub high_open: bool,
+    /// Which physics reads it.
+    pub reads: Reads,
+}
+
+impl Bound {
+    /// `[low, high]`.
+    pub const fn closed(name: &'static str, unit: &'static str, low: f64, high: f64) -> Self {
+        Self {
+            name,
+            unit,
+            low,
+            low_open: false,
+            high,
+            high_open: false,
+            reads: Reads::Both,
+        }
+    }
+
+    /// `(low, high]`.
+    pub const fn above(name: &'static str, unit: &'static str, low: f64, high: f64) -> Self {
+        Self {
+            low_open: true,
+            ..Self::closed(name, unit, low, high)
+        }
+    }
+
+    /// The same bound, read by the extended physics only.
+    pub const fn extended(self) -> Self {
+        Self {
+            reads: Reads::Extended,
+            ..self
+        }
+    }
+
+    /// Whether `value` is finite and within the bound.
+    pub fn holds(&self, value: f64) -> bool {
+        let lo = if self.low_open {
+            value > self.low
+        } else {
+            value >= self.low
+        };
+        let hi = if self.high_open {
+            value < self.high
+        } else {
+            value <= self.high
+        };
+        value.is_finite() && lo && hi
+    }
+
+    /// `value`, or the error naming this input and its interval.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming [`Bound::name`].
+    pub fn check(&self, value: f64) -> Result<f64, ModelError> {
+        self.check_as(self.name, value)
+    }
+
+    /// As [`Bound::check`], naming `field` (the input under another owner's path).
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming `field`.
+    pub fn check_as(&self, field: &str, value: f64) -> Result<f64, ModelError> {
+        check_range(
+            field,
+            value,
+            self.low,
+            self.low_open,
+            self.high,
+            self.high_open,
+        )
+    }
+
+    /// The interval as people write it: `(0, 5000]`.
+    ///
+    /// ```
+    /// assert_eq!(accel_model::rules::POWER_KW.interval(), "(0, 5000]");
+    /// ```
+    pub fn interval(&self) -> String {
+        format!(
+            "{}{}, {}{}",
+            if self.low_open { "(" } else { "[" },
+            self.low,
+            self.high,
+            if self.high_open { ")" } else { "]" },
+        )
+    }
+
+    /// The same bound in another unit, `scale` of it to one of this (the fleet table's
+    /// `r_dyn_mm` is [`WHEEL_RADIUS_M`] × 1000).
+    pub const fn scaled(self, name: &'static str, unit: &'static str, scale: f64) -> Self {
+        Self {
+            name,
+            unit,
+            low: self.low * scale,
+            high: self.high * scale,
+            ..self
+        }
+    }
+}
+
+/// Rated engine power, kW (a vehicle's, and its published specs').
+pub const POWER_KW: Bound = Bound::above("power_kw", "kW", 0.0, 5000.0);
+/// Empty mass, kg (published specs; 75 kg are added for driver and fuel).
+pub const EMPTY_MASS_KG: Bound = Bound::closed("empty_mass_kg", "kg", 10.0, 99_000.0);
+/// Width, m (published specs).
+pub const WIDTH_M: Bound = Bound::closed("width_m", "m", 0.5, 3.0);
+/// Height, m (published specs).
+pub const HEIGHT_M: Bound = Bound::closed("height_m", "m", 0.5, 4.5);
+
+/// The driveline's efficiency η (Eq 26).
+pub const EFFICIENCY: Bound = Bound::above("efficiency", "", 0.0, 1.0);
+/// The vehicle's mass `M`, kg.
+pub const MASS_KG: Bound = Bound::closed("mass_kg", "kg", 10.0, 100_000.0);
+/// The share of the mass on the tractive axle (Eq 26).
+pub const TRACTIVE_AXLE_FRACTION: Bound = Bound::above("tractive_axle_fraction", "", 0.0, 1.0);
+/// Frontal area `A_f`, m² (Eq 29).
+pub const FRONTAL_AREA_M2: Bound = Bound::above("frontal_area_m2", "m²", 0.0, 50.0);
+/// Drag coefficient `C_d` (Eq 29).
+pub const DRAG_COEFFICIENT: Bound = Bound::above("drag_coefficient", "", 0.0, 3.0);
+
+/// A gear ratio (each of them).
+pub const GEAR_RATIO: Bound = Bound::above("gear_ratios", "", 0.0, 10.0).extended();
+/// Final drive ratio.
+pub const FINAL_DRIVE: Bound = Bound::above("final_drive", "", 0.0, 10.0).extended();
+/// Dynamic rolling radius of the driven wheels, m.
+pub const WHEEL_RADIUS_M: Bound = Bound::closed("wheel_radius_m", "m", 0.15, 0.8).extended();
+/// Engine speed at rated power, rpm.
+pub const RATED_RPM: Bound = Bound::closed("rated_rpm", "rpm", 1000.0, 20_000.0).extended();
+/// Peak engine torque, N·m.
+pub const MAX_TORQUE_NM: Bound = Bound::above("max_torque_nm", "N·m", 0.0, 5000.0).extended();
+/// Engine speed at 120 km/h in top gear, rpm (a fleet table's column, for the final drive).
+pub const RPM_AT_120KMH: Bound = Bound::closed("rpm_at_120kmh", "rpm", 500.0, 20_000.0).extended();
+/// The boost plateau: peak torque over the torque at rated power.
+pub const BOOST_TORQUE_RATIO: Bound = Bound::closed("boost_torque_ratio", "", 1.0, 2.0).extended();
+
+/// Constant grade, percent.
+pub const GRADE_PERCENT: Bound = Bound::closed(
+    "grade_percent",
+    "%",
+    -crate::dynamics::grade::MAX_ABS_GRADE * 100.0,
+    crate::dynamics::grade::MAX_ABS_GRADE * 100.0,
+);
+/// Tyre–road friction coefficient μ (Eq 26).
+pub const FRICTION_COEFFICIENT: Bound = Bound::above("friction_coefficient", "", 0.0, 1.5);
+/// Altitude, m (for `C_h = 1 − 8.5e−5·H`, Eq 29).
+pub const ALTITUDE_M: Bound = Bound::closed("altitude_m", "m", -1000.0, 5000.0);
+/// Altitude coefficient `C_h` (Eq 29).
+pub const ALTITUDE_COEFFICIENT: Bound = Bound::above("altitude_coefficient", "", 0.5, 1.1);
+/// The driver's acceleration factor γ (Eq 33).
+pub const ACCELERATION_FACTOR: Bound = Bound::above("acceleration_factor", "", 0.0, 1.0);
+/// The smoothing α per 0.1 s (Eq 35).
+pub const SMOOTHING_ALPHA: Bound = Bound::above("smoothing_alpha", "", 0.0, 1.0);
+/// Time step Δt, s.
+pub const DT_S: Bound = Bound::closed("dt_s", "s", 0.001, 1.0);
+/// Initial speed, km/h.
+pub const INITIAL_SPEED_KMH: Bound = Bound::closed("initial_speed_kmh", "km/h", 0.0, 400.0);
+/// Stop after this time, s.
+pub const UNTIL_TIME_S: Bound = Bound::above("until/time_s", "s", 0.0, 1.0e7);
+/// Stop at this distance, m.
+pub const UNTIL_DISTANCE_M: Bound = Bound::above("until/distance_m", "m", 0.0, 1.0e7);
+/// Stop at this speed, km/h.
+pub const UNTIL_SPEED_KMH: Bound = Bound::above("until/speed_kmh", "km/h", 0.0, 400.0);
+
+/// The extended physics' centre-of-gravity height over wheelbase `h/L`.
+pub const CG_HEIGHT_TO_WHEELBASE: Bound =
+    Bound::closed("cg_height_to_wheelbase", "", 0.0, 0.5).extended();
+/// The extended physics' mass factor `δ_0`.
+pub const MASS_FACTOR: Bound = Bound::closed("mass_factor", "", 1.0, 2.0).extended();
+/// The engine's share `k` of `δ = δ_0 + k·(i_g·i_f)²`.
+pub const MASS_FACTOR_PER_RATIO2: Bound =
+    Bound::closed("mass_factor_per_ratio2", "", 0.0, 0.01).extended();
+/// Time without traction at each gear change, s.
+pub const SHIFT_TIME_S: Bound = Bound::closed("shift_time_s", "s", 0.0, 3.0).extended();
+
+/// A vehicle's inputs, beside the bounds marked [`Reads::Extended`], that only the extended
+/// physics reads: the paper's model refuses them rather than ignore them.
+pub const EXTENDED_ONLY: [&str; 5] = ["gearing", "driven_wheels", "fuel", "transmission", "turbo"];
+
+/// The extended physics' own parameters (a vehicle's `physics`), all extended-only.
+pub const EXTENDED_PHYSICS: [Bound; 4] = [
+    CG_HEIGHT_TO_WHEELBASE,
+    MASS_FACTOR,
+    MASS_FACTOR_PER_RATIO2,
+    SHIFT_TIME_S,
+];
+
+/// Every bound of the table, for the forms that walk it.
+pub const ALL: &[Bound] = &[
+    POWER_KW,
+    EMPTY_MASS_KG,
+    WIDTH_M,
+    HEIGHT_M,
+    EFFICIENCY,
+    MASS_KG,
+    TRACTIVE_AXLE_FRACTION,
+    FRONTAL_AREA_M2,
+    DRAG_COEFFICIENT,
+    GEAR_RATIO,
+    FINAL_DRIVE,
+    WHEEL_RADIUS_M,
+    RATED_RPM,
+    MAX_TORQUE_NM,
+    RPM_AT_120KMH,
+    BOOST_TORQUE_RATIO,
+    GRADE_PERCENT,
+    FRICTION_COEFFICIENT,
+    ALTITUDE_M,
+    ALTITUDE_COEFFICIENT,
+    ACCELERATION_FACTOR,
+    SMOOTHING_ALPHA,
+    DT_S,
+    INITIAL_SPEED_KMH,
+    UNTIL_TIME_S,
+    UNTIL_DISTANCE_M,
+    UNTIL_SPEED_KMH,
+    CG_HEIGHT_TO_WHEELBASE,
+    MASS_FACTOR,
+    MASS_FACTOR_PER_RATIO2,
+    SHIFT_TIME_S,
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bound_holds_at_a_closed_end_and_not_at_an_open_one_nor_past_either() {
+        assert!(POWER_KW.holds(5000.0) && !POWER_KW.holds(0.0) && !POWER_KW.holds(5000.001));
+        assert!(EMPTY_MASS_KG.holds(10.0) && !EMPTY_MASS_KG.holds(9.999));
+        assert!(!DT_S.holds(f64::NAN) && !DT_S.holds(f64::INFINITY));
+        assert_eq!(
+            POWER_KW.check(0.0).unwrap_err().to_string(),
+            "power_kw: must be a finite number in (0, 5000] (got 0)"
+        );
+        let mm = WHEEL_RADIUS_M.scaled("r_dyn_mm", "mm", 1000.0);
+        assert_eq!(
+            (mm.interval().as_str(), mm.reads),
+            ("[150, 800]", Reads::Extended)
+        );
+        let mut names: Vec<&str> = ALL.iter().map(|b| b.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), ALL.len(), "a bound declared twice");
+    }
+}

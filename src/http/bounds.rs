@@ -1,0 +1,234 @@
+//! Where each bound of the model's rule table ([`accel_model::rules`]) stands in the HTTP
+//! forms: the JSON body's properties (by their place in the OpenAPI document), the GET forms'
+//! query parameters and the fleet table's columns. The document's `minimum`/`maximum` (or
+//! their exclusive forms) are written from here, and the test of every form at every bound
+//! walks this table; the checks themselves are the model's.
+
+use accel_model::rules::{self, Bound};
+use serde_json::{json, Value};
+
+/// The fleet table's wheel radius, in mm.
+pub const R_DYN_MM: Bound = rules::WHEEL_RADIUS_M.scaled("r_dyn_mm", "mm", 1000.0);
+/// The fleet table's rated engine speed.
+pub const RPM_AT_PMAX: Bound = rules::RATED_RPM.scaled("rpm_at_pmax", "rpm", 1.0);
+
+/// A JSON body's bounded properties: the schema's place in the document, and the bound.
+pub const PROPERTIES: &[(&str, Bound)] = &[
+    (
+        "/components/schemas/SpecsRequest/properties/power_kw",
+        rules::POWER_KW,
+    ),
+    (
+        "/components/schemas/SpecsRequest/properties/empty_mass_kg",
+        rules::EMPTY_MASS_KG,
+    ),
+    (
+        "/components/schemas/SpecsRequest/properties/width_m",
+        rules::WIDTH_M,
+    ),
+    (
+        "/components/schemas/SpecsRequest/properties/height_m",
+        rules::HEIGHT_M,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/power_kw",
+        rules::POWER_KW,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/efficiency",
+        rules::EFFICIENCY,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/mass_kg",
+        rules::MASS_KG,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/tractive_axle_fraction",
+        rules::TRACTIVE_AXLE_FRACTION,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/frontal_area_m2",
+        rules::FRONTAL_AREA_M2,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/drag_coefficient",
+        rules::DRAG_COEFFICIENT,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/gear_ratios/items",
+        rules::GEAR_RATIO,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/final_drive",
+        rules::FINAL_DRIVE,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/wheel_radius_m",
+        rules::WHEEL_RADIUS_M,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/rated_rpm",
+        rules::RATED_RPM,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/max_torque_nm",
+        rules::MAX_TORQUE_NM,
+    ),
+    (
+        "/components/schemas/GearingRequest/properties/boost_torque_ratio",
+        rules::BOOST_TORQUE_RATIO,
+    ),
+    (
+        "/components/schemas/PhysicsRequest/properties/cg_height_to_wheelbase",
+        rules::CG_HEIGHT_TO_WHEELBASE,
+    ),
+    (
+        "/components/schemas/PhysicsRequest/properties/mass_factor",
+        rules::MASS_FACTOR,
+    ),
+    (
+        "/components/schemas/PhysicsRequest/properties/mass_factor_per_ratio2",
+        rules::MASS_FACTOR_PER_RATIO2,
+    ),
+    (
+        "/components/schemas/PhysicsRequest/properties/shift_time_s",
+        rules::SHIFT_TIME_S,
+    ),
+    (
+        "/components/schemas/GradeRequest/oneOf/0/properties/grade_percent",
+        rules::GRADE_PERCENT,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/altitude_m",
+        rules::ALTITUDE_M,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/altitude_coefficient",
+        rules::ALTITUDE_COEFFICIENT,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/friction_coefficient",
+        rules::FRICTION_COEFFICIENT,
+    ),
+    (
+        "/components/schemas/DriverRequest/properties/acceleration_factor",
+        rules::ACCELERATION_FACTOR,
+    ),
+    (
+        "/components/schemas/DriverRequest/properties/smoothing_alpha",
+        rules::SMOOTHING_ALPHA,
+    ),
+    (
+        "/components/schemas/SimulationRequest/properties/dt_s",
+        rules::DT_S,
+    ),
+    (
+        "/components/schemas/SimulationRequest/properties/initial_speed_kmh",
+        rules::INITIAL_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/UntilRequest/oneOf/0/properties/time_s",
+        rules::UNTIL_TIME_S,
+    ),
+    (
+        "/components/schemas/UntilRequest/oneOf/1/properties/distance_m",
+        rules::UNTIL_DISTANCE_M,
+    ),
+    (
+        "/components/schemas/UntilRequest/oneOf/2/properties/speed_kmh",
+        rules::UNTIL_SPEED_KMH,
+    ),
+];
+
+/// The GET forms that take the flat scenario of a query string.
+pub const QUERY_PATHS: &[&str] = &[
+    "/v1/vehicles/{id}/trajectory",
+    "/v1/vehicles/{id}/sumo-vtype",
+];
+
+/// Their bounded parameters: the name, and the bound.
+pub const QUERY: &[(&str, Bound)] = &[
+    ("grade_percent", rules::GRADE_PERCENT),
+    ("altitude_m", rules::ALTITUDE_M),
+    ("altitude_coefficient", rules::ALTITUDE_COEFFICIENT),
+    ("friction_coefficient", rules::FRICTION_COEFFICIENT),
+    ("power_kw", rules::POWER_KW),
+    ("efficiency", rules::EFFICIENCY),
+    ("mass_kg", rules::MASS_KG),
+    ("tractive_axle_fraction", rules::TRACTIVE_AXLE_FRACTION),
+    ("frontal_area_m2", rules::FRONTAL_AREA_M2),
+    ("drag_coefficient", rules::DRAG_COEFFICIENT),
+    ("acceleration_factor", rules::ACCELERATION_FACTOR),
+    ("smoothing_alpha", rules::SMOOTHING_ALPHA),
+    ("dt_s", rules::DT_S),
+    ("initial_speed_kmh", rules::INITIAL_SPEED_KMH),
+    ("until_time_s", rules::UNTIL_TIME_S),
+    ("until_distance_m", rules::UNTIL_DISTANCE_M),
+    ("until_speed_kmh", rules::UNTIL_SPEED_KMH),
+];
+
+/// The fleet table's bounded columns (each in the column's unit).
+pub const COLUMNS: &[Bound] = &[
+    rules::POWER_KW,
+    rules::EMPTY_MASS_KG,
+    rules::WIDTH_M,
+    rules::HEIGHT_M,
+    rules::FINAL_DRIVE,
+    R_DYN_MM,
+    RPM_AT_PMAX,
+    rules::RPM_AT_120KMH,
+    rules::MAX_TORQUE_NM,
+];
+
+/// A number as the document writes it: a whole number without a fraction.
+fn number(x: f64) -> Value {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        json!(x as i64)
+    } else {
+        json!(x)
+    }
+}
+
+/// Writes `bound` into the schema `s`: `minimum`/`maximum`, or their exclusive forms.
+pub fn state(s: &mut Value, bound: &Bound) {
+    if let Some(o) = s.as_object_mut() {
+        for k in ["minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"] {
+            o.remove(k);
+        }
+        let low = if bound.low_open {
+            "exclusiveMinimum"
+        } else {
+            "minimum"
+        };
+        let high = if bound.high_open {
+            "exclusiveMaximum"
+        } else {
+            "maximum"
+        };
+        o.insert(low.into(), number(bound.low));
+        o.insert(high.into(), number(bound.high));
+    }
+}
+
+/// Every bound of the table into the document (`v`, the document as JSON).
+pub fn write(v: &mut Value) {
+    for (pointer, bound) in PROPERTIES {
+        if let Some(s) = v.pointer_mut(pointer) {
+            state(s, bound);
+        }
+    }
+    for path in QUERY_PATHS {
+        let Some(params) = v.pointer_mut(&format!(
+            "/paths/{}/get/parameters",
+            path.replace('/', "~1")
+        )) else {
+            continue;
+        };
+        for p in params.as_array_mut().into_iter().flatten() {
+            let name = p["name"].as_str().unwrap_or_default().to_owned();
+            if let Some((_, bound)) = QUERY.iter().find(|(n, _)| *n == name) {
+                state(&mut p["schema"], bound);
+            }
+        }
+    }
+}
