@@ -166,12 +166,7 @@ pub const RPM_AT_120KMH: Bound = Bound::closed("rpm_at_120kmh", "rpm", 500.0, 20
 pub const BOOST_TORQUE_RATIO: Bound = Bound::closed("boost_torque_ratio", "", 1.0, 2.0).extended();
 
 /// Constant grade, percent.
-pub const GRADE_PERCENT: Bound = Bound::closed(
-    "grade_percent",
-    "%",
-    -crate::dynamics::grade::MAX_ABS_GRADE * 100.0,
-    crate::dynamics::grade::MAX_ABS_GRADE * 100.0,
-);
+pub const GRADE_PERCENT: Bound = Bound::closed("grade_percent", "%", -50.0, 50.0);
 /// Tyre–road friction coefficient μ (Eq 26).
 pub const FRICTION_COEFFICIENT: Bound = Bound::above("friction_coefficient", "", 0.0, 1.5);
 /// Altitude, m (for `C_h = 1 − 8.5e−5·H`, Eq 29).

@@ -10,7 +10,7 @@ use crate::rules;
 
 /// The steepest grade accepted anywhere, as a fraction (50 %): beyond it the small-angle form
 /// of Eq 29 is no longer a fair model.
-pub const MAX_ABS_GRADE: f64 = 0.5;
+pub const MAX_ABS_GRADE: f64 = rules::GRADE_PERCENT.high / 100.0;
 /// Most polynomial coefficients accepted (degree 7).
 pub const MAX_POLYNOMIAL_COEFFICIENTS: usize = 8;
 /// The longest road a distance-varying profile may cover, m.
