@@ -6,10 +6,12 @@
 //!
 //! - [`catalogue`]: the 13 vehicles of the paper's Table 1, built into the binary;
 //! - [`export`]: the acceleration profile for other tools (SUMO's vType);
+//! - [`table`]: the fleet table (its columns, rows, bad cells and answer rows), without HTTP;
 //! - [`http`]: the REST API over them; [`server`]: the connections under it (timeouts, caps);
 //!   [`config`]: the server's flags.
 //!
-//! Imports only go down: `main → config → server → http → export → catalogue → accel_model`.
+//! Imports only go down: `main → config → server → http → table → export → catalogue →
+//! accel_model`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -18,3 +20,4 @@ pub mod config;
 pub mod export;
 pub mod http;
 pub mod server;
+pub mod table;

@@ -1,16 +1,11 @@
 //! Where each bound of the model's rule table ([`accel_model::rules`]) stands in the HTTP
 //! forms: the JSON body's properties (by their place in the OpenAPI document), the GET forms'
-//! query parameters and the fleet table's columns. The document's `minimum`/`maximum` (or
+//! query parameters (the fleet table's columns: [`crate::table::COLUMNS`]). The document's `minimum`/`maximum` (or
 //! their exclusive forms) are written from here, and the test of every form at every bound
 //! walks this table; the checks themselves are the model's.
 
 use accel_model::rules::{self, Bound};
 use serde_json::{json, Value};
-
-/// The fleet table's wheel radius, in mm.
-pub const R_DYN_MM: Bound = rules::WHEEL_RADIUS_M.scaled("r_dyn_mm", "mm", 1000.0);
-/// The fleet table's rated engine speed.
-pub const RPM_AT_PMAX: Bound = rules::RATED_RPM.scaled("rpm_at_pmax", "rpm", 1.0);
 
 /// A JSON body's bounded properties: the schema's place in the document, and the bound.
 pub const PROPERTIES: &[(&str, Bound)] = &[
@@ -165,19 +160,6 @@ pub const QUERY: &[(&str, Bound)] = &[
     ("until_time_s", rules::UNTIL_TIME_S),
     ("until_distance_m", rules::UNTIL_DISTANCE_M),
     ("until_speed_kmh", rules::UNTIL_SPEED_KMH),
-];
-
-/// The fleet table's bounded columns (each in the column's unit).
-pub const COLUMNS: &[Bound] = &[
-    rules::POWER_KW,
-    rules::EMPTY_MASS_KG,
-    rules::WIDTH_M,
-    rules::HEIGHT_M,
-    rules::FINAL_DRIVE,
-    R_DYN_MM,
-    RPM_AT_PMAX,
-    rules::RPM_AT_120KMH,
-    rules::MAX_TORQUE_NM,
 ];
 
 /// A number as the document writes it: a whole number without a fraction.

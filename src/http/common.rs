@@ -7,7 +7,6 @@ use utoipa::{IntoParams, ToSchema};
 
 use super::error::{ApiError, FieldError};
 use super::scenario::Resolved;
-use accel_model::numeric::round_half_away;
 use accel_model::units::mps_to_kmh;
 use accel_model::Kinematics;
 
@@ -68,34 +67,7 @@ pub fn round(v: f64, decimals: Option<u8>) -> f64 {
     Rounding::to(decimals).of(v)
 }
 
-/// Rounding to a number of decimal places, its power of ten computed once for a column.
-#[derive(Debug, Clone, Copy)]
-pub struct Rounding(Option<f64>);
-
-impl Rounding {
-    /// To `decimals` places (none: values unchanged).
-    #[inline]
-    pub fn to(decimals: Option<u8>) -> Self {
-        Self(decimals.map(|d| 10f64.powi(i32::from(d))))
-    }
-
-    /// `v` rounded, half away from zero (`f64::round` without its library call:
-    /// [`round_half_away`], the same bits); `v` itself where the scaled value overflows.
-    #[inline]
-    pub fn of(self, v: f64) -> f64 {
-        match self.0 {
-            None => v,
-            Some(p) => {
-                let r = round_half_away(v * p) / p;
-                if r.is_finite() {
-                    r
-                } else {
-                    v
-                }
-            }
-        }
-    }
-}
+pub use accel_model::numeric::Rounding;
 
 /// The format a client asked for with `Accept`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -6,6 +6,7 @@ use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::table::BadCell;
 use accel_model::ModelError;
 
 /// The media type of every error body.
@@ -21,6 +22,22 @@ pub struct FieldError {
     /// The rule it breaks.
     #[schema(example = "must be a finite number in [10, 100000] (got -5)")]
     pub detail: String,
+}
+
+impl From<BadCell> for FieldError {
+    fn from(c: BadCell) -> Self {
+        match c.line {
+            Some(line) => Self::at_cell(line, &c.column, &c.rule),
+            None => Self::new("", &c.rule),
+        }
+    }
+}
+
+impl From<Vec<BadCell>> for ApiError {
+    /// A table's bad cells: 422 listing them.
+    fn from(cells: Vec<BadCell>) -> Self {
+        Self::Invalid(cells.into_iter().map(FieldError::from).collect())
+    }
 }
 
 impl FieldError {

@@ -6,7 +6,7 @@ An edge is a path a file names (`use` trees, braces and all, and inline `crate::
 is followed to where its item lives, so a re-export hides no edge. Checks that the graph
 has no cycle, that the physics crate (crates/accel-model) names no HTTP, async or JSON crate,
 and that the service's layers only import downwards:
-main → config → server → http → export → catalogue → accel_model.
+main → config → server → http → table → export → catalogue → accel_model.
 Prints the edge counts and exits non-zero on any violation.
 
     python3 tests/arch/imports.py [ROOT]      # the workspace at ROOT (default: this one)
@@ -19,7 +19,7 @@ from pathlib import Path
 
 # (crate name as code names it, its source directory relative to the workspace root)
 CRATES = [("accel_model", "crates/accel-model/src"), ("accel_profiles", "src")]
-LAYERS = ["main", "config", "server", "http", "export", "catalogue"]
+LAYERS = ["main", "config", "server", "http", "table", "export", "catalogue"]
 FORBIDDEN_IN_MODEL = ("axum", "hyper", "tokio", "tower", "serde_json", "accel_profiles")
 
 

@@ -5,7 +5,8 @@
 //! document must state the same bound at that place.
 
 use accel_model::rules::Bound;
-use accel_profiles::http::bounds::{COLUMNS, PROPERTIES, QUERY, QUERY_PATHS};
+use accel_profiles::http::bounds::{PROPERTIES, QUERY, QUERY_PATHS};
+use accel_profiles::table::COLUMNS;
 use serde_json::{json, Value};
 
 use crate::support::{body_request, get, post, send};

@@ -110,6 +110,35 @@ pub fn illinois_root(
 /// One classical Runge–Kutta step of `du/dt = f(u)`, `dx/dt = u` (an acceleration law
 /// integrated for speed and distance) of length `h`: the tests' reference integrator for the
 /// closed forms of the comparison models.
+/// Rounding to a number of decimal places, its power of ten computed once for a column.
+#[derive(Debug, Clone, Copy)]
+pub struct Rounding(Option<f64>);
+
+impl Rounding {
+    /// To `decimals` places (none: values unchanged).
+    #[inline]
+    pub fn to(decimals: Option<u8>) -> Self {
+        Self(decimals.map(|d| 10f64.powi(i32::from(d))))
+    }
+
+    /// `v` rounded, half away from zero (`f64::round` without its library call:
+    /// [`round_half_away`], the same bits); `v` itself where the scaled value overflows.
+    #[inline]
+    pub fn of(self, v: f64) -> f64 {
+        match self.0 {
+            None => v,
+            Some(p) => {
+                let r = round_half_away(v * p) / p;
+                if r.is_finite() {
+                    r
+                } else {
+                    v
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 pub(crate) fn rk4_step(f: impl Fn(f64) -> f64, x: f64, u: f64, h: f64) -> (f64, f64) {
     let (k1, l1) = (f(u), u);

@@ -255,6 +255,38 @@ pub fn table_body(
     Ok(out)
 }
 
+/// A fleet table's answer rows as Arrow columns, named and ordered as the CSV header: text, numbers (null
+/// where the CSV cell is empty), the same values as the CSV's cells.
+pub fn fleet_columns<'a>(cells: &[crate::table::Cells<'a>]) -> Vec<Column<'a>> {
+    let names: Vec<&'static str> = crate::table::header().split(',').collect();
+    let mut columns = vec![Column::Text(names[0], cells.iter().map(|c| c.id).collect())];
+    for i in 0..9 {
+        columns.push(Column::MaybeNumbers(
+            names[1 + i],
+            cells.iter().map(|c| c.predicted[i]).collect(),
+        ));
+    }
+    columns.push(Column::Text(
+        names[10],
+        cells.iter().map(|c| c.physics).collect(),
+    ));
+    for i in 0..5 {
+        columns.push(Column::Numbers(
+            names[11 + i],
+            cells.iter().map(|c| c.inputs[i]).collect(),
+        ));
+    }
+    columns.push(Column::Text(
+        names[16],
+        cells.iter().map(|c| c.gearing).collect(),
+    ));
+    columns.push(Column::MaybeText(
+        names[17],
+        cells.iter().map(|c| c.note).collect(),
+    ));
+    columns
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

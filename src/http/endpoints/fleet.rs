@@ -10,22 +10,19 @@ use axum::body::Body;
 use axum::extract::{Request, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
-use bytes::{Buf, Bytes};
+use bytes::Bytes;
 use futures_util::stream::{self, StreamExt};
 use serde::Deserialize;
 use std::time::Duration;
 use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::fleet_rows::{
-    arrow_columns, csv_writer, not_csv, parse_row, read_header, BadCells, PredictionRow,
-    OUTPUT_HEADER,
-};
 use crate::http::common::{Format, ARROW_STREAM};
-use crate::http::encode::arrow::TableStream;
+use crate::http::encode::arrow::{fleet_columns, TableStream};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
 use crate::http::state::AppState;
+use crate::table::{self, not_csv, parse_row, read_header, BadCells, PredictionRow};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec, Surface};
 use accel_model::specs::Physics;
@@ -101,12 +98,12 @@ async fn post_fleet_predictions(
     };
     // Pass 2: read the rows again and answer them a chunk at a time.
     let max_steps = settings.max_steps;
-    let reader = csv_reader(body);
+    let reader = table::reader(body);
     let (encoder, head) = if arrow {
-        let (stream, head) = TableStream::new(&arrow_columns(&[]), Vec::new())?;
+        let (stream, head) = TableStream::new(&fleet_columns(&[]), Vec::new())?;
         (Encoder::Arrow(Box::new(stream)), head)
     } else {
-        (Encoder::Csv, format!("{OUTPUT_HEADER}\n").into_bytes())
+        (Encoder::Csv, format!("{}\n", table::header()).into_bytes())
     };
     let state0 = Some((
         reader,
@@ -185,9 +182,6 @@ async fn post_fleet_predictions(
     Ok(res)
 }
 
-/// The reader of a fleet table.
-pub type CsvReader = csv::Reader<bytes::buf::Reader<Bytes>>;
-
 /// How answer rows are written: CSV lines, or Arrow record batches of one stream.
 enum Encoder {
     Csv,
@@ -198,18 +192,10 @@ impl Encoder {
     /// The bytes of a chunk of answer rows.
     fn rows(&mut self, rows: &[PredictionRow<'_>]) -> Result<Vec<u8>, ApiError> {
         match self {
-            Self::Csv => {
-                let mut out = csv_writer();
-                for row in rows {
-                    row.write_csv(&mut out)
-                        .map_err(|e| ApiError::Internal(e.to_string()))?;
-                }
-                out.into_inner()
-                    .map_err(|e| ApiError::Internal(e.to_string()))
-            }
+            Self::Csv => table::lines(rows).map_err(|e| ApiError::Internal(e.to_string())),
             Self::Arrow(stream) => {
                 let cells: Vec<_> = rows.iter().map(PredictionRow::cells).collect();
-                stream.batch(arrow_columns(&cells))
+                stream.batch(fleet_columns(&cells))
             }
         }
     }
@@ -219,24 +205,16 @@ fn io(e: ApiError) -> std::io::Error {
     std::io::Error::other(e.to_string())
 }
 
-/// A reader of a fleet table's rows: cells trimmed, every row as long as the header.
-pub fn csv_reader(body: Bytes) -> CsvReader {
-    csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .flexible(false)
-        .from_reader(body.reader())
-}
-
 /// What the first pass learnt of a good table.
 struct Checked {
-    columns: std::sync::Arc<super::fleet_rows::Columns>,
+    columns: std::sync::Arc<table::Columns>,
     ignored: Vec<String>,
     rows: usize,
 }
 
 /// Checks every row: the table's header, each cell's rule, the row limit.
 fn check_table(body: &Bytes, physics: Physics, max_rows: usize) -> Result<Checked, ApiError> {
-    let mut reader = csv_reader(body.clone());
+    let mut reader = table::reader(body.clone());
     let (_, cols, ignored) = read_header(&mut reader, &[])?;
     let cols = std::sync::Arc::new(cols);
     let mut bad = BadCells::default();

@@ -19,13 +19,12 @@ use std::collections::HashSet;
 use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use super::fleet::csv_reader;
-use super::fleet_rows::{not_csv, parse_row, read_header, BadCells, FleetRow};
 use super::sumo::APPLICATION_XML;
 use crate::export::sumo::{is_vtype_id, write_distribution, Member, VType, VTypeOptions};
 use crate::http::error::{invalid, ApiError, FieldError};
 use crate::http::extract::{read_body, require_csv, ApiQuery, BodyPolicy};
 use crate::http::state::AppState;
+use crate::table::{self, not_csv, parse_row, read_header, BadCell, BadCells, FleetRow};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec, Surface};
 use accel_model::fleet::predict;
@@ -135,7 +134,7 @@ struct Row {
 /// Reads and checks every row: the vehicle's cells as `/v1/fleet/predictions` does, the
 /// weight, the id as a vType id, unique.
 fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
-    let mut reader = csv_reader(body.clone());
+    let mut reader = table::reader(body.clone());
     let (header, cols, _ignored) = read_header(&mut reader, &["weight"])?;
     let cols = std::sync::Arc::new(cols);
     let id_column = header.get(0).unwrap_or("").to_owned();
@@ -144,7 +143,7 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
     let mut seen = HashSet::new();
     let mut rows = 0;
     for record in reader.records() {
-        let record = record.map_err(|e| ApiError::Invalid(vec![not_csv(&e)]))?;
+        let record = record.map_err(|e| ApiError::from(vec![not_csv(&e)]))?;
         rows += 1;
         if rows > MAX_TYPES {
             return Err(invalid(
@@ -158,7 +157,7 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
             Some(s) => match s.parse::<f64>() {
                 Ok(w) if w.is_finite() && w > 0.0 && w <= 1e9 => Some(w),
                 _ => {
-                    bad.push(FieldError::at_cell(
+                    bad.push(BadCell::at(
                         line,
                         "weight",
                         &format!("must be a number in (0, 1e9] (got {s:?})"),
@@ -169,13 +168,13 @@ fn rows(body: &Bytes) -> Result<Vec<Row>, ApiError> {
         };
         let id = record.get(0).unwrap_or("");
         if !is_vtype_id(id) {
-            bad.push(FieldError::at_cell(
+            bad.push(BadCell::at(
                 line,
                 &id_column,
                 "the id is the vType's: 1–64 characters without spaces or XML markup",
             ));
         } else if !seen.insert(id.to_owned()) {
-            bad.push(FieldError::at_cell(
+            bad.push(BadCell::at(
                 line,
                 &id_column,
                 "the id is given twice (each is a vType of the distribution)",

@@ -9,7 +9,6 @@ pub mod comparisons;
 pub mod dashboard;
 pub mod equilibrium;
 pub mod fleet;
-mod fleet_rows;
 pub mod fleet_sumo;
 pub mod ops;
 mod platoon_leader;
