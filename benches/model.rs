@@ -81,10 +81,10 @@ fn model(c: &mut Criterion) {
 }
 
 fn served(c: &mut Criterion) {
-    use accel_profiles::http::common::VehicleRef;
     use accel_profiles::http::encode::arrow::arrow_body;
     use accel_profiles::http::encode::json::json_body;
     use accel_profiles::http::encode::trajectory::respond;
+    use accel_profiles::http::responses::VehicleRef;
     use accel_profiles::http::scenario::{Limits, ScenarioRequest, VehicleRequest};
     let catalogue = Catalogue::builtin();
     let req = ScenarioRequest {

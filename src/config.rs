@@ -7,7 +7,7 @@ use std::time::Duration;
 use clap::{Parser, ValueEnum};
 
 use crate::http::Settings;
-use crate::server::Limits;
+use crate::server::ConnectionLimits;
 
 /// Log line format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -151,8 +151,8 @@ impl Config {
     /// The connection layer's limits. hyper reads heads up to twice `max_header_bytes` (at
     /// least 8 KiB) and refuses larger ones with a bare 431; the router refuses those above
     /// `max_header_bytes` with a 431 problem+json.
-    pub fn server_limits(&self) -> Limits {
-        Limits {
+    pub fn server_limits(&self) -> ConnectionLimits {
+        ConnectionLimits {
             header_timeout: Duration::from_millis(self.header_timeout_ms.max(1)),
             idle_timeout: Duration::from_millis(self.idle_timeout_ms.max(1)),
             max_header_bytes: (2 * self.max_header_bytes).max(8192),

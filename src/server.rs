@@ -2,18 +2,18 @@
 //! each with the bounds a public deployment needs, which `axum::serve` does not expose.
 //!
 //! - **Header timeout**: the request head (start line and headers) must arrive within
-//!   [`Limits::header_timeout`], counted from when the server starts waiting for it: a client
-//!   that sends half a head and then a line now and then is dropped at the deadline (hyper's
-//!   `header_read_timeout`).
+//!   [`ConnectionLimits::header_timeout`], counted from when the server starts waiting for
+//!   it: a client that sends half a head and then a line now and then is dropped at the
+//!   deadline (hyper's `header_read_timeout`).
 //! - **Keep-alive idle timeout**: a connection with no request in flight and no byte read or
-//!   written for [`Limits::idle_timeout`] is closed (between requests hyper waits for the next
-//!   head, so the header timeout bounds that wait too; the shorter one applies).
-//! - **Header size**: heads over [`Limits::max_header_bytes`] are refused with 431 by hyper
-//!   (an empty body: hyper answers before any handler runs; the router answers 431 as
-//!   problem+json for heads between the router's limit and this one, see
-//!   `http::guard`).
-//! - **Connection cap**: at most [`Limits::max_connections`] open; one more is answered with a
-//!   canned 503 problem+json and closed at once, without reading it, so a flood costs a write.
+//!   written for [`ConnectionLimits::idle_timeout`] is closed (between requests hyper waits
+//!   for the next head, so the header timeout bounds that wait too; the shorter one applies).
+//! - **Header size**: heads over [`ConnectionLimits::max_header_bytes`] are refused with 431
+//!   by hyper (an empty body: hyper answers before any handler runs; the router answers 431
+//!   as problem+json for heads between the router's limit and this one, see `http::guard`).
+//! - **Connection cap**: at most [`ConnectionLimits::max_connections`] open; one more is
+//!   answered with a canned 503 problem+json and closed at once, without reading it, so a
+//!   flood costs a write.
 //! - **Graceful shutdown**: on the signal, stop accepting, let each connection finish the
 //!   request it is on, then return.
 //! - **Streamed answers** (marked [`Streamed`]) go out with TCP_NODELAY, each write at once;
@@ -34,11 +34,11 @@ use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::Semaphore;
 
-use crate::http::common::Streamed;
+use crate::http::responses::Streamed;
 
 /// Bounds on connections; every one configurable (see `config`).
 #[derive(Debug, Clone)]
-pub struct Limits {
+pub struct ConnectionLimits {
     /// Time allowed for a request head to arrive.
     pub header_timeout: Duration,
     /// Time a connection may sit with no request in flight and no traffic.
@@ -69,7 +69,7 @@ fn over_capacity() -> Vec<u8> {
 pub async fn serve(
     listener: TcpListener,
     app: Router,
-    limits: Limits,
+    limits: ConnectionLimits,
     shutdown: impl Future<Output = ()>,
 ) -> std::io::Result<()> {
     let max = limits.max_connections.clamp(1, 1 << 20);

@@ -1,8 +1,8 @@
 //! Where each bound of the model's rule table ([`accel_model::rules`]) stands in the HTTP
-//! forms: the JSON body's properties (by their place in the OpenAPI document), the GET forms'
-//! query parameters (the fleet table's columns: [`crate::table::COLUMNS`]). The document's `minimum`/`maximum` (or
-//! their exclusive forms) are written from here, and the test of every form at every bound
-//! walks this table; the checks themselves are the model's.
+//! forms: the JSON body's properties (by their place in the OpenAPI document) and the GET
+//! forms' query parameters (the fleet table's columns are [`crate::table::COLUMNS`]). The
+//! document's `minimum`/`maximum` (or their exclusive forms) are written from here, and the
+//! test of every form at every bound walks this table; the checks themselves are the model's.
 
 use accel_model::rules::{self, Bound};
 use serde_json::{json, Value};
@@ -132,6 +132,14 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
     (
         "/components/schemas/UntilRequest/oneOf/2/properties/speed_kmh",
         rules::UNTIL_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/reaction_time_s",
+        rules::REACTION_TIME_S,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/braking_mps2",
+        rules::BRAKING_MPS2,
     ),
 ];
 

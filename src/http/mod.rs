@@ -1,11 +1,13 @@
 //! The HTTP layer: translates requests to model calls and model results to responses.
 //! `app(state)` builds the exact production router, used by `main` and by the tests.
 //!
-//! - [`endpoints`]: one file per endpoint group, each read top to bottom;
+//! - [`endpoints`]: one file per endpoint group, each read top to bottom, and nothing else;
+//! - [`calls`]: what the batch endpoint is made of (its lines, its direct calls);
 //! - [`scenario`]: the request types of a scenario and their translation to the model's;
-//! - [`encode`]: the trajectory's column table and its JSON and CSV writers;
-//! - [`common`], [`cache`]: what several endpoints use (formats, rounding, the response
-//!   cache and ETags);
+//! - [`bounds`]: where each bound of the model's rule table stands in the document;
+//! - [`encode`]: the trajectory's column table and its JSON, CSV and Arrow writers;
+//! - [`media`], [`output`], [`cache`]: content negotiation and media types, the output
+//!   options and rounding, the response cache and ETags;
 //! - [`state`], [`extract`], [`guard`], [`error`], [`responses`], [`observe`]: the shared
 //!   state, the extractors (bodies read within a size and a time), the checks of every
 //!   request's head and id, the problem+json errors and their OpenAPI responses, logs and
@@ -14,14 +16,16 @@
 pub mod bounds;
 pub mod budget;
 pub mod cache;
-pub mod common;
+pub mod calls;
 pub mod document;
 pub mod encode;
 pub mod endpoints;
 pub mod error;
 pub mod extract;
 pub mod guard;
+pub mod media;
 pub mod observe;
+pub mod output;
 pub mod responses;
 pub mod scenario;
 pub mod spool;

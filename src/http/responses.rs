@@ -1,11 +1,16 @@
 //! What the endpoints share in the OpenAPI document: the error responses, the answers that
-//! are not JSON, and the parts of answers that more than one endpoint gives (`DomainFit`).
+//! are not JSON, and the parts of answers that more than one endpoint gives (`DomainFit`, the
+//! vehicle a response is about, a trajectory of any model as columns); and the mark of an
+//! answer that is streamed.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::error::Problem;
+use super::scenario::Resolved;
 use accel_model::comparison::fit::DomainErrors;
+use accel_model::units::mps_to_kmh;
+use accel_model::Kinematics;
 
 /// The error responses of the endpoints that take a scenario in a JSON body.
 #[derive(utoipa::IntoResponses)]
@@ -199,3 +204,89 @@ impl From<DomainErrors> for DomainFit {
         }
     }
 }
+
+/// The vehicle a response is about.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct VehicleRef {
+    /// Catalogue id, if from the catalogue.
+    pub id: Option<String>,
+    /// Name, if known.
+    pub name: Option<String>,
+    /// `extended` when the vehicle runs the extended physics (absent: the paper's model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<String>,
+    /// Every value the service estimated (from published specs, or an extended-physics
+    /// default), by input name, with its rule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimated: Option<std::collections::BTreeMap<String, EstimatedValue>>,
+}
+
+/// An estimated input.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct EstimatedValue {
+    /// The value used.
+    pub value: f64,
+    /// How it was estimated.
+    pub rule: String,
+}
+
+impl From<&Resolved> for VehicleRef {
+    /// Read from `vehicle_id`, `vehicle_name`, `physics` and `estimated` only: the equilibrium
+    /// `Renderer` reuses one while those are equal (a field read here is compared there).
+    fn from(r: &Resolved) -> Self {
+        Self {
+            id: r.vehicle_id.clone(),
+            name: r.vehicle_name.clone(),
+            physics: (r.physics == accel_model::specs::Physics::Extended)
+                .then(|| "extended".to_owned()),
+            estimated: (!r.estimated.is_empty()).then(|| {
+                r.estimated
+                    .iter()
+                    .map(|e| {
+                        (
+                            e.field.to_owned(),
+                            EstimatedValue {
+                                value: e.value,
+                                rule: e.rule.to_owned(),
+                            },
+                        )
+                    })
+                    .collect()
+            }),
+        }
+    }
+}
+
+/// A model trajectory on a time grid.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct KinematicsColumns {
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// Distance, m.
+    pub x_m: Vec<f64>,
+    /// Speed, km/h.
+    pub speed_kmh: Vec<f64>,
+    /// Acceleration, m/s² (`null` where infinite: Searle's and an out-of-domain
+    /// polynomial's at rest).
+    pub accel_mps2: Vec<Option<f64>>,
+}
+
+impl From<&Kinematics> for KinematicsColumns {
+    fn from(k: &Kinematics) -> Self {
+        let fin = |v: f64| v.is_finite().then_some(v);
+        Self {
+            t_s: k.t_s.clone(),
+            x_m: k.x_m.clone(),
+            speed_kmh: k.speed_mps.iter().map(|&v| mps_to_kmh(v)).collect(),
+            accel_mps2: k.accel_mps2.iter().map(|&v| fin(v)).collect(),
+        }
+    }
+}
+
+/// Marks an answer streamed as it is computed (`/v1/batch`): the connection then sends each
+/// write at once (TCP_NODELAY, see `server`). With Nagle's algorithm a write shorter than a
+/// segment waits for the client's acknowledgement of the one before, which a client may delay
+/// (tens of milliseconds); a whole answer written at once loses nothing to it and gains full
+/// segments, so the others keep the algorithm.
+#[derive(Debug, Clone, Copy)]
+pub struct Streamed;

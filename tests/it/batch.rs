@@ -187,7 +187,7 @@ fn a_body_written_compactly_takes_at_most_24_bytes_per_byte_read() {
     );
 }
 
-/// An NDJSON line is read as the item at once when it can be (http/endpoints/batch_lines.rs,
+/// An NDJSON line is read as the item at once when it can be (http/calls/lines.rs,
 /// `parse_item`), and otherwise as every body is read (a tree first, the last of duplicate
 /// members kept, arrays where objects belong refused, the field named): either way the item
 /// of the second reading. Lines of each kind, each answer as the second reading gives it.
@@ -218,7 +218,7 @@ async fn a_batch_line_is_read_as_the_document_it_is() {
     // Marked as streamed, through every layer: its connection sends each write at once.
     assert!(r
         .extensions()
-        .get::<accel_profiles::http::common::Streamed>()
+        .get::<accel_profiles::http::responses::Streamed>()
         .is_some());
     let got = axum::body::to_bytes(r.into_body(), usize::MAX)
         .await

@@ -72,9 +72,26 @@ fn same_bound(doc: &Value, place: &str, b: &Bound) {
 const SPECS: &str = r#"{"power_kw":74,"empty_mass_kg":1225,"body":"hatchback","width_m":1.76,"height_m":1.51,"driven_wheels":"front"}"#;
 const GEARING: &str = r#"{"gear_ratios":[3.55,1.9,1.31,0.97,0.82],"final_drive":4.06,"wheel_radius_m":0.307,"rated_rpm":6000}"#;
 
-/// A request that gives the property at `place` the value `x`, and the pointer an error
-/// about it names.
-fn json_form(place: &str, x: f64) -> (Value, String) {
+/// A request that gives the property at `place` the value `x`, the pointer an error about it
+/// names, and where it is posted.
+fn json_form(place: &str, x: f64) -> (Value, String, &'static str) {
+    if place.contains("/CarFollowingRequest/") {
+        let field = place.rsplit('/').next().unwrap();
+        let r = json!({"leader": {"kind": "speed_profile", "t_s": [0], "speed_kmh": [40]},
+            "followers": [{"vehicle": {"id": "honda-accord-1998"}, "car_following": { field: x }}],
+            "duration_s": 1});
+        return (
+            r,
+            format!("/followers/0/car_following/{field}"),
+            "/v1/platoons",
+        );
+    }
+    let (r, pointer) = trajectory_form(place, x);
+    (r, pointer, "/v1/trajectories?view=summary")
+}
+
+/// The same for a property of a trajectory's scenario.
+fn trajectory_form(place: &str, x: f64) -> (Value, String) {
     let schema = place.split('/').nth(3).unwrap();
     let field = place.rsplit('/').next().unwrap();
     let mut r =
@@ -140,8 +157,8 @@ async fn every_bound_gets_one_verdict_in_every_form_and_the_document_states_it()
     for (place, b) in PROPERTIES {
         same_bound(&doc, place, b);
         for (x, holds) in probes(b) {
-            let (req, pointer) = json_form(place, x);
-            let r = post("/v1/trajectories?view=summary", &req).await;
+            let (req, pointer, uri) = json_form(place, x);
+            let r = post(uri, &req).await;
             let body: Value = serde_json::from_slice(&r.body).unwrap_or_default();
             assert_eq!(
                 refuses(r.status.as_u16(), &body, &pointer),

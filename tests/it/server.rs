@@ -7,7 +7,7 @@ use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
-use accel_profiles::server::{serve, Limits};
+use accel_profiles::server::{serve, ConnectionLimits};
 use axum::routing::get;
 use axum::Router;
 
@@ -25,7 +25,7 @@ fn app() -> Router {
 }
 
 async fn start(
-    limits: Limits,
+    limits: ConnectionLimits,
 ) -> (
     SocketAddr,
     tokio::sync::oneshot::Sender<()>,
@@ -44,8 +44,8 @@ async fn start(
     (addr, tx, task)
 }
 
-fn limits() -> Limits {
-    Limits {
+fn limits() -> ConnectionLimits {
+    ConnectionLimits {
         header_timeout: Duration::from_millis(300),
         idle_timeout: Duration::from_millis(600),
         max_header_bytes: 8192,
@@ -66,7 +66,7 @@ fn exchange(addr: SocketAddr, req: &[u8], wait: Duration) -> (String, Duration) 
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn over_the_cap_a_connection_gets_503_then_is_served_again() {
-    let (addr, _stop, _task) = start(Limits {
+    let (addr, _stop, _task) = start(ConnectionLimits {
         header_timeout: Duration::from_secs(5),
         ..limits()
     })
@@ -175,7 +175,7 @@ async fn a_client_that_stops_reading_is_dropped_at_the_idle_timeout() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn shutdown_lets_the_request_in_flight_finish() {
-    let (addr, stop, task) = start(Limits {
+    let (addr, stop, task) = start(ConnectionLimits {
         header_timeout: Duration::from_secs(5),
         ..limits()
     })

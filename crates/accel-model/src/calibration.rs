@@ -18,6 +18,7 @@ use crate::dynamics::vehicle::Vehicle;
 use crate::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
 use crate::error::ModelError;
 use crate::kinematics::Kinematics;
+use crate::vocabulary::Words;
 
 crate::vocabulary::words! {
     /// A parameter to fit, by the name of the input it sets.
@@ -35,11 +36,6 @@ crate::vocabulary::words! {
 }
 
 impl Parameter {
-    /// The name the request uses (that of the input it sets).
-    pub fn name(self) -> &'static str {
-        crate::vocabulary::Words::word(self)
-    }
-
     /// The range it is fitted in.
     pub fn range(self) -> (f64, f64) {
         match self {
@@ -286,7 +282,7 @@ pub fn calibrate(
                 index: j,
                 reason: format!(
                     "the observations do not depend on {}: a 10 % change moves the run by {s:.2e} (RMS, in the observations' unit) — e.g. friction in a run that is power-limited throughout",
-                    p.name()
+                    p.word()
                 ),
             });
         }
@@ -332,8 +328,8 @@ pub fn calibrate(
         index: b,
         reason: format!(
             "the observations cannot tell {} from {}: changing one can be made up by the other",
-            parameters[a].name(),
-            parameters[b].name()
+            parameters[a].word(),
+            parameters[b].word()
         ),
     })?;
     let mut scenario = base.clone();

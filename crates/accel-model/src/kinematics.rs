@@ -57,3 +57,29 @@ impl Kinematics {
         self.t_s.is_empty()
     }
 }
+
+/// Speeds of an observed run from its distances, m/s: central differences
+/// `u_i = (x_{i+1} − x_{i−1}) / (t_{i+1} − t_{i−1})`, one-sided at the ends, never below 0
+/// (a run sampled at any times: the differences are taken over the samples' own spacing).
+///
+/// ```
+/// use accel_model::kinematics::central_speeds;
+/// // x = t² sampled at t = 0, 1, 3: the centre's (9 − 0)/(3 − 0) = 3, the ends' (1 − 0)/1 and
+/// // (9 − 1)/2 = 4.
+/// assert_eq!(central_speeds(&[0.0, 1.0, 3.0], &[0.0, 1.0, 9.0]), [1.0, 3.0, 4.0]);
+/// // A distance that falls back gives 0, not a negative speed.
+/// assert_eq!(central_speeds(&[0.0, 1.0], &[5.0, 4.0]), [0.0, 0.0]);
+/// ```
+pub fn central_speeds(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = t.len().min(x.len());
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            if b > a && t[b] > t[a] {
+                ((x[b] - x[a]) / (t[b] - t[a])).max(0.0)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}

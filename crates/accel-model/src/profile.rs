@@ -11,6 +11,10 @@ use crate::error::{check_range, ModelError};
 /// Most samples in one profile.
 pub const MAX_POINTS: usize = 10_000;
 
+/// The simulator's step the shift factor is fitted for, s (SUMO's default of 1 s is too
+/// coarse for accelerations; its checks run at 0.1 s).
+pub const SIM_STEP_S: f64 = 0.1;
+
 /// A sampled acceleration profile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AccelProfile {
@@ -168,6 +172,13 @@ impl AccelProfile {
             accel_mps2: self.accel_mps2.iter().map(|a| a * factor).collect(),
             ..self.clone()
         }
+    }
+
+    /// The factor that carries a run's gear shifts on average into this profile (on the
+    /// flat, from rest): the one with which a simulator stepping [`SIM_STEP_S`] reaches
+    /// 100 km/h in `t0_100_s`, the run's predicted time; none without a time or a factor.
+    pub fn shift_factor(&self, t0_100_s: Option<f64>) -> Option<f64> {
+        t0_100_s.and_then(|t| self.factor_for_time(crate::units::kmh_to_mps(100.0), t, SIM_STEP_S))
     }
 
     /// The factor `k` for [`AccelProfile::scaled`] with which a simulator stepping `dt_s`

@@ -188,6 +188,11 @@ pub const UNTIL_DISTANCE_M: Bound = Bound::above("until/distance_m", "m", 0.0, 1
 /// Stop at this speed, km/h.
 pub const UNTIL_SPEED_KMH: Bound = Bound::above("until/speed_kmh", "km/h", 0.0, 400.0);
 
+/// A car-following driver's perception–reaction time `T` of Eq 1, s.
+pub const REACTION_TIME_S: Bound = Bound::closed("reaction_time_s", "s", 0.0, 3.0);
+/// The deceleration from which a driver brakes for a slower leader (Eq 3–4), m/s².
+pub const BRAKING_MPS2: Bound = Bound::closed("braking_mps2", "m/s²", 0.5, 10.0);
+
 /// The extended physics' centre-of-gravity height over wheelbase `h/L`.
 pub const CG_HEIGHT_TO_WHEELBASE: Bound =
     Bound::closed("cg_height_to_wheelbase", "", 0.0, 0.5).extended();
@@ -240,6 +245,8 @@ pub const ALL: &[Bound] = &[
     UNTIL_TIME_S,
     UNTIL_DISTANCE_M,
     UNTIL_SPEED_KMH,
+    REACTION_TIME_S,
+    BRAKING_MPS2,
     CG_HEIGHT_TO_WHEELBASE,
     MASS_FACTOR,
     MASS_FACTOR_PER_RATIO2,

@@ -11,6 +11,7 @@
 use crate::dynamics::extended::{
     DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
 };
+use crate::dynamics::road::Surface;
 use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::error::ModelError;
 use crate::rules;
@@ -211,6 +212,22 @@ pub fn driven_axle_share(driven: DrivenAxle, physics: Physics) -> f64 {
         (DrivenAxle::Rear, Physics::Paper) => 0.45,
         (DrivenAxle::Rear, Physics::Extended) => 0.55,
         (DrivenAxle::All, _) => 1.0,
+    }
+}
+
+/// The road surface when none is given: the paper's μ under its model, dry asphalt with modern
+/// tyres under the extended physics (docs/model.md §11).
+///
+/// ```
+/// use accel_model::dynamics::road::Surface;
+/// use accel_model::specs::{default_surface, Physics};
+/// assert_eq!(default_surface(Physics::Paper), Surface::Paper);
+/// assert_eq!(default_surface(Physics::Extended).friction_coefficient(), 1.1);
+/// ```
+pub fn default_surface(physics: Physics) -> Surface {
+    match physics {
+        Physics::Paper => Surface::Paper,
+        Physics::Extended => Surface::Dry,
     }
 }
 

@@ -13,11 +13,13 @@ use arrow_schema::{DataType, Field, Fields, Schema};
 
 use super::ipc::{schema_message, BatchWriter, Shape};
 use super::trajectory::summary;
-use super::{limit_name, Values, TRAJECTORY_COLUMNS};
-use crate::http::common::{Rounding, VehicleRef};
+use super::{Values, TRAJECTORY_COLUMNS};
 use crate::http::error::ApiError;
+use crate::http::output::Rounding;
+use crate::http::responses::VehicleRef;
 use accel_model::dynamics::{Run, Trajectory};
 use accel_model::intervals::Intervals;
+use accel_model::vocabulary::Words;
 
 /// The unit of each column, by its name's suffix.
 pub fn unit_of(name: &str) -> &'static str {
@@ -59,7 +61,7 @@ pub fn arrow_body(
         .map(|column| match column.values(t) {
             Values::Numbers { .. } => Shape::Float64,
             Values::Limits(limits) => Shape::Utf8 {
-                bytes: limits.iter().map(|&l| limit_name(l).len()).sum(),
+                bytes: limits.iter().map(|&l| l.word().len()).sum(),
             },
         })
         .collect();
@@ -106,7 +108,7 @@ pub fn arrow_body(
                 }
                 batch.float64(&scaled);
             }
-            Values::Limits(limits) => batch.utf8(limits.iter().map(|&l| limit_name(l))),
+            Values::Limits(limits) => batch.utf8(limits.iter().map(|&l| l.word())),
         }
     }
     Ok(batch.finish())
@@ -324,7 +326,7 @@ mod tests {
                     Column::Numbers(column.name, rounded)
                 }
                 Values::Limits(limits) => {
-                    Column::Text(column.name, limits.iter().map(|&l| limit_name(l)).collect())
+                    Column::Text(column.name, limits.iter().map(|&l| l.word()).collect())
                 }
             })
             .collect();

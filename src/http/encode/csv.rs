@@ -2,9 +2,10 @@
 
 use std::fmt::Write as _;
 
-use super::{limit_name, Values, TRAJECTORY_COLUMNS};
-use crate::http::common::round;
+use super::{Values, TRAJECTORY_COLUMNS};
+use crate::http::output::round;
 use accel_model::dynamics::Trajectory;
+use accel_model::vocabulary::Words;
 
 /// The header row, the same names as the JSON columns (no line end).
 pub fn header() -> String {
@@ -30,7 +31,7 @@ pub fn to_csv(run: &Trajectory, d: Option<u8>) -> Vec<u8> {
             }
             let _ = match *column {
                 Values::Numbers { values, scale } => write!(out, "{}", round(values[i] * scale, d)),
-                Values::Limits(limits) => write!(out, "{}", limit_name(limits[i])),
+                Values::Limits(limits) => write!(out, "{}", limits[i].word()),
             };
         }
         out.push('\n');

@@ -1,11 +1,13 @@
 //! A run as JSON, written straight into one pre-sized buffer: the service's hot path.
 
 use super::trajectory::summary;
-use super::{limit_name, Values, TRAJECTORY_COLUMNS};
-use crate::http::common::{round, VehicleRef};
+use super::{Values, TRAJECTORY_COLUMNS};
 use crate::http::error::ApiError;
+use crate::http::output::round;
+use crate::http::responses::VehicleRef;
 use accel_model::dynamics::Run;
 use accel_model::intervals::Intervals;
+use accel_model::vocabulary::Words;
 
 /// The JSON body of a run: the same document as `serde_json::to_vec(&respond(..))` (a test
 /// holds them equal), without building the intermediate columns.
@@ -42,7 +44,7 @@ pub fn json_body(
                         out.push(b',');
                     }
                     out.push(b'"');
-                    out.extend_from_slice(limit_name(l).as_bytes());
+                    out.extend_from_slice(l.word().as_bytes());
                     out.push(b'"');
                 }
             }

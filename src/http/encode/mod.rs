@@ -14,7 +14,7 @@ pub(crate) mod testing {
     //! Runs for the writers' tests.
 
     use crate::catalogue::Catalogue;
-    use crate::http::common::VehicleRef;
+    use crate::http::responses::VehicleRef;
     use crate::http::scenario::{
         GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest,
     };
@@ -127,12 +127,3 @@ pub const TRAJECTORY_COLUMNS: [Column; 10] = [
         source: Source::Limits,
     },
 ];
-
-/// The name of a limit as the answers write it.
-pub fn limit_name(l: Limit) -> &'static str {
-    match l {
-        Limit::Power => "power",
-        Limit::Friction => "friction",
-        Limit::Shift => "shift",
-    }
-}

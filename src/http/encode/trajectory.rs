@@ -3,7 +3,8 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::http::common::{round, VehicleRef};
+use crate::http::output::round;
+use crate::http::responses::VehicleRef;
 use accel_model::dynamics::{Limit, StopReason};
 use accel_model::dynamics::{Run, Summary};
 use accel_model::intervals::Intervals;

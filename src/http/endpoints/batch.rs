@@ -25,13 +25,13 @@ use tower::ServiceExt;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::common::Streamed;
-use crate::http::endpoints::batch_direct::Direct;
-use crate::http::endpoints::batch_lines::{ndjson_lines, parse_item, Call};
-pub use crate::http::endpoints::batch_lines::{BatchAnswerLine, BatchItem};
+use crate::http::calls::direct::Direct;
+use crate::http::calls::lines::{ndjson_lines, parse_item, Call};
+pub use crate::http::calls::lines::{BatchAnswerLine, BatchItem};
 use crate::http::endpoints::equilibrium;
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{parse_json, NoQuery};
+use crate::http::responses::Streamed;
 use crate::http::state::AppState;
 use accel_model::cancel;
 use accel_model::dynamics::equilibria;

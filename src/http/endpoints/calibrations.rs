@@ -11,18 +11,21 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
 use crate::http::responses::DomainFit;
+use crate::http::responses::VehicleRef;
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };
 use crate::http::state::AppState;
 use accel_model::calibration::{calibrate, CalibrationError, Observed, Parameter};
 use accel_model::comparison::fit::reference_from_observations;
+use accel_model::kinematics::central_speeds;
 use accel_model::units::kmh_to_mps;
+use accel_model::vocabulary::Words;
 
 /// An observed run: times with speeds, or times with distances, any sampling.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -178,7 +181,7 @@ fn calibration(
     let by = |f: &dyn Fn(&accel_model::calibration::Fitted) -> f64| {
         c.fitted
             .iter()
-            .map(|x| (x.parameter.name().to_owned(), f(x)))
+            .map(|x| (x.parameter.word().to_owned(), f(x)))
             .collect::<BTreeMap<_, _>>()
     };
     Ok(CalibrationResponse {
@@ -198,21 +201,6 @@ fn calibration(
         },
         evaluations: c.evaluations,
     })
-}
-
-/// Speeds from distances by central differences (one-sided at the ends), m/s, never < 0.
-fn central_speeds(t: &[f64], x: &[f64]) -> Vec<f64> {
-    let n = t.len().min(x.len());
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            if b > a && t[b] > t[a] {
-                ((x[b] - x[a]) / (t[b] - t[a])).max(0.0)
-            } else {
-                0.0
-            }
-        })
-        .collect()
 }
 
 /// Calibrates a scenario's parameters to an observed run.

@@ -11,10 +11,11 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, KinematicsColumns, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::to_json;
 use crate::http::responses::{BodyErrors, DomainFit};
+use crate::http::responses::{KinematicsColumns, VehicleRef};
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };

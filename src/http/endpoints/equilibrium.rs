@@ -8,10 +8,11 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::ApiError;
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
+use crate::http::responses::VehicleRef;
 use crate::http::scenario::{Resolved, ScenarioRequest};
 use crate::http::state::AppState;
 use accel_model::dynamics::{equilibrium, Equilibrium, EquilibriumCriterion};

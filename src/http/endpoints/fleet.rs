@@ -17,15 +17,15 @@ use std::time::Duration;
 use utoipa::IntoParams;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-use crate::http::common::{Format, ARROW_STREAM};
 use crate::http::encode::arrow::{fleet_columns, TableStream};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{read_body, BodyPolicy};
+use crate::http::media::{Format, ARROW_STREAM};
 use crate::http::state::AppState;
 use crate::table::{self, not_csv, parse_row, read_header, BadCells, PredictionRow};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec, Surface};
-use accel_model::specs::Physics;
+use accel_model::specs::{default_surface, Physics};
 
 /// Rows computed per chunk of the answer.
 const CHUNK_ROWS: usize = 256;
@@ -79,10 +79,7 @@ async fn post_fleet_predictions(
     // The table's bytes stay held against the memory budget until its answer has gone.
     let (body, held) = read_body(req, policy).await?;
     let physics = query.physics.unwrap_or(Physics::Extended);
-    let surface = query.surface.unwrap_or(match physics {
-        Physics::Extended => Surface::Dry,
-        Physics::Paper => Surface::Paper,
-    });
+    let surface = query.surface.unwrap_or(default_surface(physics));
     let road = Road::new(RoadSpec {
         friction_coefficient: surface.friction_coefficient(),
         ..RoadSpec::with_grade(GradeProfile::flat())

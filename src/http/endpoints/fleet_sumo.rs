@@ -26,19 +26,15 @@ use crate::http::extract::{read_body, require_csv, ApiQuery, BodyPolicy};
 use crate::http::state::AppState;
 use crate::table::{self, not_csv, parse_row, read_header, BadCell, BadCells, FleetRow};
 use accel_model::dynamics::grade::GradeProfile;
-use accel_model::dynamics::road::{Road, RoadSpec, Surface};
+use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::fleet::predict;
-use accel_model::profile::{accel_profile, AccelProfile};
-use accel_model::specs::Physics;
-use accel_model::units::kmh_to_mps;
+use accel_model::profile::{accel_profile, AccelProfile, SIM_STEP_S};
+use accel_model::specs::{default_surface, Physics};
 
 /// Most rows (vTypes) of one distribution.
 pub const MAX_TYPES: usize = 1000;
 /// The step of each vType's `speedTable`, m/s (as `/v1/sumo/vtype`'s default).
 const SPEED_STEP_MPS: f64 = 0.5;
-/// The simulator's step the shift factor is fitted for, s (SUMO's default of 1 s is too
-/// coarse for accelerations; the check runs at 0.1 s).
-const SIM_STEP_S: f64 = 0.1;
 
 /// The query of `POST /v1/fleet/sumo-vtypes`.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -201,7 +197,7 @@ fn distribution(
     let rows = rows(body)?;
     let road = |grade_percent: f64| {
         Road::new(RoadSpec {
-            friction_coefficient: Surface::Dry.friction_coefficient(),
+            friction_coefficient: default_surface(Physics::Extended).friction_coefficient(),
             ..RoadSpec::with_grade(GradeProfile::Constant(grade_percent / 100.0))
         })
         .map_err(|e| ApiError::Internal(e.to_string()))
@@ -218,9 +214,7 @@ fn distribution(
         let on_flat = accel_profile(vehicle, &flat, 0.0, SPEED_STEP_MPS)
             .map_err(|e| unreachable(r.line, e.to_string()))?;
         // The shifts on average: the factor that gives the predicted 0–100 km/h time.
-        let factor = prediction
-            .t0_100_s
-            .and_then(|t| on_flat.factor_for_time(kmh_to_mps(100.0), t, SIM_STEP_S));
+        let factor = on_flat.shift_factor(prediction.t0_100_s);
         let profile = if grade_percent == 0.0 {
             on_flat
         } else {

@@ -2,8 +2,6 @@
 //! call the model, encode the answer.
 
 pub mod batch;
-mod batch_direct;
-mod batch_lines;
 pub mod calibrations;
 pub mod comparisons;
 pub mod dashboard;
@@ -11,7 +9,6 @@ pub mod equilibrium;
 pub mod fleet;
 pub mod fleet_sumo;
 pub mod ops;
-mod platoon_leader;
 pub mod platoons;
 pub mod polynomial;
 pub mod queue_discharge;

@@ -8,20 +8,22 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
-pub use super::platoon_leader::LeaderRequest;
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, Format, VehicleRef, ARROW_STREAM};
 use crate::http::encode::arrow::{self, Column};
 use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::{to_json, Format, ARROW_STREAM};
 use crate::http::responses::BodyErrors;
+use crate::http::responses::VehicleRef;
 use crate::http::scenario::following::{
     dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
 };
+pub use crate::http::scenario::leader::LeaderRequest;
 use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
-use accel_model::following::{run_platoon, Constraint, Leader, Until};
+use accel_model::following::{run_platoon, ConstraintCounts, Leader, Until};
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
+use accel_model::vocabulary::Words;
 
 /// Most followers in one platoon.
 pub const MAX_FOLLOWERS: usize = 100;
@@ -83,6 +85,16 @@ pub struct ConstraintSteps {
     pub dynamics: usize,
     /// Steps set by collision avoidance (Eq 3–4, the jam spacing).
     pub collision: usize,
+}
+
+impl From<ConstraintCounts> for ConstraintSteps {
+    fn from(c: ConstraintCounts) -> Self {
+        Self {
+            car_following: c.car_following,
+            dynamics: c.dynamics,
+            collision: c.collision,
+        }
+    }
 }
 
 /// One vehicle of the platoon.
@@ -260,28 +272,15 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
     let run = run_platoon(&leader, 0.0, &followers, dt, Until::Steps(steps))?;
     let mut out = Vec::with_capacity(vehicles);
     for (j, track) in run.tracks.iter().enumerate() {
-        let peak_decel = track.accel_mps2.iter().fold(0.0_f64, |m, &a| m.max(-a));
-        let (vehicle, car_following, min_spacing, by) = if j == 0 {
-            (leader_ref.clone(), None, None, None)
+        let (vehicle, car_following, by) = if j == 0 {
+            (leader_ref.clone(), None, None)
         } else {
-            let ahead = &run.tracks[j - 1];
-            let min = ahead
-                .x_m
-                .iter()
-                .zip(&track.x_m)
-                .map(|(a, b)| a - b)
-                .fold(f64::INFINITY, f64::min);
-            let mut by = ConstraintSteps::default();
-            for c in &track.constraint {
-                match c {
-                    Constraint::CarFollowing => by.car_following += 1,
-                    Constraint::Dynamics => by.dynamics += 1,
-                    Constraint::Collision => by.collision += 1,
-                    Constraint::Leader => {}
-                }
-            }
             let (r, used) = refs[j - 1].clone();
-            (Some(r), Some(used), Some(min), Some(by))
+            (
+                Some(r),
+                Some(used),
+                Some(track.steps_by_constraint().into()),
+            )
         };
         out.push(PlatoonVehicle {
             role: if j == 0 { "leader" } else { "follower" }.into(),
@@ -293,10 +292,10 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
             constraint: track
                 .constraint
                 .iter()
-                .map(|c| c.name().to_owned())
+                .map(|c| c.word().to_owned())
                 .collect(),
-            min_spacing_m: min_spacing,
-            peak_decel_mps2: peak_decel,
+            min_spacing_m: run.min_spacing_m(j),
+            peak_decel_mps2: track.peak_decel_mps2(),
             steps_by_constraint: by,
         });
     }

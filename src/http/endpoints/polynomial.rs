@@ -8,10 +8,11 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, KinematicsColumns};
 use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
+use crate::http::responses::KinematicsColumns;
 use crate::http::scenario::{
     DriverRequest, RoadRequest, ScenarioRequest, SimulationRequest, VehicleRequest,
 };

@@ -10,10 +10,11 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::common::{to_json, VehicleRef};
 use crate::http::error::{check_in, invalid, ApiError};
 use crate::http::extract::{ApiJson, NoQuery};
+use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
+use crate::http::responses::VehicleRef;
 use crate::http::scenario::following::{
     dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
 };

@@ -10,14 +10,13 @@ use crate::http::cache::{cached_request, Hand};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::http::common::{
-    check_decimals, round, to_json, Format, OutputQuery, VehicleRef, View, APPLICATION_JSON,
-    ARROW_STREAM, TEXT_CSV,
-};
 use crate::http::encode::trajectory::{summary_from, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
 use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
+use crate::http::media::{to_json, Format, APPLICATION_JSON, ARROW_STREAM, TEXT_CSV};
+use crate::http::output::{check_decimals, round, OutputQuery, View};
+use crate::http::responses::VehicleRef;
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::Resolved;
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
@@ -287,11 +286,11 @@ pub fn router() -> OpenApiRouter<AppState> {
 mod tests {
     use super::*;
     use crate::catalogue::Catalogue;
-    use crate::http::common::round;
     use crate::http::encode::json::write_fixed;
     use crate::http::encode::testing::run_of;
     use crate::http::encode::trajectory::respond;
     use crate::http::encode::TRAJECTORY_COLUMNS;
+    use crate::http::output::round;
     use crate::http::scenario::{GradeRequest, Limits, VehicleRequest};
     use accel_model::dynamics::extended::DrivenAxle;
 

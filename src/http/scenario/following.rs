@@ -6,9 +6,9 @@ use utoipa::ToSchema;
 
 use super::{DriverRequest, GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest};
 use crate::catalogue::Catalogue;
-use crate::http::error::{check_in, invalid, ApiError};
+use crate::http::error::{invalid, ApiError};
+use accel_model::following::driver::FollowingSpec;
 use accel_model::following::{Dynamics, Follower, Rule, SteadyState};
-use accel_model::units::kmh_to_mps;
 
 /// The steady-state car-following rule (Eq 1) and the driver's timing. Defaults: Pipes with
 /// a jam spacing of 7 m (a 4.5 m car and 2.5 m at standstill, 143 veh/km), a time gap of
@@ -42,12 +42,10 @@ pub struct CarFollowingRequest {
     pub jam_density_veh_per_km: Option<f64>,
     /// Perception–reaction time `T` of Eq 1, s, in [0, 3] (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.0, maximum = 3.0)]
     pub reaction_time_s: Option<f64>,
     /// Deceleration at which the driver starts braking for a slower leader (Eq 3–4), m/s²,
     /// in [0.5, 10] (default 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.5, maximum = 10.0)]
     pub braking_mps2: Option<f64>,
 }
 
@@ -75,59 +73,23 @@ impl CarFollowingRequest {
         &self,
         base: &str,
     ) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
-        let rule = self.rule.unwrap_or(Rule::Pipes);
-        let p = |name: &str| format!("{base}/{name}");
-        let uf_kmh = self.desired_speed_kmh.unwrap_or(50.0);
-        let steady = match rule {
-            Rule::Pipes => {
-                for (name, given) in [
-                    ("speed_at_capacity_kmh", self.speed_at_capacity_kmh.is_some()),
-                    ("capacity_veh_per_h", self.capacity_veh_per_h.is_some()),
-                    ("jam_density_veh_per_km", self.jam_density_veh_per_km.is_some()),
-                ] {
-                    if given {
-                        return Err(invalid(&p(name), "is a van_aerde parameter; give rule \"van_aerde\" or leave it out"));
-                    }
-                }
-                SteadyState::pipes(
-                    self.jam_spacing_m.unwrap_or(7.0),
-                    self.time_gap_s.unwrap_or(1.2),
-                    kmh_to_mps(uf_kmh),
-                )
-            }
-            Rule::VanAerde => {
-                for (name, given) in [
-                    ("jam_spacing_m", self.jam_spacing_m.is_some()),
-                    ("time_gap_s", self.time_gap_s.is_some()),
-                ] {
-                    if given {
-                        return Err(invalid(&p(name), "is a pipes parameter; van_aerde takes speed_at_capacity_kmh, capacity_veh_per_h and jam_density_veh_per_km"));
-                    }
-                }
-                SteadyState::van_aerde(
-                    kmh_to_mps(uf_kmh),
-                    kmh_to_mps(self.speed_at_capacity_kmh.unwrap_or(0.8 * uf_kmh)),
-                    self.capacity_veh_per_h.unwrap_or(1900.0),
-                    self.jam_density_veh_per_km.unwrap_or(1000.0 / 7.0),
-                )
-            }
+        let f = FollowingSpec {
+            rule: self.rule,
+            desired_speed_kmh: self.desired_speed_kmh,
+            jam_spacing_m: self.jam_spacing_m,
+            time_gap_s: self.time_gap_s,
+            speed_at_capacity_kmh: self.speed_at_capacity_kmh,
+            capacity_veh_per_h: self.capacity_veh_per_h,
+            jam_density_veh_per_km: self.jam_density_veh_per_km,
+            reaction_time_s: self.reaction_time_s,
+            braking_mps2: self.braking_mps2,
         }
+        .resolve()
         .map_err(|e| ApiError::from_model_at(base, e))?;
-        let reaction = check_in(
-            &p("reaction_time_s"),
-            self.reaction_time_s.unwrap_or(1.0),
-            0.0,
-            3.0,
-        )?;
-        let braking = check_in(
-            &p("braking_mps2"),
-            self.braking_mps2.unwrap_or(3.0),
-            0.5,
-            10.0,
-        )?;
+        let (steady, reaction, braking) = (f.steady, f.reaction_time_s, f.braking_mps2);
         let used = CarFollowingUsed {
-            rule,
-            desired_speed_kmh: uf_kmh,
+            rule: f.rule,
+            desired_speed_kmh: f.desired_speed_kmh,
             jam_spacing_m: steady.jam_spacing_m(),
             reaction_time_s: reaction,
             braking_mps2: braking,

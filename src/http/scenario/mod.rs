@@ -3,6 +3,7 @@
 //! ([`resolve`]), and the flat form of the GET endpoints' query strings ([`query`]).
 
 pub mod following;
+pub mod leader;
 pub mod physics;
 pub mod query;
 pub mod resolve;

@@ -10,14 +10,13 @@ use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
-    altitude_coefficient, Road, RoadSpec, Surface, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
-    DEFAULT_FRICTION,
+    altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
 };
 use accel_model::dynamics::spline::MAX_STATIONS;
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use accel_model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
 use accel_model::rules;
-use accel_model::specs::{Estimate, Physics};
+use accel_model::specs::{default_surface, Estimate, Physics};
 use accel_model::ModelError;
 
 impl CriterionRequest {
@@ -198,15 +197,16 @@ impl VehicleRequest {
             p.is_some_and(|p| p.mass_factor_per_ratio2.is_some()),
             p.is_some_and(|p| p.shift_time_s.is_some()),
         ];
-        let physics_names = rules::EXTENDED_PHYSICS.map(|b| format!("physics/{}", b.name));
-        for (name, given) in rules::EXTENDED_ONLY
+        // Names put together only for a field given: this runs for every vehicle resolved.
+        let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
+        let given = rules::EXTENDED_ONLY
             .iter()
-            .map(|n| (*n).to_owned())
+            .map(|n| ("", *n))
             .zip(extended_only)
-            .chain(physics_names.into_iter().zip(extended_physics))
-        {
+            .chain(physics.zip(extended_physics));
+        for ((owner, name), given) in given {
             if given {
-                errors.push(FieldError::new(&format!("{base}/{name}"), rule));
+                errors.push(FieldError::new(&format!("{base}/{owner}{name}"), rule));
             }
         }
         if errors.is_empty() {
@@ -429,7 +429,7 @@ impl RoadRequest {
             (Some(mu), None) => mu,
             (None, Some(s)) => s.friction_coefficient(),
             (None, None) if extended => {
-                let mu = Surface::Dry.friction_coefficient();
+                let mu = default_surface(Physics::Extended).friction_coefficient();
                 estimate = Some(Estimate {
                     field: "road/friction_coefficient",
                     value: mu,

@@ -41,29 +41,30 @@ use crate::numeric::round_half_away;
 
 use super::rule::SteadyState;
 
-/// Which rule set a step's speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Constraint {
-    /// The leader's own motion.
-    Leader,
-    /// The steady-state car-following speed (Eq 1).
-    CarFollowing,
-    /// The vehicle's dynamics (Eq 2).
-    Dynamics,
-    /// Collision avoidance (Eq 3–4, or the jam spacing).
-    Collision,
+crate::vocabulary::words! {
+    /// Which rule set a step's speed.
+    #[schema = "ConstraintName"]
+    pub enum Constraint {
+        /// The leader's own motion.
+        Leader = "leader",
+        /// The steady-state car-following speed (Eq 1).
+        CarFollowing = "car_following",
+        /// The vehicle's dynamics (Eq 2).
+        Dynamics = "dynamics",
+        /// Collision avoidance (Eq 3–4, or the jam spacing).
+        Collision = "collision",
+    }
 }
 
-impl Constraint {
-    /// The name the API uses.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Leader => "leader",
-            Self::CarFollowing => "car_following",
-            Self::Dynamics => "dynamics",
-            Self::Collision => "collision",
-        }
-    }
+/// A follower's steps by the constraint that set its speed (a leader's are its own).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ConstraintCounts {
+    /// Steps set by the steady-state rule (Eq 1).
+    pub car_following: usize,
+    /// Steps set by the dynamics cap (Eq 2).
+    pub dynamics: usize,
+    /// Steps set by collision avoidance (Eq 3–4, the jam spacing).
+    pub collision: usize,
 }
 
 /// A vehicle under the dynamics model: what bounds its acceleration.
@@ -163,6 +164,27 @@ pub struct Track {
     pub constraint: Vec<Constraint>,
 }
 
+impl Track {
+    /// The strongest deceleration of the run, m/s² (0 for one that never brakes).
+    pub fn peak_decel_mps2(&self) -> f64 {
+        self.accel_mps2.iter().fold(0.0_f64, |m, &a| m.max(-a))
+    }
+
+    /// The steps by the constraint that set the speed.
+    pub fn steps_by_constraint(&self) -> ConstraintCounts {
+        let mut by = ConstraintCounts::default();
+        for c in &self.constraint {
+            match c {
+                Constraint::CarFollowing => by.car_following += 1,
+                Constraint::Dynamics => by.dynamics += 1,
+                Constraint::Collision => by.collision += 1,
+                Constraint::Leader => {}
+            }
+        }
+        by
+    }
+}
+
 /// A platoon's run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlatoonRun {
@@ -170,6 +192,22 @@ pub struct PlatoonRun {
     pub t_s: Vec<f64>,
     /// The leader first, then the followers in order.
     pub tracks: Vec<Track>,
+}
+
+impl PlatoonRun {
+    /// The least front-to-front spacing of track `j` to the one ahead over the run, m; none
+    /// for the leader (`j = 0`) or a track that is not there.
+    pub fn min_spacing_m(&self, j: usize) -> Option<f64> {
+        let (ahead, track) = (self.tracks.get(j.checked_sub(1)?)?, self.tracks.get(j)?);
+        Some(
+            ahead
+                .x_m
+                .iter()
+                .zip(&track.x_m)
+                .map(|(a, b)| a - b)
+                .fold(f64::INFINITY, f64::min),
+        )
+    }
 }
 
 /// Where a run stops.
@@ -354,4 +392,38 @@ pub fn run_platoon(
         t = t_next;
     }
     Ok(PlatoonRun { t_s: t_col, tracks })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_runs_metrics_by_hand() {
+        let track = |x: [f64; 3], a: [f64; 3], c: [Constraint; 3]| Track {
+            x_m: x.to_vec(),
+            speed_mps: vec![0.0; 3],
+            accel_mps2: a.to_vec(),
+            constraint: c.to_vec(),
+        };
+        use Constraint::{CarFollowing as F, Collision as C, Dynamics as D, Leader as L};
+        let run = PlatoonRun {
+            t_s: vec![0.0, 0.1, 0.2],
+            tracks: vec![
+                track([20.0, 21.0, 23.0], [1.0, 2.0, 0.0], [L, L, L]),
+                track([0.0, 4.0, 15.5], [3.0, -2.5, -0.5], [D, F, C]),
+            ],
+        };
+        // Spacings 20, 17, 7.5 m: the least is 7.5; none for the leader or a missing track.
+        assert_eq!(run.min_spacing_m(1), Some(7.5));
+        assert_eq!((run.min_spacing_m(0), run.min_spacing_m(2)), (None, None));
+        assert_eq!(run.tracks[1].peak_decel_mps2(), 2.5);
+        assert_eq!(run.tracks[0].peak_decel_mps2(), 0.0);
+        let by = run.tracks[1].steps_by_constraint();
+        assert_eq!((by.car_following, by.dynamics, by.collision), (1, 1, 1));
+        assert_eq!(
+            run.tracks[0].steps_by_constraint(),
+            ConstraintCounts::default()
+        );
+    }
 }

@@ -35,7 +35,7 @@ const MAX_LINE: usize = 1 << 20;
 
 /// The NDJSON lines of a streamed body (trimmed, the empty ones skipped); a line over
 /// [`MAX_LINE`] or past the item limit is an error item (and the last).
-pub(super) fn ndjson_lines(
+pub(crate) fn ndjson_lines(
     first: BytesMut,
     body: axum::body::BodyDataStream,
     max_items: usize,
@@ -111,7 +111,7 @@ pub(super) fn ndjson_lines(
 /// read that way has no duplicate member and the types of the item, so `parse_json` would
 /// read the same item from it; any line it refuses is read by `parse_json`, for the same
 /// problem as before.
-pub(super) fn parse_item(text: &[u8]) -> Result<BatchItem, ApiError> {
+pub(crate) fn parse_item(text: &[u8]) -> Result<BatchItem, ApiError> {
     // serde reads a struct from an array of its fields too; `parse_json` refuses that.
     if text.first() == Some(&b'{') {
         if let Ok(item) = serde_json::from_slice::<BatchItem>(text) {

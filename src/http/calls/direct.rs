@@ -4,7 +4,7 @@
 
 use axum::http::{Method, Uri};
 
-use super::batch_lines::Call;
+use super::lines::Call;
 use crate::http::endpoints::{equilibrium, trajectories};
 use crate::http::error::ApiError;
 use crate::http::extract::from_value;
@@ -36,7 +36,7 @@ const DIRECT: [(&str, ReadQuery); 2] = [
 ];
 
 /// A call answered by its endpoint's own code, without the router.
-pub(super) enum Direct {
+pub(crate) enum Direct {
     /// `POST /v1/equilibrium`.
     Equilibrium(ScenarioRequest),
     /// `POST /v1/trajectories?view=summary`: the speeds and decimals of the query.
@@ -47,7 +47,7 @@ impl Direct {
     /// The call as the router would take it, if it is one of these: a body within `limit`
     /// bytes that reads as a scenario, a query that the endpoint accepts. Anything else goes
     /// through the router.
-    pub(super) fn of(call: &Call, limit: usize) -> Option<Self> {
+    pub(crate) fn of(call: &Call, limit: usize) -> Option<Self> {
         struct Count(usize);
         impl std::io::Write for Count {
             fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
@@ -86,7 +86,7 @@ impl Direct {
 
     /// The summary view's body, as its handler computes it on a miss: a short run here, a
     /// long one stops at its first check (and the call is routed, to the blocking pool).
-    pub(super) fn summary(
+    pub(crate) fn summary(
         state: &AppState,
         req: &ScenarioRequest,
         speeds: &[f64],
