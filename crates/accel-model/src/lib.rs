@@ -8,6 +8,8 @@
 //! - [`comparison`]: the models the paper compares it with (Eq 5–19), their calibration and
 //!   the five-domain goodness of fit (its Figure 3);
 //! - [`following`]: car following with the dynamics cap (Eq 1–4), platoons, queue discharge;
+//! - [`build`]: a vehicle from what a form gives of it (a catalogue entry with overrides, the
+//!   six inputs inline, published specs), with every estimate and its rule;
 //! - [`specs`]: vehicles from published specifications, by documented rules, and
 //!   [`vocabulary`], the words of a fleet table;
 //! - [`calibration`]: fitting parameters of a scenario to observed runs;
@@ -16,6 +18,7 @@
 //! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
+pub mod build;
 pub mod calibration;
 pub mod cancel;
 pub mod comparison;

@@ -1,19 +1,19 @@
 //! From request types to the model's: every part checked, every error named by its JSON
 //! pointer in the request, once.
 
-use super::physics::{self as phys, ExtendedInputs};
 use super::{
     CriterionRequest, GradeRequest, PowerFactorRequest, RoadRequest, ScenarioRequest,
     SimulationRequest, UntilRequest, VehicleRequest,
 };
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
+use accel_model::build::{GearingInput, PowerFactorInput, SpecsInput, VehicleInputs};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
     altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
 };
 use accel_model::dynamics::spline::MAX_STATIONS;
-use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
 use accel_model::rules;
 use accel_model::specs::{default_surface, Estimate, Physics};
@@ -117,7 +117,7 @@ impl ScenarioRequest {
                 None
             }
         };
-        let extended = phys::variant(self.vehicle.physics.as_ref()) == Physics::Extended;
+        let extended = self.vehicle.physics() == Physics::Extended;
         let road = self
             .road
             .to_model(&below(base, "/road"), extended)
@@ -178,198 +178,94 @@ struct ResolvedVehicle {
 }
 
 impl VehicleRequest {
-    /// Refuses what only the extended physics reads when the vehicle runs the paper's.
-    fn check_paper_only(&self, base: &str) -> Result<(), VehicleError> {
-        let mut errors = Vec::new();
-        let rule =
-            "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
+    /// The physics the vehicle runs (absent: the paper's).
+    pub fn physics(&self) -> Physics {
+        self.physics.as_ref().map_or(Physics::Paper, |p| p.variant)
+    }
+
+    /// What the request gives of the vehicle besides its catalogue id, as the model takes it.
+    fn inputs(&self) -> VehicleInputs<'_> {
         let p = self.physics.as_ref();
-        let extended_only = [
-            self.gearing.is_some(),
-            self.driven_wheels.is_some() && self.specs.is_none(),
-            self.fuel.is_some(),
-            self.transmission.is_some(),
-            self.turbo.is_some(),
-        ];
-        let extended_physics = [
-            p.is_some_and(|p| p.cg_height_to_wheelbase.is_some()),
-            p.is_some_and(|p| p.mass_factor.is_some()),
-            p.is_some_and(|p| p.mass_factor_per_ratio2.is_some()),
-            p.is_some_and(|p| p.shift_time_s.is_some()),
-        ];
-        // Names put together only for a field given: this runs for every vehicle resolved.
-        let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
-        let given = rules::EXTENDED_ONLY
-            .iter()
-            .map(|n| ("", *n))
-            .zip(extended_only)
-            .chain(physics.zip(extended_physics));
-        for ((owner, name), given) in given {
-            if given {
-                errors.push(FieldError::new(&format!("{base}/{owner}{name}"), rule));
-            }
-        }
-        if errors.is_empty() {
-            Ok(())
-        } else {
-            Err(VehicleError::Invalid(errors))
+        VehicleInputs {
+            name: self.name.as_deref(),
+            power_kw: self.power_kw,
+            efficiency: self.efficiency,
+            mass_kg: self.mass_kg,
+            tractive_axle_fraction: self.tractive_axle_fraction,
+            frontal_area_m2: self.frontal_area_m2,
+            drag_coefficient: self.drag_coefficient,
+            power_factor: self.power_factor.as_ref().map(|f| match *f {
+                PowerFactorRequest::Constant { beta } => PowerFactorInput::Constant { beta },
+                PowerFactorRequest::Variable {
+                    max_power_speed_kmh,
+                } => PowerFactorInput::Variable {
+                    max_power_speed_kmh,
+                },
+            }),
+            specs: self.specs.as_ref().map(|s| SpecsInput {
+                power_kw: s.power_kw,
+                empty_mass_kg: s.empty_mass_kg,
+                body: s.body,
+                width_m: s.width_m,
+                height_m: s.height_m,
+                driven_wheels: s.driven_wheels,
+            }),
+            physics: p.map(|p| p.variant),
+            cg_height_to_wheelbase: p.and_then(|p| p.cg_height_to_wheelbase),
+            mass_factor: p.and_then(|p| p.mass_factor),
+            mass_factor_per_ratio2: p.and_then(|p| p.mass_factor_per_ratio2),
+            shift_time_s: p.and_then(|p| p.shift_time_s),
+            driven_wheels: self.driven_wheels,
+            fuel: self.fuel,
+            transmission: self.transmission,
+            turbo: self.turbo,
+            gearing: self.gearing.as_ref().map(|g| GearingInput {
+                gear_ratios: g.gear_ratios.clone(),
+                final_drive: g.final_drive,
+                wheel_radius_m: g.wheel_radius_m,
+                rated_rpm: g.rated_rpm,
+                max_rpm: g.max_rpm,
+                launch_rpm: g.launch_rpm,
+                max_torque_nm: g.max_torque_nm,
+                boost_torque_ratio: g.boost_torque_ratio,
+            }),
         }
     }
 
     fn resolve(&self, catalogue: &Catalogue, base: &str) -> Result<ResolvedVehicle, VehicleError> {
-        let field = |f: &str| format!("{base}/{f}");
-        let physics = phys::variant(self.physics.as_ref());
-        if self.specs.is_some() && self.driven_wheels.is_some() {
-            // Under either physics: one place for the driven wheels, not two that may differ.
-            return Err(VehicleError::Invalid(vec![FieldError::new(
-                &field("driven_wheels"),
-                "give it in specs.driven_wheels",
-            )]));
-        }
-        if physics == Physics::Paper {
-            self.check_paper_only(base)?;
-        }
-        let mut estimated = Vec::new();
-        let (mut spec, id, name) = match (&self.id, &self.specs) {
+        let refused = |errors: Vec<ModelError>| {
+            VehicleError::Invalid(
+                errors
+                    .iter()
+                    .map(|e| FieldError::from_model(base, e))
+                    .collect(),
+            )
+        };
+        let inputs = self.inputs();
+        inputs.check().map_err(refused)?;
+        let (entry, id, name) = match (&self.id, &self.specs) {
             (Some(_), Some(_)) => {
                 return Err(VehicleError::Invalid(vec![FieldError::new(
-                    &field("specs"),
+                    &format!("{base}/specs"),
                     "give a catalogue id or published specs, not both",
                 )]))
-            }
-            (None, Some(specs)) => {
-                let published =
-                    phys::published_specs(specs, self.fuel, self.transmission, self.turbo);
-                let (spec, e) =
-                    accel_model::specs::base_from_specs(&published, physics).map_err(|e| {
-                        VehicleError::Invalid(vec![FieldError::from_model(&field("specs"), &e)])
-                    })?;
-                // A value given beside the specs wins over its estimate.
-                let given = |f: &str| match f {
-                    "mass_kg" => self.mass_kg.is_some(),
-                    "frontal_area_m2" => self.frontal_area_m2.is_some(),
-                    "drag_coefficient" => self.drag_coefficient.is_some(),
-                    "tractive_axle_fraction" => self.tractive_axle_fraction.is_some(),
-                    "efficiency" => self.efficiency.is_some(),
-                    _ => false,
-                };
-                estimated.extend(e.into_iter().filter(|e| !given(e.field)));
-                (spec, None, self.name.clone())
             }
             (Some(id), None) => {
                 let entry = catalogue
                     .vehicle(id)
                     .ok_or_else(|| VehicleError::Unknown(ApiError::UnknownVehicle(id.clone())))?;
-                (
-                    entry.vehicle.spec().clone(),
-                    Some(id.clone()),
-                    Some(self.name.clone().unwrap_or_else(|| entry.file.name.clone())),
-                )
+                let name = self.name.clone().unwrap_or_else(|| entry.file.name.clone());
+                (Some(entry.vehicle.spec()), Some(id.clone()), Some(name))
             }
-            (None, None) => {
-                let missing: Vec<FieldError> = [
-                    ("power_kw", self.power_kw),
-                    ("efficiency", self.efficiency),
-                    ("mass_kg", self.mass_kg),
-                    ("tractive_axle_fraction", self.tractive_axle_fraction),
-                    ("frontal_area_m2", self.frontal_area_m2),
-                    ("drag_coefficient", self.drag_coefficient),
-                ]
-                .iter()
-                .filter(|(_, v)| v.is_none())
-                .map(|(f, _)| {
-                    FieldError::new(
-                        &field(f),
-                        "is required for a vehicle given without a catalogue id",
-                    )
-                })
-                .collect();
-                if !missing.is_empty() {
-                    return Err(VehicleError::Invalid(missing));
-                }
-                let placeholder = VehicleSpec {
-                    power_kw: 0.0,
-                    efficiency: 0.0,
-                    mass_kg: 0.0,
-                    tractive_axle_fraction: 0.0,
-                    frontal_area_m2: 0.0,
-                    drag_coefficient: 0.0,
-                    power_factor: PowerFactor::FULL,
-                };
-                (placeholder, None, self.name.clone())
-            }
+            (None, _) => (None, None, self.name.clone()),
         };
-        if let Some(n) = &self.name {
-            if n.chars().count() > 200 {
-                return Err(VehicleError::Invalid(vec![FieldError::new(
-                    &field("name"),
-                    "must be at most 200 characters",
-                )]));
-            }
-        }
-        let set = |slot: &mut f64, v: Option<f64>| {
-            if let Some(v) = v {
-                *slot = v;
-            }
-        };
-        set(&mut spec.power_kw, self.power_kw);
-        set(&mut spec.efficiency, self.efficiency);
-        set(&mut spec.mass_kg, self.mass_kg);
-        set(
-            &mut spec.tractive_axle_fraction,
-            self.tractive_axle_fraction,
-        );
-        set(&mut spec.frontal_area_m2, self.frontal_area_m2);
-        set(&mut spec.drag_coefficient, self.drag_coefficient);
-        match &self.power_factor {
-            None => {}
-            Some(PowerFactorRequest::Constant { beta }) => {
-                spec.power_factor = PowerFactor::Constant { beta: *beta }
-            }
-            Some(PowerFactorRequest::Variable {
-                max_power_speed_kmh,
-            }) => {
-                // Eq 28 needs a valid mass and power: if they are not, Vehicle::new names them.
-                let up = max_power_speed_kmh.unwrap_or_else(|| {
-                    let w = PowerFactor::eq28_max_power_speed_kmh(spec.mass_kg, spec.power_kw);
-                    if w.is_finite() {
-                        w.clamp(1.0, 500.0)
-                    } else {
-                        1.0
-                    }
-                });
-                spec.power_factor = PowerFactor::Variable {
-                    max_power_speed_kmh: up,
-                };
-            }
-        }
-        let vehicle = Vehicle::new(spec)
-            .map_err(|e| VehicleError::Invalid(vec![FieldError::from_model(base, &e)]))?;
-        let vehicle = match (&self.physics, physics) {
-            (Some(p), Physics::Extended) => {
-                let inputs = ExtendedInputs {
-                    physics: p,
-                    driven: self
-                        .driven_wheels
-                        .or(self.specs.as_ref().map(|s| s.driven_wheels)),
-                    tractive_axle_fraction: vehicle.spec().tractive_axle_fraction,
-                    fuel: self.fuel,
-                    transmission: self.transmission,
-                    turbo: self.turbo,
-                    gearing: self.gearing.as_ref(),
-                };
-                let (ext, e) = phys::extension(&inputs, base).map_err(VehicleError::Invalid)?;
-                estimated.extend(e);
-                vehicle.with_extension(ext)
-            }
-            _ => vehicle,
-        };
+        let built = inputs.build(entry).map_err(refused)?;
         Ok(ResolvedVehicle {
-            vehicle,
+            vehicle: built.vehicle,
             id,
             name,
-            physics,
-            estimated,
+            physics: built.physics,
+            estimated: built.estimated,
         })
     }
 }

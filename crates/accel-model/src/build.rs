@@ -1,0 +1,495 @@
+//! A vehicle built from what a form gives of it: a catalogue entry with overrides, the six
+//! inputs inline, or published specifications (docs/model.md §11), under the paper's physics
+//! or the extended one, with every value it estimated and its rule. Errors name each input
+//! by its path in the vehicle (`specs/power_kw`, `gearing/max_rpm`, `physics/mass_factor`),
+//! which a caller only prefixes; inputs only the extended physics reads are refused under the
+//! paper's, never ignored.
+
+use crate::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec};
+use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use crate::error::ModelError;
+use crate::rules;
+use crate::specs::{
+    base_from_specs, default_extension, extension_estimates, Body, Estimate, Fuel, GearingFigures,
+    Physics, PublishedSpecs, Transmission,
+};
+
+/// Published specifications as a vehicle gives them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpecsInput {
+    /// Rated engine power, kW.
+    pub power_kw: f64,
+    /// Empty mass, kg.
+    pub empty_mass_kg: f64,
+    /// Body type.
+    pub body: Body,
+    /// Width, m.
+    pub width_m: f64,
+    /// Height, m.
+    pub height_m: f64,
+    /// Driven wheels.
+    pub driven_wheels: DrivenAxle,
+}
+
+/// Gearing as a vehicle gives it (extended physics only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearingInput {
+    /// Gear ratios, first gear first.
+    pub gear_ratios: Vec<f64>,
+    /// Final drive ratio.
+    pub final_drive: f64,
+    /// Dynamic rolling radius, m.
+    pub wheel_radius_m: f64,
+    /// Engine speed at rated power, rpm.
+    pub rated_rpm: f64,
+    /// Highest engine speed, rpm.
+    pub max_rpm: Option<f64>,
+    /// Engine speed held while the clutch slips at launch, rpm.
+    pub launch_rpm: Option<f64>,
+    /// Peak engine torque, N·m.
+    pub max_torque_nm: Option<f64>,
+    /// The boost plateau's torque ratio (given, the engine is turbocharged).
+    pub boost_torque_ratio: Option<f64>,
+}
+
+/// The power factor β of Eq 26 as given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PowerFactorInput {
+    /// A constant β.
+    Constant {
+        /// β.
+        beta: f64,
+    },
+    /// Eq 27, with `u_p` given or from Eq 28.
+    Variable {
+        /// `u_p`, km/h.
+        max_power_speed_kmh: Option<f64>,
+    },
+}
+
+/// Everything a form may give of a vehicle besides its catalogue id, each optional.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VehicleInputs<'a> {
+    /// A name (at most 200 characters).
+    pub name: Option<&'a str>,
+    /// Engine power, kW (overrides the base's or the estimate).
+    pub power_kw: Option<f64>,
+    /// Efficiency η.
+    pub efficiency: Option<f64>,
+    /// Mass, kg.
+    pub mass_kg: Option<f64>,
+    /// The share of the mass on the tractive axle.
+    pub tractive_axle_fraction: Option<f64>,
+    /// Frontal area, m².
+    pub frontal_area_m2: Option<f64>,
+    /// Drag coefficient.
+    pub drag_coefficient: Option<f64>,
+    /// The power factor β.
+    pub power_factor: Option<PowerFactorInput>,
+    /// Published specifications instead of the model's inputs.
+    pub specs: Option<SpecsInput>,
+    /// The physics (absent: the paper's).
+    pub physics: Option<Physics>,
+    /// The extended physics' `h/L`.
+    pub cg_height_to_wheelbase: Option<f64>,
+    /// The extended physics' `δ_0`.
+    pub mass_factor: Option<f64>,
+    /// The extended physics' `k` of `δ = δ_0 + k·(i_g·i_f)²`.
+    pub mass_factor_per_ratio2: Option<f64>,
+    /// The extended physics' shift time, s.
+    pub shift_time_s: Option<f64>,
+    /// Driven wheels (without specs).
+    pub driven_wheels: Option<DrivenAxle>,
+    /// Fuel.
+    pub fuel: Option<Fuel>,
+    /// Gearbox.
+    pub transmission: Option<Transmission>,
+    /// Turbocharged.
+    pub turbo: Option<bool>,
+    /// Gearing.
+    pub gearing: Option<GearingInput>,
+}
+
+/// A vehicle built, with the physics it runs and every value estimated.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The physics it runs.
+    pub physics: Physics,
+    /// The values estimated (published specs, extended-physics defaults), with their rules.
+    pub estimated: Vec<Estimate>,
+}
+
+/// The six inputs of a vehicle given inline, in the order errors name them.
+const SIX: [&str; 6] = [
+    "power_kw",
+    "efficiency",
+    "mass_kg",
+    "tractive_axle_fraction",
+    "frontal_area_m2",
+    "drag_coefficient",
+];
+
+impl VehicleInputs<'_> {
+    /// The physics the vehicle runs (absent: the paper's).
+    pub fn physics(&self) -> Physics {
+        self.physics.unwrap_or(Physics::Paper)
+    }
+
+    /// What can be refused before the vehicle's base is known: the driven wheels given twice,
+    /// and under the paper's physics every input only the extended physics reads.
+    ///
+    /// # Errors
+    /// Each refused input.
+    pub fn check(&self) -> Result<(), Vec<ModelError>> {
+        if self.specs.is_some() && self.driven_wheels.is_some() {
+            // Under either physics: one place for the driven wheels, not two that may differ.
+            return Err(vec![ModelError::invalid(
+                "driven_wheels",
+                "give it in specs.driven_wheels",
+            )]);
+        }
+        if self.physics() == Physics::Extended {
+            return Ok(());
+        }
+        let rule =
+            "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
+        let extended_only = [
+            self.gearing.is_some(),
+            self.driven_wheels.is_some() && self.specs.is_none(),
+            self.fuel.is_some(),
+            self.transmission.is_some(),
+            self.turbo.is_some(),
+        ];
+        let extended_physics = [
+            self.cg_height_to_wheelbase.is_some(),
+            self.mass_factor.is_some(),
+            self.mass_factor_per_ratio2.is_some(),
+            self.shift_time_s.is_some(),
+        ];
+        // Names put together only for an input given: this runs for every vehicle built.
+        let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
+        let errors: Vec<ModelError> = rules::EXTENDED_ONLY
+            .iter()
+            .map(|n| ("", *n))
+            .zip(extended_only)
+            .chain(physics.zip(extended_physics))
+            .filter(|&(_, given)| given)
+            .map(|((owner, name), _)| ModelError::invalid(format!("{owner}{name}"), rule))
+            .collect();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// The vehicle on `base`, a catalogue entry's inputs (none: from `specs`, or inline).
+    ///
+    /// # Errors
+    /// Each refused input, by its path in the vehicle.
+    pub fn build(&self, base: Option<&VehicleSpec>) -> Result<Built, Vec<ModelError>> {
+        let physics = self.physics();
+        let mut estimated = Vec::new();
+        let mut spec = match (base, &self.specs) {
+            (Some(spec), _) => spec.clone(),
+            (None, Some(s)) => {
+                let published = PublishedSpecs {
+                    power_kw: s.power_kw,
+                    empty_mass_kg: s.empty_mass_kg,
+                    body: s.body,
+                    width_m: s.width_m,
+                    height_m: s.height_m,
+                    driven: s.driven_wheels,
+                    fuel: self.fuel.unwrap_or(Fuel::Petrol),
+                    transmission: self.transmission.unwrap_or(Transmission::Manual),
+                    turbo: self.turbo.unwrap_or(false),
+                    gearing: None,
+                    max_torque_nm: None,
+                };
+                let (spec, e) =
+                    base_from_specs(&published, physics).map_err(|e| vec![e.within("specs")])?;
+                // A value given beside the specs wins over its estimate.
+                estimated.extend(e.into_iter().filter(|e| self.given(e.field).is_none()));
+                spec
+            }
+            (None, None) => {
+                let missing: Vec<ModelError> = SIX
+                    .iter()
+                    .filter(|f| self.given(f).is_none())
+                    .map(|f| {
+                        ModelError::invalid(
+                            *f,
+                            "is required for a vehicle given without a catalogue id",
+                        )
+                    })
+                    .collect();
+                if !missing.is_empty() {
+                    return Err(missing);
+                }
+                VehicleSpec {
+                    power_kw: 0.0,
+                    efficiency: 0.0,
+                    mass_kg: 0.0,
+                    tractive_axle_fraction: 0.0,
+                    frontal_area_m2: 0.0,
+                    drag_coefficient: 0.0,
+                    power_factor: PowerFactor::FULL,
+                }
+            }
+        };
+        if self.name.is_some_and(|n| n.chars().count() > 200) {
+            return Err(vec![ModelError::invalid(
+                "name",
+                "must be at most 200 characters",
+            )]);
+        }
+        for (slot, f) in [
+            (&mut spec.power_kw, "power_kw"),
+            (&mut spec.efficiency, "efficiency"),
+            (&mut spec.mass_kg, "mass_kg"),
+            (&mut spec.tractive_axle_fraction, "tractive_axle_fraction"),
+            (&mut spec.frontal_area_m2, "frontal_area_m2"),
+            (&mut spec.drag_coefficient, "drag_coefficient"),
+        ] {
+            if let Some(v) = self.given(f) {
+                *slot = v;
+            }
+        }
+        match self.power_factor {
+            None => {}
+            Some(PowerFactorInput::Constant { beta }) => {
+                spec.power_factor = PowerFactor::Constant { beta }
+            }
+            Some(PowerFactorInput::Variable {
+                max_power_speed_kmh,
+            }) => {
+                // Eq 28 needs a valid mass and power: if they are not, Vehicle::new names them.
+                let up = max_power_speed_kmh.unwrap_or_else(|| {
+                    let w = PowerFactor::eq28_max_power_speed_kmh(spec.mass_kg, spec.power_kw);
+                    if w.is_finite() {
+                        w.clamp(1.0, 500.0)
+                    } else {
+                        1.0
+                    }
+                });
+                spec.power_factor = PowerFactor::Variable {
+                    max_power_speed_kmh: up,
+                };
+            }
+        }
+        let vehicle = Vehicle::new(spec).map_err(|e| vec![e])?;
+        let vehicle = if physics == Physics::Extended {
+            let driven = self.driven_wheels.or(self.specs.map(|s| s.driven_wheels));
+            let (ext, e) = self
+                .extension(driven, vehicle.spec().tractive_axle_fraction)
+                .map_err(|e| vec![e])?;
+            estimated.extend(e);
+            vehicle.with_extension(ext)
+        } else {
+            vehicle
+        };
+        Ok(Built {
+            vehicle,
+            physics,
+            estimated,
+        })
+    }
+
+    /// One of the six inputs, if given.
+    fn given(&self, field: &str) -> Option<f64> {
+        match field {
+            "power_kw" => self.power_kw,
+            "efficiency" => self.efficiency,
+            "mass_kg" => self.mass_kg,
+            "tractive_axle_fraction" => self.tractive_axle_fraction,
+            "frontal_area_m2" => self.frontal_area_m2,
+            "drag_coefficient" => self.drag_coefficient,
+            _ => None,
+        }
+    }
+
+    /// The extension and the values it estimated.
+    fn extension(
+        &self,
+        driven: Option<DrivenAxle>,
+        tractive_axle_fraction: f64,
+    ) -> Result<(Extension, Vec<Estimate>), ModelError> {
+        let mut estimates = Vec::new();
+        let driven = match driven {
+            Some(d) => d,
+            None => {
+                let all = tractive_axle_fraction >= 1.0;
+                estimates.push(Estimate {
+                    field: "driven_wheels",
+                    value: if all { 1.0 } else { 0.0 },
+                    rule: "not given: all wheels (1) when tractive_axle_fraction is 1, else the front (0)",
+                });
+                if all {
+                    DrivenAxle::All
+                } else {
+                    DrivenAxle::Front
+                }
+            }
+        };
+        let gearing = self.gearing.as_ref();
+        let figures = gearing.map(|g| GearingFigures {
+            gear_ratios: g.gear_ratios.clone(),
+            final_drive: g.final_drive,
+            wheel_radius_m: g.wheel_radius_m,
+            rated_rpm: g.rated_rpm,
+        });
+        let boost = gearing.and_then(|g| g.boost_torque_ratio);
+        if boost.is_some() && self.turbo == Some(false) {
+            return Err(ModelError::invalid(
+                "gearing/boost_torque_ratio",
+                "is a turbocharged engine's: not with \"turbo\": false",
+            ));
+        }
+        // default_extension names gearing inputs as `gearing/...`.
+        let mut spec: ExtensionSpec = default_extension(
+            driven,
+            self.fuel.unwrap_or(Fuel::Petrol),
+            self.transmission.unwrap_or(Transmission::Manual),
+            self.turbo.unwrap_or(false) || boost.is_some(),
+            figures.as_ref(),
+            gearing.and_then(|g| g.max_torque_nm),
+        )?;
+        // Explicit gearing speeds replace the defaults.
+        if let (Some(g), Some(given)) = (spec.gearing.clone(), gearing) {
+            if given.max_rpm.is_some() || given.launch_rpm.is_some() || boost.is_some() {
+                spec.gearing = Some(
+                    Gearing::new(GearingSpec {
+                        gear_ratios: g.gear_ratios().to_vec(),
+                        final_drive: g.final_drive(),
+                        wheel_radius_m: g.wheel_radius_m(),
+                        rated_rpm: g.rated_rpm(),
+                        max_rpm: given.max_rpm.unwrap_or(g.max_rpm()),
+                        launch_rpm: given.launch_rpm.unwrap_or(g.launch_rpm()),
+                        curve: g.curve(),
+                        boost_torque_ratio: boost.or(g.boost_torque_ratio()),
+                        max_torque_nm: g.max_torque_nm(),
+                    })
+                    .map_err(|e| e.within("gearing"))?,
+                );
+            }
+        }
+        if let Some(v) = self.cg_height_to_wheelbase {
+            spec.cg_height_to_wheelbase = v;
+        }
+        if let Some(v) = self.mass_factor {
+            spec.mass_factor_base = v;
+        }
+        if let Some(v) = self.mass_factor_per_ratio2 {
+            if v > 0.0 && spec.gearing.is_none() {
+                return Err(ModelError::invalid(
+                    "physics/mass_factor_per_ratio2",
+                    "needs vehicle.gearing (the overall ratio of the gear engaged)",
+                ));
+            }
+            spec.mass_factor_per_ratio2 = v;
+        }
+        if let Some(v) = self.shift_time_s {
+            spec.shift_time_s = v;
+        }
+        let given = |f: &str| match f {
+            "physics/cg_height_to_wheelbase" => self.cg_height_to_wheelbase.is_some(),
+            "physics/mass_factor" => self.mass_factor.is_some(),
+            "physics/mass_factor_per_ratio2" => self.mass_factor_per_ratio2.is_some(),
+            "physics/shift_time_s" => self.shift_time_s.is_some(),
+            "gearing/max_rpm" => gearing.is_some_and(|g| g.max_rpm.is_some()),
+            "gearing/launch_rpm" => gearing.is_some_and(|g| g.launch_rpm.is_some()),
+            "gearing/boost_torque_ratio" => boost.is_some(),
+            _ => false,
+        };
+        estimates.extend(
+            extension_estimates(&spec)
+                .into_iter()
+                .filter(|e| !given(e.field)),
+        );
+        let ext = Extension::new(spec).map_err(|e| e.within("physics"))?;
+        Ok((ext, estimates))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn intrepid() -> VehicleSpec {
+        VehicleSpec {
+            power_kw: 120.1,
+            efficiency: 0.68,
+            mass_kg: 2040.0,
+            tractive_axle_fraction: 0.535,
+            frontal_area_m2: 2.3,
+            drag_coefficient: 0.31,
+            power_factor: PowerFactor::FULL,
+        }
+    }
+
+    #[test]
+    fn an_override_wins_and_the_paper_refuses_what_it_does_not_read() {
+        let given = VehicleInputs {
+            mass_kg: Some(2150.0),
+            ..VehicleInputs::default()
+        };
+        let built = given.build(Some(&intrepid())).unwrap();
+        assert_eq!(built.vehicle.spec().mass_kg, 2150.0);
+        assert!(built.estimated.is_empty() && built.physics == Physics::Paper);
+        let paper = VehicleInputs {
+            fuel: Some(Fuel::Diesel),
+            shift_time_s: Some(0.2),
+            ..VehicleInputs::default()
+        };
+        let fields: Vec<String> = paper
+            .check()
+            .unwrap_err()
+            .iter()
+            .map(|e| e.field().to_owned())
+            .collect();
+        assert_eq!(fields, ["fuel", "physics/shift_time_s"]);
+    }
+
+    #[test]
+    fn a_vehicle_from_specs_reports_each_estimate_and_an_inline_one_needs_all_six() {
+        let specs = VehicleInputs {
+            specs: Some(SpecsInput {
+                power_kw: 74.0,
+                empty_mass_kg: 1225.0,
+                body: Body::Hatchback,
+                width_m: 1.76,
+                height_m: 1.51,
+                driven_wheels: DrivenAxle::Front,
+            }),
+            efficiency: Some(0.75),
+            ..VehicleInputs::default()
+        };
+        let built = specs.build(None).unwrap();
+        // docs/model.md §11: M = empty + 75 kg; η given, so not estimated.
+        assert_eq!(built.vehicle.spec().mass_kg, 1300.0);
+        assert_eq!(built.vehicle.spec().efficiency, 0.75);
+        assert!(built.estimated.iter().any(|e| e.field == "mass_kg"));
+        assert!(!built.estimated.iter().any(|e| e.field == "efficiency"));
+        let inline = VehicleInputs {
+            power_kw: Some(90.0),
+            ..VehicleInputs::default()
+        };
+        let missing: Vec<String> = inline
+            .build(None)
+            .unwrap_err()
+            .iter()
+            .map(|e| e.field().to_owned())
+            .collect();
+        assert_eq!(missing, &SIX[1..]);
+        let bad = VehicleInputs {
+            specs: Some(SpecsInput {
+                power_kw: 0.0,
+                ..specs.specs.unwrap()
+            }),
+            ..VehicleInputs::default()
+        };
+        assert_eq!(bad.build(None).unwrap_err()[0].field(), "specs/power_kw");
+    }
+}
