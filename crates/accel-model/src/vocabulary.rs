@@ -1,5 +1,5 @@
 //! The one vocabulary: every enumerated input and output of the model, each declared once
-//! with [`words!`] beside the type it names, with its canonical wire spelling and the other
+//! with `words!` beside the type it names, with its canonical wire spelling and the other
 //! spellings it is known by (docs/api.md lists them). Every form reads a word through
 //! [`Words::from_word`]: a JSON body and a query string through the `serde` feature's
 //! `Deserialize`, a fleet table's cell directly; answers and the OpenAPI document (the
@@ -8,7 +8,7 @@
 
 use std::borrow::Cow;
 
-/// An enumerated input or output, with its words (declared by [`words!`]).
+/// An enumerated input or output, with its words (declared by the crate's `words!` macro).
 pub trait Words: Copy + 'static {
     /// The type's name in the OpenAPI document.
     const NAME: &'static str;
