@@ -10,7 +10,8 @@ release binary, keep a copy, build the new one, then
     python3 tests/compare/same_bytes.py OLD_BINARY NEW_BINARY REPORT.ndjson [REPORT …]
 
 Beside them, large answers in every media type (see `extra`). Prints the number of requests
-compared by operation and every difference (at most 20 shown);
+compared by operation, the differences counted by kind (status to status; for two refusals,
+whether they name the same fields), and the differences (at most 20 shown);
 exits non-zero on any. `/metrics` is compared by status and media type only (its counters
 are the two processes' own), and the OpenAPI document and dashboard by their bytes like any
 other answer.
@@ -120,6 +121,24 @@ def ask(conn: http.client.HTTPConnection, method, target, headers, data):
     return r.status, kept, body
 
 
+def kind(target: str, a, b) -> str:
+    """What a difference is, for counting: the status of each, and for two refusals whether
+    they name the same fields (only the words changed) or not."""
+    if a[0] == "error" or b[0] == "error":
+        return f"transport: {a[0]} -> {b[0]}"
+    if target.startswith("/openapi.json"):
+        return "the OpenAPI document"
+    if a[0] != b[0]:
+        return f"status {a[0]} -> {b[0]}"
+    if a[0] == 422:
+        try:
+            pa, pb = (sorted(e["pointer"] for e in json.loads(x[2])["errors"]) for x in (a, b))
+        except (ValueError, KeyError, TypeError):
+            return "422 -> 422, bodies not comparable"
+        return "422 -> 422, same fields, other words" if pa == pb else "422 -> 422, other fields"
+    return f"{a[0]} -> {b[0]}, other body"
+
+
 def main() -> int:
     old_bin, new_bin, reports = sys.argv[1], sys.argv[2], sys.argv[3:]
     (old, old_port), (new, new_port) = start(old_bin), start(new_bin)
@@ -154,6 +173,8 @@ def main() -> int:
     for label, n in sorted(counts.items()):
         print(f"{n:6} {label}" + (f" ({differ[label]} different)" if differ[label] else ""))
     total = sum(counts.values())
+    for k, n in collections.Counter(kind(d[2], d[4], d[5]) for d in diffs).most_common():
+        print(f"{n:6} different: {k}")
     for d in diffs[:20]:
         label, method, target, data, a, b = d
         print("DIFF", method, target, data)
