@@ -231,6 +231,46 @@ pub fn default_surface(physics: Physics) -> Surface {
     }
 }
 
+/// The friction coefficient μ of a road given μ, a surface or neither, under `physics`: the
+/// one given, the surface's, or the default surface's (reported as estimated under the extended
+/// physics, whose default is not the paper's).
+///
+/// ```
+/// use accel_model::dynamics::road::Surface;
+/// use accel_model::specs::{friction, Physics};
+/// assert_eq!(friction(None, Some(Surface::Snow), Physics::Extended).unwrap(), (0.2, None));
+/// assert_eq!(friction(None, None, Physics::Paper).unwrap(), (0.6, None));
+/// let (mu, estimate) = friction(None, None, Physics::Extended).unwrap();
+/// assert_eq!((mu, estimate.unwrap().field), (1.1, "road/friction_coefficient"));
+/// assert_eq!(friction(Some(0.8), Some(Surface::Wet), Physics::Paper).unwrap_err().field(), "surface");
+/// ```
+///
+/// # Errors
+/// [`ModelError::Invalid`] at `surface` when both are given.
+pub fn friction(
+    friction_coefficient: Option<f64>,
+    surface: Option<Surface>,
+    physics: Physics,
+) -> Result<(f64, Option<Estimate>), ModelError> {
+    match (friction_coefficient, surface) {
+        (Some(_), Some(_)) => Err(ModelError::invalid(
+            "surface",
+            "give friction_coefficient or surface, not both",
+        )),
+        (Some(mu), None) => Ok((mu, None)),
+        (None, Some(s)) => Ok((s.friction_coefficient(), None)),
+        (None, None) => {
+            let mu = default_surface(physics).friction_coefficient();
+            let estimate = (physics == Physics::Extended).then_some(Estimate {
+                field: "road/friction_coefficient",
+                value: mu,
+                rule: "not given: dry asphalt with modern tyres (surface dry), the extended physics' default",
+            });
+            Ok((mu, estimate))
+        }
+    }
+}
+
 /// The extension a vehicle gets under the extended physics from what is known of it.
 ///
 /// # Errors

@@ -10,13 +10,13 @@ use crate::http::error::{ApiError, FieldError};
 use accel_model::build::{GearingInput, PowerFactorInput, SpecsInput, VehicleInputs};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
-    altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR, DEFAULT_FRICTION,
+    altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
 };
 use accel_model::dynamics::spline::MAX_STATIONS;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::dynamics::{Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition};
 use accel_model::rules;
-use accel_model::specs::{default_surface, Estimate, Physics};
+use accel_model::specs::{friction, Estimate, Physics};
 use accel_model::ModelError;
 
 impl CriterionRequest {
@@ -117,10 +117,9 @@ impl ScenarioRequest {
                 None
             }
         };
-        let extended = self.vehicle.physics() == Physics::Extended;
         let road = self
             .road
-            .to_model(&below(base, "/road"), extended)
+            .to_model(&below(base, "/road"), self.vehicle.physics())
             .map_err(|e| errors.push(e))
             .ok();
         let driver = Driver::new(
@@ -273,7 +272,11 @@ impl VehicleRequest {
 impl RoadRequest {
     /// The road; under the extended physics with neither μ nor a surface given, on dry
     /// asphalt (reported as estimated).
-    fn to_model(&self, base: &str, extended: bool) -> Result<(Road, Option<Estimate>), FieldError> {
+    fn to_model(
+        &self,
+        base: &str,
+        physics: Physics,
+    ) -> Result<(Road, Option<Estimate>), FieldError> {
         let grade_base = below(base, "/grade");
         let grade = match &self.grade {
             GradeRequest::Constant { grade_percent } => {
@@ -314,27 +317,9 @@ impl RoadRequest {
             (None, Some(c)) => c,
             (None, None) => 1.0,
         };
-        let mut estimate = None;
-        let friction_coefficient = match (self.friction_coefficient, self.surface) {
-            (Some(_), Some(_)) => {
-                return Err(FieldError::new(
-                    &format!("{base}/surface"),
-                    "give friction_coefficient or surface, not both",
-                ))
-            }
-            (Some(mu), None) => mu,
-            (None, Some(s)) => s.friction_coefficient(),
-            (None, None) if extended => {
-                let mu = default_surface(Physics::Extended).friction_coefficient();
-                estimate = Some(Estimate {
-                    field: "road/friction_coefficient",
-                    value: mu,
-                    rule: "not given: dry asphalt with modern tyres (surface dry), the extended physics' default",
-                });
-                mu
-            }
-            (None, None) => DEFAULT_FRICTION,
-        };
+        let (friction_coefficient, estimate) =
+            friction(self.friction_coefficient, self.surface, physics)
+                .map_err(|e| FieldError::from_model(base, &e))?;
         Road::new(RoadSpec {
             grade,
             friction_coefficient,
