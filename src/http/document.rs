@@ -3,6 +3,7 @@
 //! rules between fields that the validators apply and JSON Schema can state (so that a
 //! client, or a generator of test requests, knows them before it sends).
 
+use accel_model::build::SIX;
 use accel_model::rules;
 use serde_json::{json, Value};
 
@@ -99,16 +100,6 @@ pub fn finish(doc: utoipa::openapi::OpenApi) -> String {
     super::bounds::write(&mut v);
     serde_json::to_string_pretty(&v).expect("the OpenAPI document serialises")
 }
-
-/// An inline vehicle's six parameters (Table 1).
-const SIX: [&str; 6] = [
-    "power_kw",
-    "efficiency",
-    "mass_kg",
-    "tractive_axle_fraction",
-    "frontal_area_m2",
-    "drag_coefficient",
-];
 
 /// The fields are all given (a `null` is as good as absent to the validators).
 fn given(names: &[&str]) -> Value {

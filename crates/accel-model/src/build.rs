@@ -14,12 +14,19 @@ use crate::specs::{
     Physics, PublishedSpecs, Transmission,
 };
 
-/// Published specifications as a vehicle gives them.
+/// A vehicle by its published specifications: the service estimates mass, frontal area,
+/// drag coefficient, axle share and efficiency (docs/model.md §11) and reports each.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = SpecsRequest))]
 pub struct SpecsInput {
     /// Rated engine power, kW.
     pub power_kw: f64,
-    /// Empty mass, kg.
+    /// Empty mass, kg (75 kg are added for driver and fuel).
     pub empty_mass_kg: f64,
     /// Body type.
     pub body: Body,
@@ -31,24 +38,48 @@ pub struct SpecsInput {
     pub driven_wheels: DrivenAxle,
 }
 
-/// Gearing as a vehicle gives it (extended physics only).
+/// Gearing (extended physics only).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = GearingRequest))]
 pub struct GearingInput {
-    /// Gear ratios, first gear first.
+    /// Gear ratios, first gear first, 1–12 of them, each in (0, 10].
+    #[cfg_attr(feature = "utoipa", schema(min_items = 1, max_items = 12))]
     pub gear_ratios: Vec<f64>,
-    /// Final drive ratio.
+    /// Final drive ratio, in (0, 10].
     pub final_drive: f64,
-    /// Dynamic rolling radius, m.
+    /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
     pub wheel_radius_m: f64,
-    /// Engine speed at rated power, rpm.
+    /// Engine speed at rated power, rpm, in [1000, 20000].
     pub rated_rpm: f64,
-    /// Highest engine speed, rpm.
+    /// Highest engine speed, rpm (default: rated × 1.05 petrol, × 1.2 diesel).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub max_rpm: Option<f64>,
-    /// Engine speed held while the clutch slips at launch, rpm.
+    /// Engine speed held while the clutch slips at launch, rpm (default rated × 0.7).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub launch_rpm: Option<f64>,
-    /// Peak engine torque, N·m.
+    /// Peak engine torque, N·m (the launch limit), if known.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub max_torque_nm: Option<f64>,
-    /// The boost plateau's torque ratio (given, the engine is turbocharged).
+    /// The boost plateau of a turbocharged engine: peak torque over the torque at rated
+    /// power, in [1, 2] (default 1.3 with `"turbo": true`; given, the engine is turbocharged).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub boost_torque_ratio: Option<f64>,
 }
 
@@ -121,8 +152,8 @@ pub struct Built {
     pub estimated: Vec<Estimate>,
 }
 
-/// The six inputs of a vehicle given inline, in the order errors name them.
-const SIX: [&str; 6] = [
+/// The six inputs of a vehicle given inline (Table 1's), in the order errors name them.
+pub const SIX: [&str; 6] = [
     "power_kw",
     "efficiency",
     "mass_kg",

@@ -5,8 +5,7 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use accel_model::dynamics::extended::DrivenAxle;
-use accel_model::specs::{Body, Physics};
+use accel_model::specs::Physics;
 
 /// Which model the vehicle runs, and the extended physics' parameters (each optional, with
 /// the defaults of docs/model.md §11). Absent: the paper's model, bit for bit.
@@ -46,49 +45,7 @@ impl PhysicsRequest {
     }
 }
 
-/// Gearing (extended physics only).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct GearingRequest {
-    /// Gear ratios, first gear first, 1–12 of them, each in (0, 10].
-    #[schema(min_items = 1, max_items = 12)]
-    pub gear_ratios: Vec<f64>,
-    /// Final drive ratio, in (0, 10].
-    pub final_drive: f64,
-    /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
-    pub wheel_radius_m: f64,
-    /// Engine speed at rated power, rpm, in [1000, 20000].
-    pub rated_rpm: f64,
-    /// Highest engine speed, rpm (default: rated × 1.05 petrol, × 1.2 diesel).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_rpm: Option<f64>,
-    /// Engine speed held while the clutch slips at launch, rpm (default rated × 0.7).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub launch_rpm: Option<f64>,
-    /// Peak engine torque, N·m (the launch limit), if known.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_torque_nm: Option<f64>,
-    /// The boost plateau of a turbocharged engine: peak torque over the torque at rated
-    /// power, in [1, 2] (default 1.3 with `"turbo": true`; given, the engine is turbocharged).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub boost_torque_ratio: Option<f64>,
-}
-
-/// A vehicle by its published specifications: the service estimates mass, frontal area,
-/// drag coefficient, axle share and efficiency (docs/model.md §11) and reports each.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SpecsRequest {
-    /// Rated engine power, kW.
-    pub power_kw: f64,
-    /// Empty mass, kg (75 kg are added for driver and fuel).
-    pub empty_mass_kg: f64,
-    /// Body type.
-    pub body: Body,
-    /// Width, m.
-    pub width_m: f64,
-    /// Height, m.
-    pub height_m: f64,
-    /// Driven wheels.
-    pub driven_wheels: DrivenAxle,
-}
+/// Gearing (extended physics only): the model's input type, its schema `GearingRequest`.
+pub use accel_model::build::GearingInput as GearingRequest;
+/// Published specifications: the model's input type, its schema `SpecsRequest`.
+pub use accel_model::build::SpecsInput as SpecsRequest;

@@ -7,7 +7,7 @@ use super::{
 };
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
-use accel_model::build::{GearingInput, PowerFactorInput, SpecsInput, VehicleInputs};
+use accel_model::build::{PowerFactorInput, VehicleInputs};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
     altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
@@ -201,14 +201,7 @@ impl VehicleRequest {
                     max_power_speed_kmh,
                 },
             }),
-            specs: self.specs.as_ref().map(|s| SpecsInput {
-                power_kw: s.power_kw,
-                empty_mass_kg: s.empty_mass_kg,
-                body: s.body,
-                width_m: s.width_m,
-                height_m: s.height_m,
-                driven_wheels: s.driven_wheels,
-            }),
+            specs: self.specs,
             physics: p.map(|p| p.variant),
             cg_height_to_wheelbase: p.and_then(|p| p.cg_height_to_wheelbase),
             mass_factor: p.and_then(|p| p.mass_factor),
@@ -218,16 +211,7 @@ impl VehicleRequest {
             fuel: self.fuel,
             transmission: self.transmission,
             turbo: self.turbo,
-            gearing: self.gearing.as_ref().map(|g| GearingInput {
-                gear_ratios: g.gear_ratios.clone(),
-                final_drive: g.final_drive,
-                wheel_radius_m: g.wheel_radius_m,
-                rated_rpm: g.rated_rpm,
-                max_rpm: g.max_rpm,
-                launch_rpm: g.launch_rpm,
-                max_torque_nm: g.max_torque_nm,
-                boost_torque_ratio: g.boost_torque_ratio,
-            }),
+            gearing: self.gearing.clone(),
         }
     }
 
