@@ -11,6 +11,9 @@ use crate::error::{check_range, ModelError};
 /// Most samples in one profile.
 pub const MAX_POINTS: usize = 10_000;
 
+/// The step of a profile's speeds when none is given, m/s.
+pub const SPEED_STEP_MPS: f64 = 0.5;
+
 /// The simulator's step the shift factor is fitted for, s (SUMO's default of 1 s is too
 /// coarse for accelerations; its checks run at 0.1 s).
 pub const SIM_STEP_S: f64 = 0.1;

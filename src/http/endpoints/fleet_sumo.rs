@@ -28,13 +28,11 @@ use crate::table::{self, not_csv, parse_row, read_header, BadCell, BadCells, Fle
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::fleet::predict;
-use accel_model::profile::{accel_profile, AccelProfile, SIM_STEP_S};
+use accel_model::profile::{accel_profile, AccelProfile, SIM_STEP_S, SPEED_STEP_MPS};
 use accel_model::specs::{default_surface, Physics};
 
 /// Most rows (vTypes) of one distribution.
 pub const MAX_TYPES: usize = 1000;
-/// The step of each vType's `speedTable`, m/s (as `/v1/sumo/vtype`'s default).
-const SPEED_STEP_MPS: f64 = 0.5;
 
 /// The query of `POST /v1/fleet/sumo-vtypes`.
 #[derive(Debug, Deserialize, IntoParams)]

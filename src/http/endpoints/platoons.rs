@@ -21,6 +21,7 @@ use crate::http::scenario::following::{
 pub use crate::http::scenario::leader::LeaderRequest;
 use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
+use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::following::{run_platoon, ConstraintCounts, Leader, Until};
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
 use accel_model::vocabulary::Words;
@@ -132,7 +133,7 @@ pub struct PlatoonResponse {
 }
 
 fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, ApiError> {
-    let dt = check_in("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
+    let dt = check_in("/dt_s", req.dt_s.unwrap_or(PAPER_DT_S), 0.01, 1.0)?;
     let duration = check_in("/duration_s", req.duration_s, 1e-9, 3600.0)?;
     if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
         return Err(invalid(

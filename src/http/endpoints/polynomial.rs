@@ -18,6 +18,7 @@ use crate::http::scenario::{
 };
 use crate::http::state::AppState;
 use accel_model::comparison::polynomial::{Polynomial, PolynomialInputs};
+use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::dynamics::equilibrium;
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
@@ -130,7 +131,7 @@ fn check_grid(state: &AppState, tf_s: f64, dt_s: f64) -> Result<(), ApiError> {
 }
 
 fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResponse, ApiError> {
-    let dt = req.dt_s.unwrap_or(0.1);
+    let dt = req.dt_s.unwrap_or(PAPER_DT_S);
     if !(dt.is_finite() && (0.01..=10.0).contains(&dt)) {
         return Err(ApiError::Invalid(vec![FieldError::new(
             "/dt_s",

@@ -20,6 +20,7 @@ use crate::http::scenario::following::{
 };
 use crate::http::scenario::{DriverRequest, GradeRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
+use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::following::discharge;
 use accel_model::units::mps_to_kmh;
 
@@ -132,7 +133,7 @@ fn queue(
             "the grades are grades_percent; one result each",
         ));
     }
-    let dt = check_in("/dt_s", req.dt_s.unwrap_or(0.1), 0.01, 1.0)?;
+    let dt = check_in("/dt_s", req.dt_s.unwrap_or(PAPER_DT_S), 0.01, 1.0)?;
     let setback = check_in("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
     let (rule, reaction, braking, used) = req.car_following.to_model("/car_following")?;
     let bound = state.settings.max_steps.saturating_mul(10);

@@ -26,7 +26,7 @@ use crate::http::scenario::{
 use crate::http::state::AppState;
 use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::road::Surface;
-use accel_model::profile::accel_profile;
+use accel_model::profile::{accel_profile, SPEED_STEP_MPS};
 use accel_model::specs::Physics;
 
 /// The media type of the answers.
@@ -210,7 +210,7 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
             _ => {}
         }
     }
-    let step = req.speed_step_mps.unwrap_or(0.5);
+    let step = req.speed_step_mps.unwrap_or(SPEED_STEP_MPS);
     let mut results = Vec::with_capacity(grades.len());
     for (i, &g) in grades.iter().enumerate() {
         let scenario = ScenarioRequest {

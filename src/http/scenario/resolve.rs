@@ -8,6 +8,7 @@ use super::{
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
 use accel_model::build::{PowerFactorInput, VehicleInputs};
+use accel_model::dynamics::driver::{FULL_ACCELERATION, PAPER_DT_S};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
     altitude_coefficient, Road, RoadSpec, DEFAULT_C2, DEFAULT_C3, DEFAULT_CR,
@@ -123,7 +124,7 @@ impl ScenarioRequest {
             .map_err(|e| errors.push(e))
             .ok();
         let driver = Driver::new(
-            self.driver.acceleration_factor.unwrap_or(1.0),
+            self.driver.acceleration_factor.unwrap_or(FULL_ACCELERATION),
             self.driver.smoothing_alpha,
         )
         .map_err(|e| errors.push(FieldError::from_model(&format!("{base}/driver"), &e)))
@@ -335,7 +336,7 @@ impl SimulationRequest {
             ),
         };
         Simulation::new(
-            self.dt_s.unwrap_or(0.1),
+            self.dt_s.unwrap_or(PAPER_DT_S),
             self.initial_speed_kmh.unwrap_or(0.0),
             until,
             limits.max_steps,

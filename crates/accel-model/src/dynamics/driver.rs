@@ -7,6 +7,9 @@ use crate::rules;
 /// The paper's step, s: smoothing factors are given per step of this length (Eq 35).
 pub const PAPER_DT_S: f64 = 0.1;
 
+/// The driver factor γ when none is given: the vehicle's maximum acceleration (Eq 33).
+pub const FULL_ACCELERATION: f64 = 1.0;
+
 /// The driver: how much of the vehicle's maximum acceleration is used, and smoothing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Driver {
