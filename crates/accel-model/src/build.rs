@@ -83,19 +83,39 @@ pub struct GearingInput {
     pub boost_torque_ratio: Option<f64>,
 }
 
-/// The power factor β of Eq 26 as given.
+/// The power factor β of Eq 26.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = PowerFactorRequest))]
 pub enum PowerFactorInput {
-    /// A constant β.
+    /// A constant β in (0, 1] (default 1.0).
     Constant {
         /// β.
+        #[cfg_attr(feature = "utoipa", schema(exclusive_minimum = 0.0, maximum = 1.0))]
+        #[cfg_attr(feature = "serde", serde(default = "full_power"))]
         beta: f64,
     },
-    /// Eq 27, with `u_p` given or from Eq 28.
+    /// Eq 27: β rises linearly from `1/u_p` at rest to 1 at `u_p`. Default `u_p` from Eq 28
+    /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
     Variable {
-        /// `u_p`, km/h.
+        /// `u_p`, km/h, in [1, 500].
+        #[cfg_attr(feature = "utoipa", schema(minimum = 1.0, maximum = 500.0))]
+        #[cfg_attr(
+            feature = "serde",
+            serde(default, skip_serializing_if = "Option::is_none")
+        )]
         max_power_speed_kmh: Option<f64>,
     },
+}
+
+/// β when none is given: the full power.
+#[cfg(feature = "serde")]
+fn full_power() -> f64 {
+    1.0
 }
 
 /// Everything a form may give of a vehicle besides its catalogue id, each optional.
@@ -138,7 +158,7 @@ pub struct VehicleInputs<'a> {
     /// Turbocharged.
     pub turbo: Option<bool>,
     /// Gearing.
-    pub gearing: Option<GearingInput>,
+    pub gearing: Option<&'a GearingInput>,
 }
 
 /// A vehicle built, with the physics it runs and every value estimated.
@@ -364,7 +384,7 @@ impl VehicleInputs<'_> {
                 }
             }
         };
-        let gearing = self.gearing.as_ref();
+        let gearing = self.gearing;
         let figures = gearing.map(|g| GearingFigures {
             gear_ratios: g.gear_ratios.clone(),
             final_drive: g.final_drive,

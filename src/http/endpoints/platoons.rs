@@ -16,7 +16,7 @@ use crate::http::media::{to_json, Format, ARROW_STREAM};
 use crate::http::responses::BodyErrors;
 use crate::http::responses::VehicleRef;
 use crate::http::scenario::following::{
-    dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
+    car_following, dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
 };
 pub use crate::http::scenario::leader::LeaderRequest;
 use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
@@ -246,7 +246,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
             catalogue, limits, &f.vehicle, &req.road, None, &f.driver, &base,
         )?;
         let (rule, reaction, braking, used) =
-            f.car_following.to_model(&format!("{base}/car_following"))?;
+            car_following(&f.car_following, &format!("{base}/car_following"))?;
         let spacing = f.initial_spacing_m.unwrap_or(rule.jam_spacing_m());
         check_in(
             &format!("{base}/initial_spacing_m"),

@@ -16,7 +16,7 @@ use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
 use crate::http::responses::VehicleRef;
 use crate::http::scenario::following::{
-    dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
+    car_following, dynamics_of, follower, CarFollowingRequest, CarFollowingUsed,
 };
 use crate::http::scenario::{DriverRequest, GradeRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
@@ -135,7 +135,7 @@ fn queue(
     }
     let dt = check_in("/dt_s", req.dt_s.unwrap_or(PAPER_DT_S), 0.01, 1.0)?;
     let setback = check_in("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
-    let (rule, reaction, braking, used) = req.car_following.to_model("/car_following")?;
+    let (rule, reaction, braking, used) = car_following(&req.car_following, "/car_following")?;
     let bound = state.settings.max_steps.saturating_mul(10);
     let max_steps = bound / list.len();
     let mut results = Vec::with_capacity(req.grades_percent.len());

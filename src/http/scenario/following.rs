@@ -7,47 +7,10 @@ use utoipa::ToSchema;
 use super::{DriverRequest, GradeRequest, Limits, RoadRequest, ScenarioRequest, VehicleRequest};
 use crate::catalogue::Catalogue;
 use crate::http::error::{invalid, ApiError};
-use accel_model::following::driver::FollowingSpec;
 use accel_model::following::{Dynamics, Follower, Rule, SteadyState};
 
-/// The steady-state car-following rule (Eq 1) and the driver's timing. Defaults: Pipes with
-/// a jam spacing of 7 m (a 4.5 m car and 2.5 m at standstill, 143 veh/km), a time gap of
-/// 1.2 s, a desired speed of 50 km/h (an urban street), a reaction time of 1 s and braking
-/// for a slower leader from 3 m/s².
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct CarFollowingRequest {
-    /// `pipes` (Eq 1: spacing `h_j + c_3·u`) or `van_aerde` (spacing
-    /// `c_1 + c_2/(u_f − u) + c_3·u` from free speed, speed at capacity, capacity and jam
-    /// density).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rule: Option<Rule>,
-    /// Desired (free-flow) speed `u_f`, km/h, in [1, 360] (default 50).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub desired_speed_kmh: Option<f64>,
-    /// Pipes: jam spacing `h_j`, m, front to front, in [2, 50] (default 7).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jam_spacing_m: Option<f64>,
-    /// Pipes: time gap `c_3`, s, in [0.1, 10] (default 1.2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time_gap_s: Option<f64>,
-    /// Van Aerde: speed at capacity, km/h, in [u_f/2, u_f) (default 0.8·u_f).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed_at_capacity_kmh: Option<f64>,
-    /// Van Aerde: capacity, veh/h, in [100, 5000] (default 1900).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub capacity_veh_per_h: Option<f64>,
-    /// Van Aerde: jam density, veh/km, in [20, 500] (default 143).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jam_density_veh_per_km: Option<f64>,
-    /// Perception–reaction time `T` of Eq 1, s, in [0, 3] (default 1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub reaction_time_s: Option<f64>,
-    /// Deceleration at which the driver starts braking for a slower leader (Eq 3–4), m/s²,
-    /// in [0.5, 10] (default 3).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub braking_mps2: Option<f64>,
-}
+/// A driver's car following: the model's input type, its schema `CarFollowingRequest`.
+pub use accel_model::following::driver::FollowingSpec as CarFollowingRequest;
 
 /// The car-following parameters used, every default filled in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -64,38 +27,23 @@ pub struct CarFollowingUsed {
     pub braking_mps2: f64,
 }
 
-impl CarFollowingRequest {
-    /// The rule, reaction time and braking threshold, errors below `base`.
-    ///
-    /// # Errors
-    /// 422 naming the parameter; parameters of the other rule are refused.
-    pub fn to_model(
-        &self,
-        base: &str,
-    ) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
-        let f = FollowingSpec {
-            rule: self.rule,
-            desired_speed_kmh: self.desired_speed_kmh,
-            jam_spacing_m: self.jam_spacing_m,
-            time_gap_s: self.time_gap_s,
-            speed_at_capacity_kmh: self.speed_at_capacity_kmh,
-            capacity_veh_per_h: self.capacity_veh_per_h,
-            jam_density_veh_per_km: self.jam_density_veh_per_km,
-            reaction_time_s: self.reaction_time_s,
-            braking_mps2: self.braking_mps2,
-        }
-        .resolve()
-        .map_err(|e| ApiError::from_model_at(base, e))?;
-        let (steady, reaction, braking) = (f.steady, f.reaction_time_s, f.braking_mps2);
-        let used = CarFollowingUsed {
-            rule: f.rule,
-            desired_speed_kmh: f.desired_speed_kmh,
-            jam_spacing_m: steady.jam_spacing_m(),
-            reaction_time_s: reaction,
-            braking_mps2: braking,
-        };
-        Ok((steady, reaction, braking, used))
-    }
+/// The rule, reaction time and braking threshold of `c`, errors below `base`.
+///
+/// # Errors
+/// 422 naming the parameter; parameters of the other rule are refused.
+pub fn car_following(
+    c: &CarFollowingRequest,
+    base: &str,
+) -> Result<(SteadyState, f64, f64, CarFollowingUsed), ApiError> {
+    let f = c.resolve().map_err(|e| ApiError::from_model_at(base, e))?;
+    let used = CarFollowingUsed {
+        rule: f.rule,
+        desired_speed_kmh: f.desired_speed_kmh,
+        jam_spacing_m: f.steady.jam_spacing_m(),
+        reaction_time_s: f.reaction_time_s,
+        braking_mps2: f.braking_mps2,
+    };
+    Ok((f.steady, f.reaction_time_s, f.braking_mps2, used))
 }
 
 /// A vehicle's dynamics on `road` (its grade) with `driver`, resolved as any scenario's,

@@ -105,30 +105,8 @@ pub struct VehicleRequest {
     pub gearing: Option<physics::GearingRequest>,
 }
 
-/// The power factor β of Eq 26.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
-pub enum PowerFactorRequest {
-    /// A constant β in (0, 1] (default 1.0).
-    Constant {
-        /// β.
-        #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
-        #[serde(default = "one")]
-        beta: f64,
-    },
-    /// Eq 27: β rises linearly from `1/u_p` at rest to 1 at `u_p`. Default `u_p` from Eq 28
-    /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
-    Variable {
-        /// `u_p`, km/h, in [1, 500].
-        #[schema(minimum = 1.0, maximum = 500.0)]
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        max_power_speed_kmh: Option<f64>,
-    },
-}
-
-fn one() -> f64 {
-    1.0
-}
+/// The power factor β of Eq 26: the model's input type, its schema `PowerFactorRequest`.
+pub use accel_model::build::PowerFactorInput as PowerFactorRequest;
 
 /// The road.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]

@@ -2,12 +2,12 @@
 //! pointer in the request, once.
 
 use super::{
-    CriterionRequest, GradeRequest, PowerFactorRequest, RoadRequest, ScenarioRequest,
-    SimulationRequest, UntilRequest, VehicleRequest,
+    CriterionRequest, GradeRequest, RoadRequest, ScenarioRequest, SimulationRequest, UntilRequest,
+    VehicleRequest,
 };
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
-use accel_model::build::{PowerFactorInput, VehicleInputs};
+use accel_model::build::VehicleInputs;
 use accel_model::dynamics::driver::{FULL_ACCELERATION, PAPER_DT_S};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
@@ -194,14 +194,7 @@ impl VehicleRequest {
             tractive_axle_fraction: self.tractive_axle_fraction,
             frontal_area_m2: self.frontal_area_m2,
             drag_coefficient: self.drag_coefficient,
-            power_factor: self.power_factor.as_ref().map(|f| match *f {
-                PowerFactorRequest::Constant { beta } => PowerFactorInput::Constant { beta },
-                PowerFactorRequest::Variable {
-                    max_power_speed_kmh,
-                } => PowerFactorInput::Variable {
-                    max_power_speed_kmh,
-                },
-            }),
+            power_factor: self.power_factor,
             specs: self.specs,
             physics: p.map(|p| p.variant),
             cg_height_to_wheelbase: p.and_then(|p| p.cg_height_to_wheelbase),
@@ -212,7 +205,7 @@ impl VehicleRequest {
             fuel: self.fuel,
             transmission: self.transmission,
             turbo: self.turbo,
-            gearing: self.gearing.clone(),
+            gearing: self.gearing.as_ref(),
         }
     }
 

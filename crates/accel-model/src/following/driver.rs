@@ -26,26 +26,74 @@ pub const REACTION_S: f64 = 1.0;
 /// Braking threshold when none is given, m/s².
 pub const BRAKING: f64 = 3.0;
 
-/// A driver's car following as given (each part optional).
+/// The steady-state car-following rule (Eq 1) and the driver's timing. Defaults: Pipes with
+/// a jam spacing of 7 m (a 4.5 m car and 2.5 m at standstill, 143 veh/km), a time gap of
+/// 1.2 s, a desired speed of 50 km/h (an urban street), a reaction time of 1 s and braking
+/// for a slower leader from 3 m/s².
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = CarFollowingRequest))]
 pub struct FollowingSpec {
-    /// The rule (default Pipes).
+    /// `pipes` (Eq 1: spacing `h_j + c_3·u`) or `van_aerde` (spacing
+    /// `c_1 + c_2/(u_f − u) + c_3·u` from free speed, speed at capacity, capacity and jam
+    /// density).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub rule: Option<Rule>,
-    /// Desired speed, km/h.
+    /// Desired (free-flow) speed `u_f`, km/h, in [1, 360] (default 50).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub desired_speed_kmh: Option<f64>,
-    /// Pipes: jam spacing, m.
+    /// Pipes: jam spacing `h_j`, m, front to front, in [2, 50] (default 7).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub jam_spacing_m: Option<f64>,
-    /// Pipes: time gap, s.
+    /// Pipes: time gap `c_3`, s, in [0.1, 10] (default 1.2).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub time_gap_s: Option<f64>,
-    /// Van Aerde: speed at capacity, km/h.
+    /// Van Aerde: speed at capacity, km/h, in [u_f/2, u_f) (default 0.8·u_f).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub speed_at_capacity_kmh: Option<f64>,
-    /// Van Aerde: capacity, veh/h.
+    /// Van Aerde: capacity, veh/h, in [100, 5000] (default 1900).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub capacity_veh_per_h: Option<f64>,
-    /// Van Aerde: jam density, veh/km.
+    /// Van Aerde: jam density, veh/km, in [20, 500] (default 143).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub jam_density_veh_per_km: Option<f64>,
-    /// Reaction time, s.
+    /// Perception–reaction time `T` of Eq 1, s, in [0, 3] (default 1).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub reaction_time_s: Option<f64>,
-    /// Braking threshold, m/s².
+    /// Deceleration at which the driver starts braking for a slower leader (Eq 3–4), m/s²,
+    /// in [0.5, 10] (default 3).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub braking_mps2: Option<f64>,
 }
 
