@@ -308,3 +308,49 @@ async fn every_operation_refuses_an_unknown_query_parameter_naming_it() {
     }
     assert!(tried >= 19, "{tried} operations");
 }
+
+#[test]
+fn every_bound_of_the_table_stands_in_some_form() {
+    // The rule table and the map of where its bounds stand cannot drift apart: a bound no form
+    // takes is a bound no test walks.
+    let mapped = |b: &Bound| {
+        PROPERTIES.iter().any(|(_, p)| p == b)
+            || QUERY.iter().any(|(_, q)| q == b)
+            || COLUMNS.iter().any(|c| c == b)
+    };
+    for b in accel_model::rules::ALL {
+        assert!(mapped(b), "{} is in the rule table but in no form", b.name);
+    }
+}
+
+#[tokio::test]
+async fn an_input_only_the_extended_physics_reads_is_refused_under_the_papers() {
+    let mut tried = 0;
+    for (place, b) in PROPERTIES {
+        if b.reads != accel_model::rules::Reads::Extended {
+            continue;
+        }
+        // A value the bound holds, sent with the paper's physics: refused at the input or at
+        // what holds it (the whole `gearing`), never ignored.
+        let x = if b.low_open {
+            (b.low + b.high) / 2.0
+        } else {
+            b.low
+        };
+        let (mut req, pointer, uri) = json_form(place, x);
+        req["vehicle"]["physics"]["variant"] = json!("paper");
+        let r = post(uri, &req).await;
+        let body: Value = serde_json::from_slice(&r.body).unwrap_or_default();
+        let named = body["errors"].as_array().is_some_and(|e| {
+            e.iter()
+                .filter_map(|e| e["pointer"].as_str())
+                .any(|p| !p.is_empty() && pointer.starts_with(p))
+        });
+        assert!(
+            r.status == 422 && named,
+            "{pointer} = {x} under the paper's physics: {body}"
+        );
+        tried += 1;
+    }
+    assert!(tried >= 10, "{tried} extended-only inputs");
+}
