@@ -154,9 +154,11 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         for vehicle in [entry.vehicle.clone(), heavier] {
             let road = roads[n % roads.len()].clone();
             // Rest, a rolling start, a start above the top speed (the run slows to it), and a
-            // bound of 300 steps that the run to the default criterion does not meet.
+            // bound of 300 steps that the run to the default criterion does not meet; rest
+            // written −0 (the lanes once read it as −∞ of power and stopped the run).
             for (initial_kmh, max_steps) in [
                 (0.0, 100_000),
+                (-0.0, 100_000),
                 (80.0, 100_000),
                 (260.0, 100_000),
                 (0.0, 300),

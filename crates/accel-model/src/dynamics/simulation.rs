@@ -88,7 +88,10 @@ impl Simulation {
         }
         Ok(Self {
             dt_s,
-            initial_speed_mps: kmh_to_mps(initial_speed_kmh),
+            // −0 km/h is rest, as +0 is: the runs read the sign (P/v at v = −0 is −∞, where
+            // the integrator's `v > 0` test takes the friction limit), so it is made +0 here,
+            // where every run's first speed enters.
+            initial_speed_mps: kmh_to_mps(initial_speed_kmh) + 0.0,
             until,
             max_steps,
         })
