@@ -3,6 +3,7 @@
 //! /v1/equilibrium makes it, the equilibrium speed alone, the served answer (JSON, Arrow),
 //! and car following (a 20-vehicle platoon for 60 s, a 20-vehicle queue discharge).
 
+use accel_model::cancel::Cancel;
 use accel_model::dynamics::road::Road;
 use accel_model::dynamics::{
     equilibria, equilibrium, equilibrium_speed_mps, simulate, Driver, EquilibriumCriterion,
@@ -17,12 +18,12 @@ fn model(c: &mut Criterion) {
         .unwrap()
         .vehicle
         .clone();
-    let scenario = Scenario {
-        vehicle: vehicle.clone(),
-        road: Road::flat(),
-        driver: Driver::default(),
-        simulation: Simulation::paper_default(),
-    };
+    let scenario = Scenario::new(
+        vehicle.clone(),
+        Road::flat(),
+        Driver::default(),
+        Simulation::paper_default(),
+    );
     c.bench_function("trajectory/intrepid_flat_equilibrium", |b| {
         b.iter(|| simulate(black_box(&scenario)).unwrap())
     });
@@ -94,9 +95,7 @@ fn served(c: &mut Criterion) {
         },
         ..ScenarioRequest::default()
     };
-    let resolved = req
-        .resolve(&catalogue, Limits { max_steps: 100_000 }, "")
-        .unwrap();
+    let resolved = req.resolve(&catalogue, Limits::new(100_000), "").unwrap();
     let vehicle = VehicleRef::from(&resolved);
     let run = |r: &accel_profiles::http::scenario::Resolved| simulate(&r.scenario).unwrap();
     let mut g = c.benchmark_group("trajectory/computed_and_serialised");
@@ -158,13 +157,14 @@ fn following(c: &mut Criterion) {
                 black_box(&followers),
                 0.1,
                 Until::Steps(600),
+                &Cancel::never(),
             )
             .unwrap()
         })
     });
     let queue: Vec<Follower> = (0..20).map(|_| followers[0].clone()).collect();
     c.bench_function("queue_discharge/20_vehicles", |b| {
-        b.iter(|| discharge(black_box(&queue), 1.0, 0.1, 1_000_000).unwrap())
+        b.iter(|| discharge(black_box(&queue), 1.0, 0.1, 1_000_000, &Cancel::never()).unwrap())
     });
 }
 

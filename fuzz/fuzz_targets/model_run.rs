@@ -106,9 +106,7 @@ fuzz_target!(|data: &[u8]| {
     let catalogue = CATALOGUE.get_or_init(Catalogue::builtin);
     let Ok(resolved) = req.resolve(
         catalogue,
-        Limits {
-            max_steps: MAX_STEPS,
-        },
+        Limits::new(MAX_STEPS),
         "",
     ) else {
         return;

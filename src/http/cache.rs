@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::error::ApiError;
 use super::state::{AppState, Cached, ADMIT_AT_ONCE_BYTES};
-use accel_model::cancel;
+use accel_model::cancel::Cancel;
 
 /// Entity tag of the answer to a canonical request: a body is a pure function of the
 /// request and the service's version, so hashing those (a few hundred bytes) tags it as
@@ -158,7 +158,7 @@ pub enum Hand {
     /// On the blocking pool: work of unknown length (many runs, many vehicles).
     Pool,
     /// On the async worker that holds the request when its run is short (under
-    /// [`cancel::CHECK_EVERY`] steps, a few hundred microseconds with its encoding), else on
+    /// [`CHECK_EVERY`](accel_model::cancel::CHECK_EVERY) steps, a few hundred microseconds with its encoding), else on
     /// the pool, started again there. Short runs so skip two thread wake-ups; measured in
     /// docs/performance.md.
     ShortInline,
@@ -177,7 +177,7 @@ where
     F: Fn(&AppState) -> Result<(Vec<u8>, &'static str), ApiError> + Send + 'static,
 {
     if hand == Hand::ShortInline {
-        match cancel::short_only(|| make(state)) {
+        match make(&state.with_cancel(Cancel::at_first_check())) {
             Err(ApiError::Cancelled) => {
                 metrics::counter!("computations_moved_to_pool_total").increment(1);
             }
@@ -194,14 +194,13 @@ where
         .acquire_owned()
         .await
         .map_err(|e| ApiError::Internal(e.to_string()))?;
-    let worker = state.clone();
     // If this future is dropped (the client went away), the run stops at its next check;
     // the permit goes with the computation, so the bound holds until it has.
     let gone = CancelOnDrop::default();
-    let flag = gone.0.clone();
+    let worker = state.with_cancel(Cancel::from_flag(gone.0.clone()));
     let (body, content_type) = tokio::task::spawn_blocking(move || {
         let _permit = permit;
-        let made = cancel::with_flag(flag, || make(&worker));
+        let made = make(&worker);
         if matches!(made, Err(ApiError::Cancelled)) {
             metrics::counter!("computations_stopped_total").increment(1);
         }

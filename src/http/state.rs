@@ -11,6 +11,7 @@ use bytes::Bytes;
 use super::observe::metrics_handle;
 use super::scenario::Limits;
 use crate::catalogue::Catalogue;
+use accel_model::cancel::Cancel;
 
 /// Settings of the HTTP layer.
 #[derive(Debug, Clone)]
@@ -97,15 +98,20 @@ pub type InFlight =
     std::sync::Mutex<std::collections::HashMap<String, Arc<tokio::sync::OnceCell<Arc<Cached>>>>>;
 
 /// What every handler shares: the catalogue, the response cache, the settings. One
-/// reference-counted pointer (every request clones it: one count, not one per field).
+/// reference-counted pointer (every request clones it: one count, not one per field), and
+/// the cancellation token that the scenarios it resolves carry ([`AppState::with_cancel`]:
+/// a computation's own copy; never cancelled otherwise).
 #[derive(Clone)]
-pub struct AppState(Arc<Shared>);
+pub struct AppState {
+    shared: Arc<Shared>,
+    cancel: Cancel,
+}
 
 impl std::ops::Deref for AppState {
     type Target = Shared;
 
     fn deref(&self) -> &Shared {
-        &self.0
+        &self.shared
     }
 }
 
@@ -144,7 +150,7 @@ impl AppState {
             settings.memory_budget_bytes,
             settings.memory_wait,
         ));
-        Self(Arc::new(Shared {
+        let shared = Arc::new(Shared {
             catalogue: Arc::new(catalogue),
             cache,
             settings: Arc::new(settings),
@@ -156,13 +162,26 @@ impl AppState {
             in_flight: Arc::default(),
             budget,
             seen: moka::sync::Cache::new(16_384),
-        }))
+        });
+        Self {
+            shared,
+            cancel: Cancel::never(),
+        }
     }
 
-    /// Limits put on scenarios.
+    /// The state for one computation, whose runs stop once `cancel` is set.
+    pub fn with_cancel(&self, cancel: Cancel) -> Self {
+        Self {
+            shared: self.shared.clone(),
+            cancel,
+        }
+    }
+
+    /// Limits put on scenarios, with this state's cancellation token.
     pub fn limits(&self) -> Limits {
         Limits {
             max_steps: self.settings.max_steps,
+            cancel: self.cancel.clone(),
         }
     }
 

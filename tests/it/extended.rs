@@ -112,12 +112,7 @@ fn the_mass_factor_divides_the_net_force() {
     let m = 2040.0;
     let v0 = 100.0 / 3.6;
     let sim = Simulation::new(0.1, 100.0, StopCondition::Time { t_s: 0.1 }, 10).unwrap();
-    let scenario = |vehicle: Vehicle| Scenario {
-        vehicle,
-        road: road(0.6),
-        driver: Driver::default(),
-        simulation: sim,
-    };
+    let scenario = |vehicle: Vehicle| Scenario::new(vehicle, road(0.6), Driver::default(), sim);
     let paper = simulate(&scenario(intrepid())).unwrap();
     let ext = simulate(&scenario(with(ExtensionSpec {
         mass_factor_base: 1.1,
@@ -158,12 +153,12 @@ fn the_limiter_sets_the_top_speed() {
     let uf = equilibrium_speed_mps(&v, &road(0.6), 0.0).unwrap();
     assert_relative_eq!(uf, want, max_relative = 1e-9);
     // A run reaches it and stops at the equilibrium (the limiter holds a = 0).
-    let run = simulate(&Scenario {
-        vehicle: v,
-        road: road(0.6),
-        driver: Driver::default(),
-        simulation: Simulation::paper_default(),
-    })
+    let run = simulate(&Scenario::new(
+        v,
+        road(0.6),
+        Driver::default(),
+        Simulation::paper_default(),
+    ))
     .unwrap();
     assert!(
         (run.summary.final_speed_mps - want).abs() < 0.5,
@@ -267,12 +262,12 @@ fn calibration_recovers_a_known_efficiency_from_noisy_runs() {
     let reference = reference_from_observations(&t, &u, None).unwrap();
     let mut spec = intrepid().spec().clone();
     spec.efficiency = 0.80;
-    let base = Scenario {
-        vehicle: Vehicle::new(spec).unwrap(),
-        road: road(0.6),
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 40.0 }, 100_000).unwrap(),
-    };
+    let base = Scenario::new(
+        Vehicle::new(spec).unwrap(),
+        road(0.6),
+        Driver::default(),
+        Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 40.0 }, 100_000).unwrap(),
+    );
     let c = calibrate(
         &base,
         &[Parameter::Efficiency],

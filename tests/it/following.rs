@@ -2,6 +2,7 @@
 //! closed-form steady states, a property of never colliding, and the queue discharge against
 //! field ranges and the HCM's grade rule.
 
+use accel_model::cancel::Cancel;
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
@@ -57,13 +58,21 @@ fn behind_a_far_faster_leader_a_follower_is_the_dynamics_model_exactly() {
     let rule = SteadyState::pipes(7.0, 1.2, 300.0 / 3.6).unwrap();
     let f = follower("dodge-intrepid-1995", smart.clone(), rule, 1.0, 50_000.0);
     let steps = 600;
-    let run = run_platoon(&constant(150.0), 50_000.0, &[f], 0.1, Until::Steps(steps)).unwrap();
-    let free = simulate(&Scenario {
-        vehicle: vehicle("dodge-intrepid-1995"),
-        road: smart,
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 60.0 }, 100_000).unwrap(),
-    })
+    let run = run_platoon(
+        &constant(150.0),
+        50_000.0,
+        &[f],
+        0.1,
+        Until::Steps(steps),
+        &Cancel::never(),
+    )
+    .unwrap();
+    let free = simulate(&Scenario::new(
+        vehicle("dodge-intrepid-1995"),
+        smart,
+        Driver::default(),
+        Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 60.0 }, 100_000).unwrap(),
+    ))
     .unwrap();
     let me = &run.tracks[1];
     assert_eq!(run.t_s, free.trajectory.t_s);
@@ -80,7 +89,15 @@ fn behind_a_slow_leader_the_spacing_settles_at_the_rules_steady_state() {
     let van_aerde = SteadyState::van_aerde(100.0 / 3.6, 80.0 / 3.6, 2000.0, 140.0).unwrap();
     for rule in [pipes, van_aerde] {
         let f = follower("honda-accord-1998", road(0.0), rule, 1.0, 200.0);
-        let run = run_platoon(&constant(u_lead), 200.0, &[f], 0.1, Until::Steps(3000)).unwrap();
+        let run = run_platoon(
+            &constant(u_lead),
+            200.0,
+            &[f],
+            0.1,
+            Until::Steps(3000),
+            &Cancel::never(),
+        )
+        .unwrap();
         let (lead, me) = (&run.tracks[0], &run.tracks[1]);
         let spacing = lead.x_m.last().unwrap() - me.x_m.last().unwrap();
         // Closed form: Pipes h_j + c_3·u; Van Aerde c_1 + c_2/(u_f − u) + c_3·u.
@@ -114,7 +131,7 @@ fn when_the_leader_brakes_hard_collision_avoidance_binds() {
     );
     f.initial_speed_mps = v;
     f.seen_spacing_m = rule.spacing_at(v);
-    let run = run_platoon(&leader, 0.0, &[f], 0.1, Until::Steps(700)).unwrap();
+    let run = run_platoon(&leader, 0.0, &[f], 0.1, Until::Steps(700), &Cancel::never()).unwrap();
     let me = &run.tracks[1];
     let braking: Vec<Constraint> = (400..430).map(|k| me.constraint[k]).collect();
     assert!(braking.contains(&Constraint::Collision), "{braking:?}");
@@ -154,7 +171,7 @@ proptest! {
             .iter()
             .map(|id| follower(id, road(grade), rule, reaction, hj))
             .collect();
-        let run = run_platoon(&leader, 0.0, &followers, 0.1, Until::Steps(1500)).unwrap();
+        let run = run_platoon(&leader, 0.0, &followers, 0.1, Until::Steps(1500), &Cancel::never()).unwrap();
         for pair in run.tracks.windows(2) {
             for k in 0..run.t_s.len() {
                 prop_assert!(pair[0].x_m[k] - pair[1].x_m[k] >= hj - 1e-9);
@@ -167,7 +184,7 @@ proptest! {
 fn queue(id: &str, grade: f64, n: usize) -> Discharge {
     let rule = SteadyState::pipes(7.0, 1.2, 50.0 / 3.6).unwrap();
     let f = follower(id, road(grade), rule, 1.0, 7.0);
-    discharge(&vec![f; n], 1.0, 0.1, 100_000).unwrap()
+    discharge(&vec![f; n], 1.0, 0.1, 100_000, &Cancel::never()).unwrap()
 }
 
 #[test]
@@ -176,7 +193,7 @@ fn a_queue_whose_first_vehicle_stands_at_the_line_crosses_it_at_once() {
     // crossing's interpolation reading the row before the first, a panic).
     let rule = SteadyState::pipes(7.0, 1.2, 50.0 / 3.6).unwrap();
     let f = follower("honda-accord-1998", road(0.0), rule, 1.0, 7.0);
-    let d = discharge(&vec![f; 8], 0.0, 0.1, 100_000).unwrap();
+    let d = discharge(&vec![f; 8], 0.0, 0.1, 100_000, &Cancel::never()).unwrap();
     assert_eq!(d.crossing_s[0], 0.0);
     assert_eq!(d.headways_s[0], 0.0);
     // The rest cross later, one after the other.

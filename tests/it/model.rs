@@ -28,12 +28,12 @@ fn road(grade: GradeProfile, ch: f64) -> Road {
 }
 
 fn scenario(v: Vehicle, road: Road, until: StopCondition) -> Scenario {
-    Scenario {
-        vehicle: v,
+    Scenario::new(
+        v,
         road,
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, until, 1_000_000).unwrap(),
-    }
+        Driver::default(),
+        Simulation::new(0.1, 0.0, until, 1_000_000).unwrap(),
+    )
 }
 
 fn to_equilibrium() -> StopCondition {
@@ -164,13 +164,12 @@ fn searle_identity_with_the_dynamics_model() {
     let (_, u_exact, _) = searle.at(30.0);
     let mut errors = Vec::new();
     for dt in [0.1, 0.01, 0.001] {
-        let run = simulate(&Scenario {
-            vehicle: v.clone(),
-            road: r.clone(),
-            driver: Driver::default(),
-            simulation: Simulation::new(dt, 18.0, StopCondition::Time { t_s: 30.0 }, 1_000_000)
-                .unwrap(),
-        })
+        let run = simulate(&Scenario::new(
+            v.clone(),
+            r.clone(),
+            Driver::default(),
+            Simulation::new(dt, 18.0, StopCondition::Time { t_s: 30.0 }, 1_000_000).unwrap(),
+        ))
         .unwrap();
         assert!(run.trajectory.limit.iter().all(|l| *l == Limit::Power));
         errors.push((run.trajectory.speed_mps.last().unwrap() - u_exact).abs());
@@ -201,13 +200,12 @@ fn smoothing_delays_the_start_and_is_step_independent() {
     // the speed at 10 s agrees with the Δt = 0.1 run to first order in Δt.
     let v = vehicle("dodge-intrepid-1995");
     let run = |dt: f64| {
-        simulate(&Scenario {
-            vehicle: v.clone(),
-            road: Road::flat(),
-            driver: Driver::new(1.0, Some(0.08)).unwrap(),
-            simulation: Simulation::new(dt, 0.0, StopCondition::Time { t_s: 10.0 }, 1_000_000)
-                .unwrap(),
-        })
+        simulate(&Scenario::new(
+            v.clone(),
+            Road::flat(),
+            Driver::new(1.0, Some(0.08)).unwrap(),
+            Simulation::new(dt, 0.0, StopCondition::Time { t_s: 10.0 }, 1_000_000).unwrap(),
+        ))
         .unwrap()
     };
     let (a, b) = (run(0.1), run(0.05));
@@ -264,13 +262,12 @@ fn unreachable_speed_is_an_error_not_a_loop() {
 fn step_bound_is_enforced() {
     let s = Simulation::new(0.001, 0.0, StopCondition::Time { t_s: 2000.0 }, 1_000_000);
     assert!(matches!(s, Err(ModelError::StepLimit { .. })));
-    let sc = Scenario {
-        vehicle: vehicle("geo-metro-1996"),
-        road: Road::flat(),
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, StopCondition::Distance { x_m: 1.0e6 }, 1000)
-            .unwrap(),
-    };
+    let sc = Scenario::new(
+        vehicle("geo-metro-1996"),
+        Road::flat(),
+        Driver::default(),
+        Simulation::new(0.1, 0.0, StopCondition::Distance { x_m: 1.0e6 }, 1000).unwrap(),
+    );
     assert!(matches!(
         simulate(&sc),
         Err(ModelError::StepLimit { limit: 1000, .. })
@@ -382,7 +379,7 @@ proptest! {
             _ => StopCondition::Equilibrium(EquilibriumCriterion::FractionOfSpeed { fraction: (until / 1.0e4).min(0.999) }),
         };
         let Ok(sim) = Simulation::new(dt, u0, cond, 20_000) else { return Ok(()) };
-        let s = Scenario { vehicle: v, road: r, driver: Driver::new(gamma, alpha).unwrap(), simulation: sim };
+        let s = Scenario::new(v, r, Driver::new(gamma, alpha).unwrap(), sim);
         if let Ok(run) = simulate(&s) {
             let t = &run.trajectory;
             prop_assert!(t.len() <= 20_001);

@@ -36,12 +36,7 @@ fn scenario(
     road: Road,
     sim: Simulation,
 ) -> Scenario {
-    Scenario {
-        vehicle,
-        road,
-        driver: Driver::default(),
-        simulation: sim,
-    }
+    Scenario::new(vehicle, road, Driver::default(), sim)
 }
 
 #[test]
@@ -214,12 +209,23 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         .unwrap();
         scenarios.push((s, criteria[0]));
     }
-    let items: Vec<_> = scenarios.iter().map(|(s, c)| (s, *c)).collect();
-    let short = accel_model::cancel::short_only(|| equilibria(&items));
-    for ((s, c), got) in items.iter().zip(&short) {
-        let one = accel_model::cancel::short_only(|| equilibrium(s, *c));
-        assert_eq!(got, &one);
+    // Each scenario with a token set from the start: a run looks at its own, alone or in
+    // the lanes, and stops at its first look.
+    let set: Vec<_> = scenarios
+        .iter()
+        .map(|(s, c)| {
+            let s = s
+                .clone()
+                .with_cancel(accel_model::cancel::Cancel::at_first_check());
+            (s, *c)
+        })
+        .collect();
+    let short_items: Vec<_> = set.iter().map(|(s, c)| (s, *c)).collect();
+    let short = equilibria(&short_items);
+    for ((s, c), got) in short_items.iter().zip(&short) {
+        assert_eq!(got, &equilibrium(s, *c));
     }
+    let items: Vec<_> = scenarios.iter().map(|(s, c)| (s, *c)).collect();
     assert_eq!(
         short
             .iter()

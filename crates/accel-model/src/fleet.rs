@@ -53,12 +53,7 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
         StopCondition::Speed { speed_kmh: target },
         max_steps,
     )?;
-    let scenario = Scenario {
-        vehicle: vehicle.clone(),
-        road: road.clone(),
-        driver: Driver::default(),
-        simulation,
-    };
+    let scenario = Scenario::new(vehicle.clone(), road.clone(), Driver::default(), simulation);
     let speeds = [kmh_to_mps(MPH60_KMH)];
     // On a road of one grade (the fleet's flat road) the run's u_f is this one: solved once.
     let (summary, tally) = if road.grade().end_grade() == start_grade {

@@ -235,12 +235,12 @@ mod tests {
         // Each sample equals the acceleration the integrator applies at that speed (γ = 1).
         let road = Road::new(RoadSpec::with_grade(GradeProfile::Constant(0.03))).unwrap();
         let p = accel_profile(&intrepid(), &road, 0.03, 0.5).unwrap();
-        let run = simulate(&Scenario {
-            vehicle: intrepid(),
-            road: road.clone(),
-            driver: Driver::default(),
-            simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 1.0 }, 1000).unwrap(),
-        })
+        let run = simulate(&Scenario::new(
+            intrepid(),
+            road.clone(),
+            Driver::default(),
+            Simulation::new(0.1, 0.0, StopCondition::Time { t_s: 1.0 }, 1000).unwrap(),
+        ))
         .unwrap();
         assert_relative_eq!(
             p.accel_mps2[0],
@@ -307,18 +307,12 @@ mod tests {
         // 100 km/h when the integrator's run does (to the profile's linear interpolation).
         let v = intrepid();
         let p = accel_profile(&v, &Road::flat(), 0.0, 0.1).unwrap();
-        let run = simulate(&Scenario {
-            vehicle: v,
-            road: Road::flat(),
-            driver: Driver::default(),
-            simulation: Simulation::new(
-                0.1,
-                0.0,
-                StopCondition::Speed { speed_kmh: 100.0 },
-                100_000,
-            )
-            .unwrap(),
-        })
+        let run = simulate(&Scenario::new(
+            v,
+            Road::flat(),
+            Driver::default(),
+            Simulation::new(0.1, 0.0, StopCondition::Speed { speed_kmh: 100.0 }, 100_000).unwrap(),
+        ))
         .unwrap();
         let (t_model, _) = run.summary.to_100_kmh.unwrap();
         let t_profile = p.time_to_speed(100.0 / 3.6, 0.1).unwrap();

@@ -10,7 +10,7 @@ use crate::http::error::ApiError;
 use crate::http::extract::from_value;
 use crate::http::scenario::ScenarioRequest;
 use crate::http::state::AppState;
-use accel_model::cancel;
+use accel_model::cancel::Cancel;
 
 /// Which endpoint's own code answers a call, from its query.
 enum Kind {
@@ -92,6 +92,7 @@ impl Direct {
         speeds: &[f64],
         decimals: Option<u8>,
     ) -> Result<(Vec<u8>, &'static str), ApiError> {
-        cancel::short_only(|| trajectories::summary_answer(state, req, speeds, decimals))
+        let state = state.with_cancel(Cancel::at_first_check());
+        trajectories::summary_answer(&state, req, speeds, decimals)
     }
 }

@@ -35,7 +35,7 @@ pub(crate) mod testing {
             ..ScenarioRequest::default()
         };
         let resolved = req
-            .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+            .resolve(&Catalogue::builtin(), Limits::new(100_000), "")
             .unwrap();
         (
             VehicleRef::from(&resolved),

@@ -33,7 +33,7 @@ use crate::http::error::{ApiError, FieldError};
 use crate::http::extract::{parse_json, NoQuery};
 use crate::http::responses::Streamed;
 use crate::http::state::AppState;
-use accel_model::cancel;
+use accel_model::cancel::Cancel;
 use accel_model::dynamics::equilibria;
 
 /// The router items are sent to: every endpoint but this one.
@@ -235,6 +235,9 @@ async fn answer_chunk(
     chunk: Vec<(usize, Result<Read, ApiError>)>,
 ) -> Bytes {
     let limit = state.settings.body_limit;
+    // Short runs only, as a single request answers them on its worker: a long one stops at
+    // its first check, and the call is routed (to the blocking pool).
+    let short = state.with_cancel(Cancel::at_first_check());
     let mut slots = Vec::with_capacity(chunk.len());
     let mut runs = Vec::new();
     for (i, item) in chunk {
@@ -254,7 +257,7 @@ async fn answer_chunk(
             }
         };
         let slot = match Direct::of(&call, limit) {
-            Some(Direct::Equilibrium(req)) => match equilibrium::prepare(&state, &req) {
+            Some(Direct::Equilibrium(req)) => match equilibrium::prepare(&short, &req) {
                 Ok(run) => {
                     runs.push(run);
                     Slot::Equilibrium(call, runs.len() - 1)
@@ -271,9 +274,8 @@ async fn answer_chunk(
         };
         slots.push(slot);
     }
-    // Short runs only, as a single request answers them on its worker.
     let scenarios: Vec<_> = runs.iter().map(|(r, c)| (&r.scenario, *c)).collect();
-    let equilibria = cancel::short_only(|| equilibria(&scenarios));
+    let equilibria = equilibria(&scenarios);
     let mut out = BytesMut::new();
     let mut direct = 0;
     let mut renderer = equilibrium::Renderer::default();

@@ -166,7 +166,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
             desired_speed_kmh,
         } => {
             let (d, r) = dynamics_of(
-                catalogue, limits, vehicle, &req.road, None, driver, "/leader",
+                catalogue, &limits, vehicle, &req.road, None, driver, "/leader",
             )?;
             let u = desired("/leader/desired_speed_kmh", *desired_speed_kmh)?;
             (
@@ -186,7 +186,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
                 let t = check_in("/leader/until_s", *t, 0.0, 3600.0)?;
                 let (d, r) = dynamics_of(
                     catalogue,
-                    limits,
+                    &limits,
                     v,
                     &req.road,
                     None,
@@ -243,7 +243,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
     for (i, f) in req.followers.iter().enumerate() {
         let base = format!("/followers/{i}");
         let (d, r) = dynamics_of(
-            catalogue, limits, &f.vehicle, &req.road, None, &f.driver, &base,
+            catalogue, &limits, &f.vehicle, &req.road, None, &f.driver, &base,
         )?;
         let (rule, reaction, braking, used) =
             car_following(&f.car_following, &format!("{base}/car_following"))?;
@@ -270,7 +270,14 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
         ));
         refs.push((VehicleRef::from(&r), used));
     }
-    let run = run_platoon(&leader, 0.0, &followers, dt, Until::Steps(steps))?;
+    let run = run_platoon(
+        &leader,
+        0.0,
+        &followers,
+        dt,
+        Until::Steps(steps),
+        &limits.cancel,
+    )?;
     let mut out = Vec::with_capacity(vehicles);
     for (j, track) in run.tracks.iter().enumerate() {
         let (vehicle, car_following, by) = if j == 0 {

@@ -148,7 +148,7 @@ fn queue(
             // A vehicle's pointer: /vehicle for the identical queue, /vehicles/i for a mixed one.
             let (d, r) = dynamics_of(
                 &state.catalogue,
-                state.limits(),
+                &state.limits(),
                 v,
                 &req.road,
                 Some(grade.clone()),
@@ -173,13 +173,18 @@ fn queue(
                 0.0,
             ));
         }
-        let d = discharge(&queue, setback, dt, max_steps).map_err(|e| match e {
-            accel_model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
-                detail: format!("{e} (on {g} %: a vehicle that cannot climb it never crosses)"),
-                pointer: format!("/grades_percent/{gi}"),
-            },
-            other => ApiError::from_model_at("", other),
-        })?;
+        let d =
+            discharge(&queue, setback, dt, max_steps, &state.limits().cancel).map_err(
+                |e| match e {
+                    accel_model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
+                        detail: format!(
+                            "{e} (on {g} %: a vehicle that cannot climb it never crosses)"
+                        ),
+                        pointer: format!("/grades_percent/{gi}"),
+                    },
+                    other => ApiError::from_model_at("", other),
+                },
+            )?;
         results.push(QueueResult {
             grade_percent: g,
             crossing_speeds_kmh: d

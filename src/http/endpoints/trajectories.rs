@@ -367,7 +367,7 @@ mod tests {
             },
             ..ScenarioRequest::default()
         }
-        .resolve(&Catalogue::builtin(), Limits { max_steps: 100_000 }, "")
+        .resolve(&Catalogue::builtin(), Limits::new(100_000), "")
         .unwrap();
         let run = simulate(&resolved.scenario).unwrap();
         let typed = respond(&VehicleRef::from(&resolved), &run, None, None);

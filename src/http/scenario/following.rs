@@ -54,7 +54,7 @@ pub fn car_following(
 /// 422 or 404 as for a scenario.
 pub fn dynamics_of(
     catalogue: &Catalogue,
-    limits: Limits,
+    limits: &Limits,
     vehicle: &VehicleRequest,
     road: &RoadRequest,
     grade: Option<GradeRequest>,
@@ -76,15 +76,17 @@ pub fn dynamics_of(
         driver: driver.clone(),
         simulation: Default::default(),
     };
-    let resolved = scenario.resolve(catalogue, limits, "").map_err(|e| {
-        e.map_pointers(|ptr| {
-            if ptr.starts_with("/vehicle") || ptr.starts_with("/driver") {
-                format!("{base}{ptr}")
-            } else {
-                ptr.to_owned()
-            }
-        })
-    })?;
+    let resolved = scenario
+        .resolve(catalogue, limits.clone(), "")
+        .map_err(|e| {
+            e.map_pointers(|ptr| {
+                if ptr.starts_with("/vehicle") || ptr.starts_with("/driver") {
+                    format!("{base}{ptr}")
+                } else {
+                    ptr.to_owned()
+                }
+            })
+        })?;
     Ok((Dynamics::of(&resolved.scenario), resolved))
 }
 

@@ -8,6 +8,7 @@ use super::{
 use crate::catalogue::Catalogue;
 use crate::http::error::{ApiError, FieldError};
 use accel_model::build::VehicleInputs;
+use accel_model::cancel::Cancel;
 use accel_model::dynamics::driver::{FULL_ACCELERATION, PAPER_DT_S};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{
@@ -91,10 +92,22 @@ fn below(base: &str, path: &'static str) -> std::borrow::Cow<'static, str> {
 }
 
 /// Limits the HTTP layer puts on scenarios.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Limits {
     /// Most integration steps of one run.
     pub max_steps: usize,
+    /// Whether the client still waits: the resolved scenarios carry it.
+    pub cancel: Cancel,
+}
+
+impl Limits {
+    /// At most `max_steps` steps a run, never cancelled.
+    pub fn new(max_steps: usize) -> Self {
+        Self {
+            max_steps,
+            cancel: Cancel::never(),
+        }
+    }
 }
 
 impl ScenarioRequest {
@@ -131,7 +144,7 @@ impl ScenarioRequest {
         .ok();
         let simulation = match self
             .simulation
-            .to_model(limits, &below(base, "/simulation"))
+            .to_model(&limits, &below(base, "/simulation"))
         {
             Ok(s) => Some(s),
             Err(SimulationError::Steps(e)) => return Err(e),
@@ -147,12 +160,8 @@ impl ScenarioRequest {
                 let mut estimated = v.estimated;
                 estimated.extend(road_estimate);
                 Ok(Resolved {
-                    scenario: Scenario {
-                        vehicle: v.vehicle,
-                        road,
-                        driver,
-                        simulation,
-                    },
+                    scenario: Scenario::new(v.vehicle, road, driver, simulation)
+                        .with_cancel(limits.cancel.clone()),
                     vehicle_id: v.id,
                     vehicle_name: v.name,
                     physics: v.physics,
@@ -317,7 +326,7 @@ enum SimulationError {
 }
 
 impl SimulationRequest {
-    fn to_model(&self, limits: Limits, base: &str) -> Result<Simulation, SimulationError> {
+    fn to_model(&self, limits: &Limits, base: &str) -> Result<Simulation, SimulationError> {
         let until = match &self.until {
             None => StopCondition::Equilibrium(EquilibriumCriterion::default()),
             Some(UntilRequest::TimeS(t)) => StopCondition::Time { t_s: *t },

@@ -25,12 +25,12 @@ pub fn road(mu: f64) -> Road {
 }
 
 pub fn run_for(vehicle: Vehicle, road: Road, t_s: f64) -> Run {
-    simulate(&Scenario {
+    simulate(&Scenario::new(
         vehicle,
         road,
-        driver: Driver::default(),
-        simulation: Simulation::new(0.1, 0.0, StopCondition::Time { t_s }, 100_000).unwrap(),
-    })
+        Driver::default(),
+        Simulation::new(0.1, 0.0, StopCondition::Time { t_s }, 100_000).unwrap(),
+    ))
     .unwrap()
 }
 

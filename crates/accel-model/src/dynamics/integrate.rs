@@ -13,7 +13,7 @@ use super::simulation::{steps_for_time, Simulation, StopCondition};
 use super::step::step;
 use super::tally::{Tally, WithColumns};
 use super::vehicle::Vehicle;
-use crate::cancel;
+use crate::cancel::Cancel;
 use crate::error::ModelError;
 use crate::units::{kmh_to_mps, mps_to_kmh};
 
@@ -28,6 +28,26 @@ pub struct Scenario {
     pub driver: Driver,
     /// The integration.
     pub simulation: Simulation,
+    /// Whether the caller still waits: every run of this scenario looks now and then.
+    pub cancel: Cancel,
+}
+
+impl Scenario {
+    /// The scenario, never cancelled ([`Scenario::with_cancel`] gives it a token).
+    pub fn new(vehicle: Vehicle, road: Road, driver: Driver, simulation: Simulation) -> Self {
+        Self {
+            vehicle,
+            road,
+            driver,
+            simulation,
+            cancel: Cancel::never(),
+        }
+    }
+
+    /// The scenario, its runs stopped at their next look once `cancel` is set.
+    pub fn with_cancel(self, cancel: Cancel) -> Self {
+        Self { cancel, ..self }
+    }
 }
 
 /// Where the run's own errors point, from the scenario's root.
@@ -52,8 +72,8 @@ const UNTIL_EQUILIBRIUM: &str = "simulation/until/equilibrium";
 /// let vehicle = Vehicle::new(VehicleSpec { power_kw: 120.1, efficiency: 0.68, mass_kg: 2040.0,
 ///     tractive_axle_fraction: 0.535, frontal_area_m2: 2.3, drag_coefficient: 0.31,
 ///     power_factor: PowerFactor::FULL }).unwrap();
-/// let run = simulate(&Scenario { vehicle, road: Road::flat(), driver: Driver::default(),
-///     simulation: Simulation::paper_default() }).unwrap();
+/// let run = simulate(&Scenario::new(vehicle, Road::flat(), Driver::default(),
+///     Simulation::paper_default())).unwrap();
 /// assert_eq!(run.summary.stop, StopReason::Equilibrium);
 /// assert!(run.summary.final_speed_mps * 3.6 > 190.0);
 /// ```
@@ -165,6 +185,7 @@ fn run_into<R: Record>(
         alpha,
         initial_speed_mps: sim.initial_speed_mps(),
         max_steps: sim.max_steps(),
+        cancel: &s.cancel,
     };
     let until = Until {
         condition: sim.until(),
@@ -300,6 +321,7 @@ struct Steps<'a> {
     alpha: Option<f64>,
     initial_speed_mps: f64,
     max_steps: usize,
+    cancel: &'a Cancel,
 }
 
 impl Steps<'_> {
@@ -323,7 +345,7 @@ impl Steps<'_> {
             _ => None,
         };
         for k in 0..=self.max_steps {
-            if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
+            if self.cancel.stops_at(k) {
                 return Err(ModelError::Cancelled);
             }
             // Only a record of every row and the shifts read each step's time.

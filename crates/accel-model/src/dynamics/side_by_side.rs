@@ -172,7 +172,7 @@ pub fn equilibria(
             if round == lanes.due[i] {
                 if k > f.max_steps {
                     end = Some(Err(step_limit(f.max_steps)));
-                } else if cancel::is_cancelled() {
+                } else if starts[n].2.scenario.cancel.is_cancelled() {
                     end = Some(Err(ModelError::Cancelled));
                 }
                 lanes.due[i] = lanes.begun[i] + next_check(k, f.max_steps);

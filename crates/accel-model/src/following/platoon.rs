@@ -29,7 +29,7 @@
 //! the leader far ahead and faster, only the cap binds and a follower's run is the dynamics
 //! model's run exactly.
 
-use crate::cancel;
+use crate::cancel::Cancel;
 use crate::dynamics::extended::steady_traction;
 use crate::dynamics::forces::forces;
 use crate::dynamics::road::Road;
@@ -239,13 +239,15 @@ fn profile_speed(t_s: &[f64], v: &[f64], t: f64) -> f64 {
 /// Runs the platoon from `leader_x_m` (the leader's front at `t = 0`), stepping `dt`.
 ///
 /// # Errors
-/// [`ModelError::Cancelled`] if the caller went away (see [`cancel`]).
+/// [`ModelError::Cancelled`] once `cancel` is set (it is looked at every
+/// [`CHECK_EVERY`](crate::cancel::CHECK_EVERY) steps).
 pub fn run_platoon(
     leader: &Leader,
     leader_x_m: f64,
     followers: &[Follower],
     dt: f64,
     until: Until,
+    cancel: &Cancel,
 ) -> Result<PlatoonRun, ModelError> {
     let n = followers.len() + 1;
     let max_steps = match until {
@@ -290,7 +292,7 @@ pub fn run_platoon(
     let mut constraints = vec![Constraint::Leader; n];
     let mut t = 0.0_f64;
     for k in 0..=max_steps {
-        if k % cancel::CHECK_EVERY == cancel::CHECK_EVERY - 1 && cancel::is_cancelled() {
+        if cancel.stops_at(k) {
             return Err(ModelError::Cancelled);
         }
         // The leader's next state (Eq 24–25 when it moves under its dynamics).

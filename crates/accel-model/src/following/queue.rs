@@ -5,6 +5,7 @@
 //! headway from position 5 on; the start-up lost time is `Σ_{i=1..4} (h_i − h_s)`; the
 //! saturation flow is `3600/h_s` veh/h.
 
+use crate::cancel::Cancel;
 use crate::error::ModelError;
 
 use super::platoon::{run_platoon, Follower, Leader, Until};
@@ -35,12 +36,14 @@ pub struct Discharge {
 ///
 /// # Errors
 /// [`ModelError::StepLimit`] when some vehicle has not crossed within `max_steps`;
-/// [`ModelError::Invalid`] for fewer than six vehicles (no saturation headway).
+/// [`ModelError::Invalid`] for fewer than six vehicles (no saturation headway);
+/// [`ModelError::Cancelled`] once `cancel` is set.
 pub fn discharge(
     queue: &[Follower],
     setback_m: f64,
     dt: f64,
     max_steps: usize,
+    cancel: &Cancel,
 ) -> Result<Discharge, ModelError> {
     if queue.len() <= START_UP_POSITIONS + 1 {
         return Err(ModelError::invalid(
@@ -68,6 +71,7 @@ pub fn discharge(
             x_m: 0.0,
             max_steps,
         },
+        cancel,
     )?;
     let mut crossing_s = Vec::with_capacity(queue.len());
     let mut crossing_speed_mps = Vec::with_capacity(queue.len());
