@@ -1,72 +1,18 @@
-//! The catalogue: the 13 test vehicles of the paper's Table 1 (§8), one JSON file each under
-//! `vehicles/`, built into the binary and validated when loaded.
+//! The catalogue: the 13 test vehicles of the paper's Table 1 (§8), the physics crate's
+//! [`accel_model::table1`], or the vehicle files of a folder, validated when loaded.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-
-/// The built-in files, `(file name, contents)`.
-const BUILTIN: [(&str, &str); 13] = [
-    (
-        "geo-metro-1996.json",
-        include_str!("../vehicles/geo-metro-1996.json"),
-    ),
-    (
-        "acura-integra-1995.json",
-        include_str!("../vehicles/acura-integra-1995.json"),
-    ),
-    (
-        "saturn-sl-1995.json",
-        include_str!("../vehicles/saturn-sl-1995.json"),
-    ),
-    (
-        "mazda-protege-2001.json",
-        include_str!("../vehicles/mazda-protege-2001.json"),
-    ),
-    (
-        "plymouth-neon-2001.json",
-        include_str!("../vehicles/plymouth-neon-2001.json"),
-    ),
-    (
-        "ford-taurus-1998.json",
-        include_str!("../vehicles/ford-taurus-1998.json"),
-    ),
-    (
-        "honda-accord-1998.json",
-        include_str!("../vehicles/honda-accord-1998.json"),
-    ),
-    (
-        "bmw-740i-1995.json",
-        include_str!("../vehicles/bmw-740i-1995.json"),
-    ),
-    (
-        "dodge-intrepid-1995.json",
-        include_str!("../vehicles/dodge-intrepid-1995.json"),
-    ),
-    (
-        "ford-crown-victoria-1999.json",
-        include_str!("../vehicles/ford-crown-victoria-1999.json"),
-    ),
-    (
-        "ford-windstar-1998.json",
-        include_str!("../vehicles/ford-windstar-1998.json"),
-    ),
-    (
-        "chevrolet-s10-1995.json",
-        include_str!("../vehicles/chevrolet-s10-1995.json"),
-    ),
-    (
-        "chevrolet-blazer-1995.json",
-        include_str!("../vehicles/chevrolet-blazer-1995.json"),
-    ),
-];
+use accel_model::table1::{self, Row, TABLE_1};
 
 /// Most vehicle files read from a folder.
 pub const MAX_FILES: usize = 10_000;
 
-/// One vehicle file, as stored under `vehicles/`.
+/// One vehicle file, as read from a folder (`--vehicles`); a built-in vehicle's is its row of
+/// Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleFile {
@@ -104,6 +50,33 @@ pub struct VehicleFile {
     pub notes: Vec<String>,
 }
 
+impl From<&Row> for VehicleFile {
+    fn from(r: &Row) -> Self {
+        Self {
+            id: r.id.into(),
+            name: r.name.into(),
+            make: r.make.into(),
+            model: r.model.into(),
+            year: r.year,
+            epa_class: r.epa_class.into(),
+            epa_class_inferred: true,
+            power_hp: r.power_hp,
+            power_kw: r.power_kw,
+            efficiency: r.efficiency,
+            mass_kg: r.mass_kg,
+            tractive_axle_fraction: r.tractive_axle_fraction,
+            frontal_area_m2: r.frontal_area_m2,
+            drag_coefficient: r.drag_coefficient,
+            source: table1::SOURCE.into(),
+            notes: table1::NOTES
+                .iter()
+                .chain(&r.remark)
+                .map(|n| (*n).into())
+                .collect(),
+        }
+    }
+}
+
 /// A catalogue vehicle: its file and the validated model vehicle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Entry {
@@ -132,17 +105,17 @@ pub struct Catalogue {
 }
 
 impl Catalogue {
-    /// The 13 vehicles of Table 1, built into the binary.
-    ///
-    /// # Panics
-    /// Never for the shipped files: a test loads them.
+    /// The 13 vehicles of Table 1 ([`accel_model::table1`]), in the table's order.
     pub fn builtin() -> Self {
-        Self::from_files(
-            BUILTIN
+        Self {
+            entries: TABLE_1
                 .iter()
-                .map(|(n, c)| ((*n).to_owned(), (*c).to_owned())),
-        )
-        .expect("the built-in catalogue is valid (tested)")
+                .map(|row| Entry {
+                    file: VehicleFile::from(row),
+                    vehicle: row.vehicle(),
+                })
+                .collect(),
+        }
     }
 
     /// Every `*.json` file of `dir`, in name order.
@@ -247,6 +220,11 @@ impl Catalogue {
 mod tests {
     use super::*;
 
+    /// A built-in vehicle as a file of a folder.
+    fn file_text(n: usize) -> String {
+        serde_json::to_string_pretty(&Catalogue::builtin().entries()[n].file).unwrap()
+    }
+
     #[test]
     fn builtin_holds_the_13_vehicles_of_table_1_under_their_ids() {
         let c = Catalogue::builtin();
@@ -270,55 +248,23 @@ mod tests {
                 "chevrolet-blazer-1995",
             ]
         );
-        // Every file in vehicles/ is built in.
-        let on_disk = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles"))
-            .unwrap()
-            .count();
-        assert_eq!(on_disk, BUILTIN.len());
+        let s10 = &c.vehicle("chevrolet-s10-1995").unwrap().file;
+        assert_eq!(s10.notes.len(), 4, "the three of every row and its own");
+        assert!(s10.notes[3].contains("195 hp"));
     }
 
     #[test]
-    fn rows_are_as_printed() {
-        let c = Catalogue::builtin();
-        let s10 = &c.vehicle("chevrolet-s10-1995").unwrap().file;
-        assert_eq!(
-            (s10.power_hp, s10.power_kw, s10.mass_kg),
-            (155.0, 145.47, 1930.0)
-        );
-        assert!(s10.notes.iter().any(|n| n.contains("195 hp")));
-        let i = &c.vehicle("dodge-intrepid-1995").unwrap().file;
-        assert_eq!(
-            (
-                i.power_kw,
-                i.efficiency,
-                i.mass_kg,
-                i.tractive_axle_fraction,
-                i.frontal_area_m2,
-                i.drag_coefficient
-            ),
-            (120.1, 0.68, 2040.0, 0.535, 2.30, 0.31)
-        );
-        // Power in kW is hp × 0.746 (the paper's factor) to the printed precision, but for
-        // the S-10 row.
-        for e in c
-            .entries()
-            .iter()
-            .filter(|e| e.file.id != "chevrolet-s10-1995")
-        {
-            assert!(
-                (e.file.power_hp * 0.746 - e.file.power_kw).abs() < 0.2,
-                "{}",
-                e.file.id
-            );
-        }
+    fn the_built_in_vehicles_written_as_files_read_back_as_the_built_in_catalogue() {
+        let files = (0..TABLE_1.len()).map(|n| (format!("{n}.json"), file_text(n)));
+        assert_eq!(Catalogue::from_files(files).unwrap(), Catalogue::builtin());
     }
 
     #[test]
     fn bad_files_name_the_file_and_the_field() {
-        let good = BUILTIN[0].1.to_owned();
+        let good = file_text(0);
         let e = Catalogue::from_files([(
             "a.json".to_owned(),
-            good.replace("\"mass_kg\": 1130", "\"mass_kg\": -5"),
+            good.replace("\"mass_kg\": 1130.0", "\"mass_kg\": -5"),
         )])
         .unwrap_err();
         assert_eq!((e.file.as_str(), e.field.as_str()), ("a.json", "mass_kg"));

@@ -85,11 +85,8 @@ async fn sigterm_lets_requests_in_flight_finish() {
 fn a_bad_vehicle_file_stops_the_start_naming_the_file_and_the_field() {
     let dir = std::env::temp_dir().join(format!("accel-profiles-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let good = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/vehicles/geo-metro-1996.json"
-    ))
-    .unwrap();
+    let geo = accel_profiles::catalogue::Catalogue::builtin();
+    let good = serde_json::to_string_pretty(&geo.vehicle("geo-metro-1996").unwrap().file).unwrap();
     std::fs::write(
         dir.join("geo.json"),
         good.replace("\"efficiency\": 0.65", "\"efficiency\": 1.65"),

@@ -16,6 +16,7 @@
 //! - [`fleet`]: a fleet row's prediction, and [`intervals`], its 80 % prediction intervals;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
 //! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
+//! - [`table1`]: the 13 test vehicles of the paper's Table 1;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
 pub mod build;
@@ -32,6 +33,7 @@ pub mod numeric;
 pub mod profile;
 pub mod rules;
 pub mod specs;
+pub mod table1;
 pub mod units;
 pub mod vocabulary;
 

@@ -11,6 +11,8 @@ use http_body_util::BodyExt;
 use serde_json::Value;
 use tower::ServiceExt;
 
+// The physics tests' helpers, shared (one file).
+#[path = "../../../crates/accel-model/tests/physics/support/cars.rs"]
 pub mod cars;
 
 pub fn service() -> Router {

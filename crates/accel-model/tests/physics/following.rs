@@ -7,12 +7,11 @@ use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
 use accel_model::following::*;
-use accel_profiles::catalogue::Catalogue;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 
 fn vehicle(id: &str) -> accel_model::dynamics::vehicle::Vehicle {
-    Catalogue::builtin().vehicle(id).unwrap().vehicle.clone()
+    accel_model::table1::vehicle(id).unwrap()
 }
 
 fn road(grade_percent: f64) -> Road {

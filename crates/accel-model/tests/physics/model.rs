@@ -11,12 +11,11 @@ use accel_model::dynamics::{
     Scenario, Simulation, StopCondition, StopReason,
 };
 use accel_model::ModelError;
-use accel_profiles::catalogue::Catalogue;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 
 fn vehicle(id: &str) -> Vehicle {
-    Catalogue::builtin().vehicle(id).unwrap().vehicle.clone()
+    accel_model::table1::vehicle(id).unwrap()
 }
 
 fn road(grade: GradeProfile, ch: f64) -> Road {

@@ -11,8 +11,8 @@ use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::{
     simulate, simulate_summary, Driver, EquilibriumCriterion, Scenario, Simulation, StopCondition,
 };
+use accel_model::table1::TABLE_1;
 use accel_model::units::kmh_to_mps;
-use accel_profiles::catalogue::Catalogue;
 
 const SPEEDS_KMH: [f64; 6] = [0.0, 30.0, 60.0, 100.0, 150.0, 500.0];
 
@@ -40,11 +40,10 @@ fn scenario(
 }
 
 #[test]
-fn every_catalogue_vehicle_to_its_equilibrium() {
-    let catalogue = Catalogue::builtin();
-    for entry in catalogue.entries() {
+fn every_table_1_vehicle_to_its_equilibrium() {
+    for row in &TABLE_1 {
         same_as_the_full_run(&scenario(
-            entry.vehicle.clone(),
+            row.vehicle(),
             Road::flat(),
             Simulation::paper_default(),
         ));
@@ -123,7 +122,6 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
     use accel_model::dynamics::vehicle::Vehicle;
     use accel_model::dynamics::{equilibria, equilibrium};
     use accel_model::error::ModelError;
-    let catalogue = Catalogue::builtin();
     let grade = |percent: f64| {
         Road::new(RoadSpec::with_grade(
             GradeProfile::constant_percent(percent).unwrap(),
@@ -139,14 +137,14 @@ fn equilibria_side_by_side_are_those_of_single_runs() {
         EquilibriumCriterion::FractionOfSpeed { fraction: 0.99 },
     ];
     let mut scenarios = Vec::new();
-    for (n, entry) in catalogue.entries().iter().enumerate() {
-        let spec = entry.vehicle.spec();
+    for (n, row) in TABLE_1.iter().enumerate() {
+        let spec = row.spec();
         let heavier = Vehicle::new(accel_model::dynamics::vehicle::VehicleSpec {
             mass_kg: spec.mass_kg * 1.37,
             ..spec.clone()
         })
         .unwrap();
-        for vehicle in [entry.vehicle.clone(), heavier] {
+        for vehicle in [row.vehicle(), heavier] {
             let road = roads[n % roads.len()].clone();
             // Rest, a rolling start, a start above the top speed (the run slows to it), and a
             // bound of 300 steps that the run to the default criterion does not meet; rest

@@ -6,14 +6,9 @@ use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::dynamics::{simulate, Driver, Run, Scenario, Simulation, StopCondition};
 use accel_model::units::G_MPS2;
-use accel_profiles::catalogue::Catalogue;
 
 pub fn intrepid() -> Vehicle {
-    Catalogue::builtin()
-        .vehicle("dodge-intrepid-1995")
-        .unwrap()
-        .vehicle
-        .clone()
+    accel_model::table1::vehicle("dodge-intrepid-1995").unwrap()
 }
 
 pub fn road(mu: f64) -> Road {

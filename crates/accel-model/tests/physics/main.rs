@@ -1,0 +1,10 @@
+//! The physics tests, one binary: the model against docs/model.md §9 (closed forms,
+//! identities between models, the paper's own figures, properties), on the paper's Table 1
+//! ([`accel_model::table1`]).
+
+mod support;
+
+mod extended;
+mod following;
+mod model;
+mod summary_run;

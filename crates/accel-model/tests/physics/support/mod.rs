@@ -1,0 +1,3 @@
+//! What the physics tests share.
+
+pub mod cars;
