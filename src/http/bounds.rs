@@ -141,6 +141,130 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
         "/components/schemas/CarFollowingRequest/properties/braking_mps2",
         rules::BRAKING_MPS2,
     ),
+    (
+        "/components/schemas/PowerFactorRequest/oneOf/0/properties/beta",
+        rules::POWER_FACTOR_BETA,
+    ),
+    (
+        "/components/schemas/PowerFactorRequest/oneOf/1/properties/max_power_speed_kmh",
+        rules::MAX_POWER_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/rolling_cr",
+        rules::ROLLING_CR,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/rolling_c2",
+        rules::ROLLING_C2,
+    ),
+    (
+        "/components/schemas/RoadRequest/properties/rolling_c3",
+        rules::ROLLING_C3,
+    ),
+    (
+        "/components/schemas/GradeRequest/oneOf/2/properties/max_distance_m",
+        rules::MAX_DISTANCE_M,
+    ),
+    (
+        "/components/schemas/CriterionRequest/properties/accel_below_mps2",
+        rules::ACCEL_BELOW_MPS2,
+    ),
+    (
+        "/components/schemas/CriterionRequest/properties/within_kmh",
+        rules::WITHIN_KMH,
+    ),
+    (
+        "/components/schemas/CriterionRequest/properties/fraction",
+        rules::FRACTION,
+    ),
+    (
+        "/components/schemas/PolynomialRequest/properties/uf_kmh",
+        rules::UF_KMH,
+    ),
+    (
+        "/components/schemas/PolynomialRequest/properties/xf_m",
+        rules::XF_M,
+    ),
+    (
+        "/components/schemas/PolynomialRequest/properties/tf_s",
+        rules::TF_S,
+    ),
+    (
+        "/components/schemas/PolynomialRequest/properties/u0_kmh",
+        rules::U0_KMH,
+    ),
+    (
+        "/components/schemas/PolynomialRequest/properties/dt_s",
+        rules::CURVE_DT_S,
+    ),
+    (
+        "/components/schemas/SumoRequest/properties/speed_step_mps",
+        rules::SPEED_STEP_MPS,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/desired_speed_kmh",
+        rules::DESIRED_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/jam_spacing_m",
+        rules::JAM_SPACING_M,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/time_gap_s",
+        rules::TIME_GAP_S,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/jam_density_veh_per_km",
+        rules::JAM_DENSITY_VEH_PER_KM,
+    ),
+    (
+        "/components/schemas/CarFollowingRequest/properties/capacity_veh_per_h",
+        rules::CAPACITY_VEH_PER_H,
+    ),
+    (
+        "/components/schemas/FollowerRequest/properties/initial_spacing_m",
+        rules::INITIAL_SPACING_M,
+    ),
+    (
+        "/components/schemas/FollowerRequest/properties/initial_speed_kmh",
+        rules::INITIAL_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/PlatoonRequest/properties/dt_s",
+        rules::FOLLOWING_DT_S,
+    ),
+    (
+        "/components/schemas/PlatoonRequest/properties/duration_s",
+        rules::DURATION_S,
+    ),
+    (
+        "/components/schemas/LeaderRequest/oneOf/0/properties/desired_speed_kmh",
+        rules::LEADER_DESIRED_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/LeaderRequest/oneOf/1/properties/desired_speed_kmh",
+        rules::LEADER_DESIRED_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/LeaderRequest/oneOf/1/properties/until_s",
+        rules::LEADER_UNTIL_S,
+    ),
+    (
+        "/components/schemas/LeaderRequest/oneOf/2/properties/speed_kmh/items",
+        rules::PROFILE_SPEED_KMH,
+    ),
+    (
+        "/components/schemas/QueueDischargeRequest/properties/setback_m",
+        rules::SETBACK_M,
+    ),
+    (
+        "/components/schemas/QueueDischargeRequest/properties/dt_s",
+        rules::FOLLOWING_DT_S,
+    ),
+    (
+        "/components/schemas/QueueDischargeRequest/properties/grades_percent/items",
+        rules::QUEUE_GRADE_PERCENT,
+    ),
 ];
 
 /// The GET forms that take the flat scenario of a query string.
@@ -168,6 +292,18 @@ pub const QUERY: &[(&str, Bound)] = &[
     ("until_time_s", rules::UNTIL_TIME_S),
     ("until_distance_m", rules::UNTIL_DISTANCE_M),
     ("until_speed_kmh", rules::UNTIL_SPEED_KMH),
+    ("speed_step_mps", rules::SPEED_STEP_MPS),
+];
+
+/// Other operations' bounded query parameters: the path, the method, the name, the bound.
+pub const PARAMETERS: &[(&str, &str, &str, Bound)] = &[
+    (
+        "/v1/fleet/sumo-vtypes",
+        "post",
+        "grade_percent",
+        rules::FLEET_GRADE_PERCENT,
+    ),
+    ("/v1/fleet/sumo-vtypes", "post", "sigma", rules::SIGMA),
 ];
 
 /// A number as the document writes it: a whole number without a fraction.
@@ -207,17 +343,21 @@ pub fn write(v: &mut Value) {
             state(s, bound);
         }
     }
-    for path in QUERY_PATHS {
+    let query = QUERY_PATHS.iter().flat_map(|path| {
+        QUERY
+            .iter()
+            .map(move |(name, bound)| (*path, "get", *name, *bound))
+    });
+    for (path, method, name, bound) in query.chain(PARAMETERS.iter().copied()) {
         let Some(params) = v.pointer_mut(&format!(
-            "/paths/{}/get/parameters",
+            "/paths/{}/{method}/parameters",
             path.replace('/', "~1")
         )) else {
             continue;
         };
         for p in params.as_array_mut().into_iter().flatten() {
-            let name = p["name"].as_str().unwrap_or_default().to_owned();
-            if let Some((_, bound)) = QUERY.iter().find(|(n, _)| *n == name) {
-                state(&mut p["schema"], bound);
+            if p["name"] == name {
+                state(&mut p["schema"], &bound);
             }
         }
     }

@@ -197,19 +197,15 @@ pub fn invalid(pointer: &str, rule: &str) -> ApiError {
     ApiError::Invalid(vec![FieldError::new(pointer, rule)])
 }
 
-/// `v` when it is finite and in `[lo, hi]`.
+/// `v` when the rule table's `bound` holds it.
 ///
 /// # Errors
-/// 422 naming `pointer` with the range and the value.
-pub fn check_in(pointer: &str, v: f64, lo: f64, hi: f64) -> Result<f64, ApiError> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(invalid(
-            pointer,
-            &format!("must be a finite number in [{lo}, {hi}] (got {v})"),
-        ))
-    }
+/// 422 naming `pointer`, with the bound's interval and the value.
+pub fn check_at(pointer: &str, bound: &accel_model::rules::Bound, v: f64) -> Result<f64, ApiError> {
+    bound.check(v).map_err(|e| match e {
+        ModelError::Invalid { rule, .. } => invalid(pointer, &rule),
+        other => ApiError::from(other),
+    })
 }
 
 impl ApiError {

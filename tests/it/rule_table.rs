@@ -5,7 +5,7 @@
 //! document must state the same bound at that place.
 
 use accel_model::rules::Bound;
-use accel_profiles::http::bounds::{PROPERTIES, QUERY, QUERY_PATHS};
+use accel_profiles::http::bounds::{PARAMETERS, PROPERTIES, QUERY, QUERY_PATHS};
 use accel_profiles::table::COLUMNS;
 use serde_json::{json, Value};
 
@@ -61,12 +61,42 @@ fn stated(doc: &Value, place: &str) -> (f64, bool, f64, bool) {
 }
 
 fn same_bound(doc: &Value, place: &str, b: &Bound) {
+    let table = (b.low, b.low_open, b.high, b.high_open);
     assert_eq!(
         stated(doc, place),
-        (b.low, b.low_open, b.high, b.high_open),
+        table,
         "the document at {place} against the rule table's {}",
         b.name
     );
+    // Where the description writes the interval too (`in (0, 1.5]`), it is the same one.
+    let text = doc
+        .pointer(&format!("{place}/description"))
+        .and_then(Value::as_str)
+        .unwrap_or_default();
+    for written in intervals_in(text) {
+        assert_eq!(written, table, "the description at {place}: {text}");
+    }
+}
+
+/// The intervals written in a text: `[a, b]`, `(a, b]`, … with `a` and `b` numbers (`1e6`,
+/// `−50`).
+fn intervals_in(text: &str) -> Vec<(f64, bool, f64, bool)> {
+    let text = text.replace('−', "-");
+    let mut found = Vec::new();
+    for (i, open) in text.char_indices().filter(|(_, c)| *c == '[' || *c == '(') {
+        let rest = &text[i + 1..];
+        let Some(end) = rest.find([']', ')']) else {
+            continue;
+        };
+        let Some((a, b)) = rest[..end].split_once(", ") else {
+            continue;
+        };
+        if let (Ok(a), Ok(b)) = (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
+            let close = rest[end..].starts_with(')');
+            found.push((a, open == '(', b, close));
+        }
+    }
+    found
 }
 
 const SPECS: &str = r#"{"power_kw":74,"empty_mass_kg":1225,"body":"hatchback","width_m":1.76,"height_m":1.51,"driven_wheels":"front"}"#;
@@ -75,19 +105,85 @@ const GEARING: &str = r#"{"gear_ratios":[3.55,1.9,1.31,0.97,0.82],"final_drive":
 /// A request that gives the property at `place` the value `x`, the pointer an error about it
 /// names, and where it is posted.
 fn json_form(place: &str, x: f64) -> (Value, String, &'static str) {
-    if place.contains("/CarFollowingRequest/") {
-        let field = place.rsplit('/').next().unwrap();
-        let r = json!({"leader": {"kind": "speed_profile", "t_s": [0], "speed_kmh": [40]},
-            "followers": [{"vehicle": {"id": "honda-accord-1998"}, "car_following": { field: x }}],
-            "duration_s": 1});
-        return (
-            r,
-            format!("/followers/0/car_following/{field}"),
-            "/v1/platoons",
-        );
+    let schema = place.split('/').nth(3).unwrap();
+    let field = place.rsplit('/').next().unwrap();
+    match schema {
+        "CarFollowingRequest" | "FollowerRequest" | "PlatoonRequest" | "LeaderRequest" => {
+            let (r, pointer) = platoon_form(place, x);
+            (r, pointer, "/v1/platoons")
+        }
+        "QueueDischargeRequest" => {
+            let mut r = json!({"vehicle": {"id": "honda-accord-1998"}, "count": 8,
+                "grades_percent": [0]});
+            if field == "items" {
+                r["grades_percent"] = json!([x]);
+                return (r, "/grades_percent/0".into(), "/v1/queue-discharge");
+            }
+            r[field] = json!(x);
+            (r, format!("/{field}"), "/v1/queue-discharge")
+        }
+        "PolynomialRequest" => {
+            // The others where every probe of this one can hold: u_f above u_0 by 0.1 km/h
+            // at least (u_0's own high end meets that rule, which names u_f).
+            let mut r = json!({"uf_kmh": 150, "xf_m": 2000, "tf_s": 60});
+            if field == "u0_kmh" {
+                r["uf_kmh"] = json!(500);
+            }
+            r[field] = json!(x);
+            (r, format!("/{field}"), "/v1/polynomial/calibration")
+        }
+        "SumoRequest" => {
+            let r = json!({"vehicle": {"id": "geo-metro-1996"}, field: x});
+            (r, format!("/{field}"), "/v1/sumo/vtype")
+        }
+        _ => {
+            let (r, pointer) = trajectory_form(place, x);
+            (r, pointer, "/v1/trajectories?view=summary")
+        }
     }
-    let (r, pointer) = trajectory_form(place, x);
-    (r, pointer, "/v1/trajectories?view=summary")
+}
+
+/// The same for a property of a platoon (its own, its leader's, a follower's).
+fn platoon_form(place: &str, x: f64) -> (Value, String) {
+    let field = place.rsplit('/').next().unwrap();
+    let mut r = json!({"leader": {"kind": "speed_profile", "t_s": [0], "speed_kmh": [40]},
+        "followers": [{"vehicle": {"id": "honda-accord-1998"}}], "duration_s": 1});
+    let pointer = if place.contains("/CarFollowingRequest/") {
+        // Van Aerde's capacity and jam density with others that let each reach its ends.
+        let c = match field {
+            "capacity_veh_per_h" => json!({"rule": "van_aerde", "desired_speed_kmh": 120,
+                "speed_at_capacity_kmh": 90, "jam_density_veh_per_km": 500, field: x}),
+            "jam_density_veh_per_km" => json!({"rule": "van_aerde", "desired_speed_kmh": 120,
+                "speed_at_capacity_kmh": 90, "capacity_veh_per_h": 100, field: x}),
+            _ => json!({ field: x }),
+        };
+        r["followers"][0]["car_following"] = c;
+        format!("/followers/0/car_following/{field}")
+    } else if place.contains("/FollowerRequest/") {
+        // At the table's least spacing, the rule's jam spacing is that too.
+        r["followers"][0]["car_following"] = json!({"jam_spacing_m": 2});
+        r["followers"][0][field] = json!(x);
+        format!("/followers/0/{field}")
+    } else if place.contains("/PlatoonRequest/") {
+        r[field] = json!(x);
+        format!("/{field}")
+    } else {
+        let variant = place.split('/').nth(5).unwrap();
+        r["leader"] = match (variant, field) {
+            ("0", _) => json!({"kind": "max_acceleration", "vehicle": {"id": "geo-metro-1996"},
+                field: x}),
+            ("1", "until_s") => json!({"kind": "stopped", "vehicle": {"id": "geo-metro-1996"},
+                "until_s": x}),
+            ("1", _) => json!({"kind": "stopped", "vehicle": {"id": "geo-metro-1996"},
+                "until_s": 0.5, field: x}),
+            _ => {
+                r["leader"]["speed_kmh"] = json!([x]);
+                return (r, "/leader/speed_kmh/0".into());
+            }
+        };
+        format!("/leader/{field}")
+    };
+    (r, pointer)
 }
 
 /// The same for a property of a trajectory's scenario.
@@ -105,6 +201,15 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
         "VehicleRequest" => {
             r["vehicle"][field] = json!(x);
             format!("/vehicle/{field}")
+        }
+        "PowerFactorRequest" => {
+            let mode = if field == "beta" {
+                "constant"
+            } else {
+                "variable"
+            };
+            r["vehicle"]["power_factor"] = json!({"mode": mode, field: x});
+            format!("/vehicle/power_factor/{field}")
         }
         "GearingRequest" => {
             let mut g: Value = serde_json::from_str(GEARING).unwrap();
@@ -125,9 +230,17 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
                                   "physics": {"variant": "extended", field: x}});
             format!("/vehicle/physics/{field}")
         }
+        "GradeRequest" if field == "max_distance_m" => {
+            r["road"] = json!({"grade": {"kind": "polynomial", "coefficients": [0.01], field: x}});
+            "/road/grade/max_distance_m".into()
+        }
         "GradeRequest" => {
             r["road"] = json!({"grade": {"kind": "constant", "grade_percent": x}});
             "/road/grade/grade_percent".into()
+        }
+        "CriterionRequest" => {
+            r["simulation"]["until"] = json!({"equilibrium": { field: x }});
+            format!("/simulation/until/equilibrium/{field}")
         }
         "RoadRequest" => {
             r["road"] = json!({ field: x });
@@ -192,6 +305,25 @@ async fn every_bound_gets_one_verdict_in_every_form_and_the_document_states_it()
                 );
                 tried += 1;
             }
+        }
+    }
+    for (path, method, name, b) in PARAMETERS {
+        let op = format!("/paths/{}/{method}/parameters", path.replace('/', "~1"));
+        let params = doc.pointer(&op).and_then(Value::as_array).unwrap();
+        let k = params.iter().position(|p| p["name"] == *name).unwrap();
+        same_bound(&doc, &format!("{op}/{k}/schema"), b);
+        for (x, holds) in probes(b) {
+            let csv = "id,power_kw,empty_mass_kg,wheel_drive,carbody,width_m,height_m\na,74,1225,front,hatchback,1.76,1.51\n";
+            let uri = format!("{path}?{name}={x}");
+            let r = send(body_request(&uri, "text/csv", csv.into())).await;
+            let body: Value = serde_json::from_slice(&r.body).unwrap_or_default();
+            assert_eq!(
+                refuses(r.status.as_u16(), &body, &format!("/{name}")),
+                !holds,
+                "{method} {uri}: {}",
+                String::from_utf8_lossy(&r.body)
+            );
+            tried += 1;
         }
     }
     for b in COLUMNS {
@@ -316,6 +448,7 @@ fn every_bound_of_the_table_stands_in_some_form() {
     let mapped = |b: &Bound| {
         PROPERTIES.iter().any(|(_, p)| p == b)
             || QUERY.iter().any(|(_, q)| q == b)
+            || PARAMETERS.iter().any(|(_, _, _, q)| q == b)
             || COLUMNS.iter().any(|c| c == b)
     };
     for b in accel_model::rules::ALL {
@@ -353,4 +486,16 @@ async fn an_input_only_the_extended_physics_reads_is_refused_under_the_papers() 
         tried += 1;
     }
     assert!(tried >= 10, "{tried} extended-only inputs");
+}
+
+#[test]
+fn an_interval_written_in_a_description_is_read_as_written() {
+    assert_eq!(
+        intervals_in("Tyre–pavement friction μ, in (0, 1.5] (default 0.6)."),
+        [(0.0, true, 1.5, false)]
+    );
+    assert_eq!(
+        intervals_in("Grade in [−50, 50] %; a range of (0, 1e6]."),
+        [(-50.0, false, 50.0, false), (0.0, true, 1.0e6, false)]
+    );
 }

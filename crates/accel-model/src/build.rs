@@ -95,7 +95,6 @@ pub enum PowerFactorInput {
     /// A constant β in (0, 1] (default 1.0).
     Constant {
         /// β.
-        #[cfg_attr(feature = "utoipa", schema(exclusive_minimum = 0.0, maximum = 1.0))]
         #[cfg_attr(feature = "serde", serde(default = "full_power"))]
         beta: f64,
     },
@@ -103,7 +102,6 @@ pub enum PowerFactorInput {
     /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
     Variable {
         /// `u_p`, km/h, in [1, 500].
-        #[cfg_attr(feature = "utoipa", schema(minimum = 1.0, maximum = 500.0))]
         #[cfg_attr(
             feature = "serde",
             serde(default, skip_serializing_if = "Option::is_none")

@@ -6,7 +6,7 @@ use crate::dynamics::extended::steady_traction;
 use crate::dynamics::road::Road;
 use crate::dynamics::vehicle::Vehicle;
 use crate::dynamics::{equilibrium_speed_mps, forces, CannotClimb, Limit};
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 
 /// Most samples in one profile.
 pub const MAX_POINTS: usize = 10_000;
@@ -58,7 +58,7 @@ pub fn accel_profile(
     grade: f64,
     step_mps: f64,
 ) -> Result<AccelProfile, ModelError> {
-    check_range("speed_step_mps", step_mps, 0.01, false, 10.0, false)?;
+    crate::rules::SPEED_STEP_MPS.check(step_mps)?;
     let uf = equilibrium_speed_mps(vehicle, road, grade).map_err(|e: CannotClimb| {
         ModelError::Unreachable {
             field: "grade".into(),

@@ -1,8 +1,8 @@
-//! The rule table: the range of every bounded input that more than one form takes (a JSON
-//! field, a query parameter, a fleet table's column), declared once with its unit and which
-//! physics reads it. The model's checks are these bounds' [`Bound::check`]; the service's
-//! fleet table reader, its OpenAPI document and its test of every form at every bound read
-//! the same constants.
+//! The rule table: the range of every bounded number a client gives (a JSON field, a query
+//! parameter, a fleet table's column), declared once with its unit and which physics reads
+//! it. The model's checks are these bounds' [`Bound::check`]; the service's checks of what
+//! it alone takes (a platoon's duration), its fleet table reader, its OpenAPI document and
+//! its test of every form at every bound read the same constants.
 
 use crate::error::{check_range, ModelError};
 
@@ -45,6 +45,23 @@ impl Bound {
             high,
             high_open: false,
             reads: Reads::Both,
+        }
+    }
+
+    /// `[low, high)`.
+    pub const fn under(name: &'static str, unit: &'static str, low: f64, high: f64) -> Self {
+        Self {
+            high_open: true,
+            ..Self::closed(name, unit, low, high)
+        }
+    }
+
+    /// `(low, high)`.
+    pub const fn open(name: &'static str, unit: &'static str, low: f64, high: f64) -> Self {
+        Self {
+            low_open: true,
+            high_open: true,
+            ..Self::closed(name, unit, low, high)
         }
     }
 
@@ -150,6 +167,12 @@ pub const FRONTAL_AREA_M2: Bound = Bound::above("frontal_area_m2", "m²", 0.0, 5
 /// Drag coefficient `C_d` (Eq 29).
 pub const DRAG_COEFFICIENT: Bound = Bound::above("drag_coefficient", "", 0.0, 3.0);
 
+/// A constant power factor β (Eq 27).
+pub const POWER_FACTOR_BETA: Bound = Bound::above("power_factor/beta", "", 0.0, 1.0);
+/// The speed of full power of a variable power factor (Eq 27), km/h.
+pub const MAX_POWER_SPEED_KMH: Bound =
+    Bound::closed("power_factor/max_power_speed_kmh", "km/h", 1.0, 500.0);
+
 /// A gear ratio (each of them).
 pub const GEAR_RATIO: Bound = Bound::above("gear_ratios", "", 0.0, 10.0).extended();
 /// Final drive ratio.
@@ -177,6 +200,20 @@ pub const ALTITUDE_COEFFICIENT: Bound = Bound::above("altitude_coefficient", "",
 pub const ACCELERATION_FACTOR: Bound = Bound::above("acceleration_factor", "", 0.0, 1.0);
 /// The smoothing α per 0.1 s (Eq 35).
 pub const SMOOTHING_ALPHA: Bound = Bound::above("smoothing_alpha", "", 0.0, 1.0);
+/// Rolling coefficient `C_r` (Eq 29).
+pub const ROLLING_CR: Bound = Bound::closed("rolling_cr", "", 0.0, 20.0);
+/// Rolling coefficient `c_2` (Eq 29), per km/h.
+pub const ROLLING_C2: Bound = Bound::closed("rolling_c2", "1/(km/h)", 0.0, 1.0);
+/// Rolling coefficient `c_3` (Eq 29).
+pub const ROLLING_C3: Bound = Bound::closed("rolling_c3", "", 0.0, 50.0);
+/// The end of a polynomial grade's valid range, m.
+pub const MAX_DISTANCE_M: Bound = Bound::above(
+    "max_distance_m",
+    "m",
+    0.0,
+    crate::dynamics::grade::MAX_PROFILE_LENGTH_M,
+);
+
 /// Time step Δt, s.
 pub const DT_S: Bound = Bound::closed("dt_s", "s", 0.001, 1.0);
 /// Initial speed, km/h.
@@ -188,10 +225,67 @@ pub const UNTIL_DISTANCE_M: Bound = Bound::above("until/distance_m", "m", 0.0, 1
 /// Stop at this speed, km/h.
 pub const UNTIL_SPEED_KMH: Bound = Bound::above("until/speed_kmh", "km/h", 0.0, 400.0);
 
+/// The equilibrium reached at the first step with |a| below this, m/s² (§3).
+pub const ACCEL_BELOW_MPS2: Bound = Bound::above("accel_below_mps2", "m/s²", 0.0, 10.0);
+/// The equilibrium reached within this many km/h of `u_f`.
+pub const WITHIN_KMH: Bound = Bound::above("within_kmh", "km/h", 0.0, 100.0);
+/// The equilibrium reached within `(1 − fraction)·u_f` of `u_f`.
+pub const FRACTION: Bound = Bound::open("fraction", "", 0.0, 1.0);
+
+/// The polynomial model's `u_f`, km/h (Eq 9–15): at least 0.1 km/h above `u_0` too, so
+/// never below 0.1.
+pub const UF_KMH: Bound = Bound::closed("uf_kmh", "km/h", 0.1, 500.0);
+/// The polynomial model's `x_f`, m.
+pub const XF_M: Bound = Bound::above("xf_m", "m", 0.0, 1.0e7);
+/// The polynomial model's `t_f`, s.
+pub const TF_S: Bound = Bound::closed("tf_s", "s", 0.1, 1.0e5);
+/// The polynomial model's `u_0`, km/h.
+pub const U0_KMH: Bound = Bound::under("u0_kmh", "km/h", 0.0, 500.0);
+/// The step of a closed-form trajectory, s.
+pub const CURVE_DT_S: Bound = Bound::closed("dt_s", "s", 0.01, 10.0);
+/// The speed step of an acceleration profile (a SUMO vType's `speedTable`), m/s.
+pub const SPEED_STEP_MPS: Bound = Bound::closed("speed_step_mps", "m/s", 0.01, 10.0);
+
 /// A car-following driver's perception–reaction time `T` of Eq 1, s.
 pub const REACTION_TIME_S: Bound = Bound::closed("reaction_time_s", "s", 0.0, 3.0);
 /// The deceleration from which a driver brakes for a slower leader (Eq 3–4), m/s².
 pub const BRAKING_MPS2: Bound = Bound::closed("braking_mps2", "m/s²", 0.5, 10.0);
+/// A car-following driver's desired (free) speed, km/h (Eq 1).
+pub const DESIRED_SPEED_KMH: Bound = Bound::closed("desired_speed_kmh", "km/h", 1.0, 360.0);
+/// Pipes's jam spacing `h_j`, m, front to front (Eq 1).
+pub const JAM_SPACING_M: Bound = Bound::closed("jam_spacing_m", "m", 2.0, 50.0);
+/// Pipes's time gap `c_3`, s (Eq 1).
+pub const TIME_GAP_S: Bound = Bound::closed("time_gap_s", "s", 0.1, 10.0);
+/// Van Aerde's jam density, vehicles per km and lane.
+pub const JAM_DENSITY_VEH_PER_KM: Bound =
+    Bound::closed("jam_density_veh_per_km", "veh/km", 20.0, 500.0);
+/// Van Aerde's capacity, vehicles per hour and lane.
+pub const CAPACITY_VEH_PER_H: Bound = Bound::closed("capacity_veh_per_h", "veh/h", 100.0, 5000.0);
+
+/// A follower's spacing behind the vehicle ahead at the start, m, front to front; at least
+/// its own rule's jam spacing too.
+pub const INITIAL_SPACING_M: Bound =
+    Bound::closed("initial_spacing_m", "m", JAM_SPACING_M.low, 1.0e7);
+
+/// The step of a platoon or a queue discharge, s.
+pub const FOLLOWING_DT_S: Bound = Bound::closed("dt_s", "s", 0.01, 1.0);
+/// A platoon's duration, s.
+pub const DURATION_S: Bound = Bound::above("duration_s", "s", 0.0, 3600.0);
+/// The speed a platoon's leader keeps once reached, km/h.
+pub const LEADER_DESIRED_SPEED_KMH: Bound = Bound::closed("desired_speed_kmh", "km/h", 1.0, 400.0);
+/// When a stopped leader starts, s.
+pub const LEADER_UNTIL_S: Bound = Bound::closed("until_s", "s", 0.0, 3600.0);
+/// A leader's speed profile, km/h (each point).
+pub const PROFILE_SPEED_KMH: Bound = Bound::closed("speed_kmh", "km/h", 0.0, 400.0);
+/// How far behind the stop line the queue's first front stands, m.
+pub const SETBACK_M: Bound = Bound::closed("setback_m", "m", 0.0, 10.0);
+/// A queue discharge's grades, percent (each of them; the HCM's factor is for ±20 %).
+pub const QUEUE_GRADE_PERCENT: Bound = Bound::closed("grades_percent", "%", -20.0, 20.0);
+
+/// A fleet's road grade for its SUMO vTypeDistribution, percent.
+pub const FLEET_GRADE_PERCENT: Bound = Bound::closed("grade_percent", "%", -30.0, 30.0);
+/// Krauss's driver imperfection σ written into a SUMO vType.
+pub const SIGMA: Bound = Bound::closed("sigma", "", 0.0, 1.0);
 
 /// The extended physics' centre-of-gravity height over wheelbase `h/L`.
 pub const CG_HEIGHT_TO_WHEELBASE: Bound =
@@ -227,6 +321,8 @@ pub const ALL: &[Bound] = &[
     TRACTIVE_AXLE_FRACTION,
     FRONTAL_AREA_M2,
     DRAG_COEFFICIENT,
+    POWER_FACTOR_BETA,
+    MAX_POWER_SPEED_KMH,
     GEAR_RATIO,
     FINAL_DRIVE,
     WHEEL_RADIUS_M,
@@ -238,6 +334,10 @@ pub const ALL: &[Bound] = &[
     FRICTION_COEFFICIENT,
     ALTITUDE_M,
     ALTITUDE_COEFFICIENT,
+    ROLLING_CR,
+    ROLLING_C2,
+    ROLLING_C3,
+    MAX_DISTANCE_M,
     ACCELERATION_FACTOR,
     SMOOTHING_ALPHA,
     DT_S,
@@ -245,8 +345,32 @@ pub const ALL: &[Bound] = &[
     UNTIL_TIME_S,
     UNTIL_DISTANCE_M,
     UNTIL_SPEED_KMH,
+    ACCEL_BELOW_MPS2,
+    WITHIN_KMH,
+    FRACTION,
+    UF_KMH,
+    XF_M,
+    TF_S,
+    U0_KMH,
+    CURVE_DT_S,
+    SPEED_STEP_MPS,
     REACTION_TIME_S,
     BRAKING_MPS2,
+    DESIRED_SPEED_KMH,
+    JAM_SPACING_M,
+    TIME_GAP_S,
+    JAM_DENSITY_VEH_PER_KM,
+    CAPACITY_VEH_PER_H,
+    INITIAL_SPACING_M,
+    FOLLOWING_DT_S,
+    DURATION_S,
+    LEADER_DESIRED_SPEED_KMH,
+    LEADER_UNTIL_S,
+    PROFILE_SPEED_KMH,
+    SETBACK_M,
+    QUEUE_GRADE_PERCENT,
+    FLEET_GRADE_PERCENT,
+    SIGMA,
     CG_HEIGHT_TO_WHEELBASE,
     MASS_FACTOR,
     MASS_FACTOR_PER_RATIO2,
@@ -271,9 +395,11 @@ mod tests {
             (mm.interval().as_str(), mm.reads),
             ("[150, 800]", Reads::Extended)
         );
-        let mut names: Vec<&str> = ALL.iter().map(|b| b.name).collect();
-        names.sort_unstable();
-        names.dedup();
-        assert_eq!(names.len(), ALL.len(), "a bound declared twice");
+        // One name may have a range per owner (a run's `dt_s`, a platoon's), never one twice.
+        for (i, b) in ALL.iter().enumerate() {
+            assert!(!ALL[..i].contains(b), "{} declared twice", b.name);
+        }
+        assert_eq!(U0_KMH.interval(), "[0, 500)");
+        assert_eq!(FRACTION.interval(), "(0, 1)");
     }
 }

@@ -21,7 +21,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::sumo::APPLICATION_XML;
 use crate::export::sumo::{is_vtype_id, write_distribution, Member, VType, VTypeOptions};
-use crate::http::error::{invalid, ApiError, FieldError};
+use crate::http::error::{check_at, invalid, ApiError, FieldError};
 use crate::http::extract::{read_body, require_csv, ApiQuery, BodyPolicy};
 use crate::http::state::AppState;
 use crate::table::{self, not_csv, parse_row, read_header, BadCell, BadCells, FleetRow};
@@ -29,6 +29,7 @@ use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::fleet::predict;
 use accel_model::profile::{accel_profile, AccelProfile, SIM_STEP_S, SPEED_STEP_MPS};
+use accel_model::rules;
 use accel_model::specs::{default_surface, Physics};
 
 /// Most rows (vTypes) of one distribution.
@@ -40,7 +41,6 @@ pub const MAX_TYPES: usize = 1000;
 #[into_params(parameter_in = Query)]
 pub struct FleetSumoQuery {
     /// The road's constant grade, percent, in [−30, 30] (default 0).
-    #[param(minimum = -30, maximum = 30)]
     pub grade_percent: Option<f64>,
     /// The `<vTypeDistribution>`'s id (default `fleet`): 1–64 characters without spaces or
     /// XML markup.
@@ -48,7 +48,6 @@ pub struct FleetSumoQuery {
     pub distribution_id: Option<String>,
     /// Krauss's driver imperfection σ in [0, 1], written into every vType (default: SUMO's
     /// own, 0.5; 0 for a driver who always takes the profile's acceleration).
-    #[param(minimum = 0, maximum = 1)]
     pub sigma: Option<f64>,
 }
 
@@ -79,10 +78,11 @@ async fn post_fleet_sumo_vtypes(
     req: Request,
 ) -> Result<Response, ApiError> {
     require_csv(req.headers())?;
-    let grade_percent = query.grade_percent.unwrap_or(0.0);
-    if !(-30.0..=30.0).contains(&grade_percent) {
-        return Err(invalid("/grade_percent", "must be a number in [-30, 30]"));
-    }
+    let grade_percent = check_at(
+        "/grade_percent",
+        &rules::FLEET_GRADE_PERCENT,
+        query.grade_percent.unwrap_or(0.0),
+    )?;
     let distribution_id = query.distribution_id.unwrap_or_else(|| "fleet".into());
     if !is_vtype_id(&distribution_id) {
         return Err(invalid(
@@ -90,12 +90,10 @@ async fn post_fleet_sumo_vtypes(
             "must be 1–64 characters without spaces or XML markup",
         ));
     }
-    let sigma = match query.sigma {
-        Some(s) if !(0.0..=1.0).contains(&s) => {
-            return Err(invalid("/sigma", "must be a number in [0, 1]"))
-        }
-        s => s,
-    };
+    let sigma = query
+        .sigma
+        .map(|s| check_at("/sigma", &rules::SIGMA, s))
+        .transpose()?;
     let policy = BodyPolicy {
         limit: state.settings.body_limit,
         timeout: state.settings.body_timeout,

@@ -10,7 +10,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
 use crate::http::encode::arrow::{self, Column};
-use crate::http::error::{check_in, invalid, ApiError};
+use crate::http::error::{check_at, invalid, ApiError};
 use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::media::{to_json, Format, ARROW_STREAM};
 use crate::http::responses::BodyErrors;
@@ -23,6 +23,7 @@ use crate::http::scenario::{DriverRequest, RoadRequest, VehicleRequest};
 use crate::http::state::AppState;
 use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::following::{run_platoon, ConstraintCounts, Leader, Until};
+use accel_model::rules;
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
 use accel_model::vocabulary::Words;
 
@@ -47,7 +48,6 @@ pub struct FollowerRequest {
     pub initial_spacing_m: Option<f64>,
     /// Speed at the start, km/h (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.0, maximum = 400.0)]
     pub initial_speed_kmh: Option<f64>,
 }
 
@@ -69,11 +69,9 @@ pub struct PlatoonRequest {
     #[serde(default)]
     pub road: RoadRequest,
     /// Duration, s, in (0, 3600].
-    #[schema(minimum = 1e-9, maximum = 3600.0)]
     pub duration_s: f64,
     /// Step, s, in [0.01, 1] (default 0.1, the paper's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.01, maximum = 1.0)]
     pub dt_s: Option<f64>,
 }
 
@@ -133,8 +131,12 @@ pub struct PlatoonResponse {
 }
 
 fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, ApiError> {
-    let dt = check_in("/dt_s", req.dt_s.unwrap_or(PAPER_DT_S), 0.01, 1.0)?;
-    let duration = check_in("/duration_s", req.duration_s, 1e-9, 3600.0)?;
+    let dt = check_at(
+        "/dt_s",
+        &rules::FOLLOWING_DT_S,
+        req.dt_s.unwrap_or(PAPER_DT_S),
+    )?;
+    let duration = check_at("/duration_s", &rules::DURATION_S, req.duration_s)?;
     if req.followers.is_empty() || req.followers.len() > MAX_FOLLOWERS {
         return Err(invalid(
             "/followers",
@@ -156,7 +158,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
     let (catalogue, limits) = (&state.catalogue, state.limits());
     let desired = |p: &str, v: Option<f64>| -> Result<f64, ApiError> {
         v.map_or(Ok(f64::INFINITY), |v| {
-            check_in(p, v, 1.0, 400.0).map(kmh_to_mps)
+            check_at(p, &rules::LEADER_DESIRED_SPEED_KMH, v).map(kmh_to_mps)
         })
     };
     let (leader, leader_ref) = match &req.leader {
@@ -183,7 +185,7 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
             desired_speed_kmh,
         } => match (until_s, vehicle) {
             (Some(t), Some(v)) => {
-                let t = check_in("/leader/until_s", *t, 0.0, 3600.0)?;
+                let t = check_at("/leader/until_s", &rules::LEADER_UNTIL_S, *t)?;
                 let (d, r) = dynamics_of(
                     catalogue,
                     &limits,
@@ -227,7 +229,11 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
                 ));
             }
             for (i, &v) in speed_kmh.iter().enumerate() {
-                check_in(&format!("/leader/speed_kmh/{i}"), v, 0.0, 400.0)?;
+                check_at(
+                    &format!("/leader/speed_kmh/{i}"),
+                    &rules::PROFILE_SPEED_KMH,
+                    v,
+                )?;
             }
             (
                 Leader::Profile {
@@ -248,17 +254,15 @@ fn platoon(state: &AppState, req: &PlatoonRequest) -> Result<PlatoonResponse, Ap
         let (rule, reaction, braking, used) =
             car_following(&f.car_following, &format!("{base}/car_following"))?;
         let spacing = f.initial_spacing_m.unwrap_or(rule.jam_spacing_m());
-        check_in(
-            &format!("{base}/initial_spacing_m"),
-            spacing,
-            rule.jam_spacing_m(),
-            1e7,
-        )?;
-        let speed = check_in(
+        let at_least_jam = rules::Bound {
+            low: rule.jam_spacing_m(),
+            ..rules::INITIAL_SPACING_M
+        };
+        check_at(&format!("{base}/initial_spacing_m"), &at_least_jam, spacing)?;
+        let speed = check_at(
             &format!("{base}/initial_speed_kmh"),
+            &rules::INITIAL_SPEED_KMH,
             f.initial_speed_kmh.unwrap_or(0.0),
-            0.0,
-            400.0,
         )?;
         followers.push(follower(
             d,

@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::error::{ApiError, FieldError};
+use crate::http::error::{check_at, ApiError, FieldError};
 use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
@@ -20,6 +20,7 @@ use crate::http::state::AppState;
 use accel_model::comparison::polynomial::{Polynomial, PolynomialInputs};
 use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::dynamics::equilibrium;
+use accel_model::rules;
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
 /// Either a scenario (`vehicle`, optional `road`, `driver`, `simulation`: `(u_f, x_f, t_f)`
@@ -41,24 +42,19 @@ pub struct PolynomialRequest {
     /// The scenario's simulation (its `until`, if given, must be the equilibrium criterion).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simulation: Option<SimulationRequest>,
-    /// `u_f`, km/h, in (0, 500], at least 0.1 km/h above `u0_kmh`.
-    #[schema(exclusive_minimum = 0.0, maximum = 500.0)]
+    /// `u_f`, km/h, in [0.1, 500], at least 0.1 km/h above `u0_kmh`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uf_kmh: Option<f64>,
     /// `x_f`, m, in (0, 1e7].
-    #[schema(exclusive_minimum = 0.0, maximum = 10000000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub xf_m: Option<f64>,
     /// `t_f`, s, in [0.1, 1e5].
-    #[schema(minimum = 0.1, maximum = 100000.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tf_s: Option<f64>,
     /// `u_0`, km/h (default 0, or the scenario's initial speed).
-    #[schema(minimum = 0.0, exclusive_maximum = 500.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub u0_kmh: Option<f64>,
     /// Step of the returned trajectory, s, in [0.01, 10] (default 0.1).
-    #[schema(minimum = 0.01, maximum = 10.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_s: Option<f64>,
 }
@@ -132,12 +128,7 @@ fn check_grid(state: &AppState, tf_s: f64, dt_s: f64) -> Result<(), ApiError> {
 
 fn calibrate(state: &AppState, req: &PolynomialRequest) -> Result<PolynomialResponse, ApiError> {
     let dt = req.dt_s.unwrap_or(PAPER_DT_S);
-    if !(dt.is_finite() && (0.01..=10.0).contains(&dt)) {
-        return Err(ApiError::Invalid(vec![FieldError::new(
-            "/dt_s",
-            "must be a finite number in [0.01, 10]",
-        )]));
-    }
+    check_at("/dt_s", &rules::CURVE_DT_S, dt)?;
     let direct = [
         ("uf_kmh", req.uf_kmh),
         ("xf_m", req.xf_m),

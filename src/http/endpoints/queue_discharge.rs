@@ -10,7 +10,7 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::http::cache::{cached_request, Hand};
-use crate::http::error::{check_in, invalid, ApiError};
+use crate::http::error::{check_at, invalid, ApiError};
 use crate::http::extract::{ApiJson, NoQuery};
 use crate::http::media::to_json;
 use crate::http::responses::BodyErrors;
@@ -22,6 +22,7 @@ use crate::http::scenario::{DriverRequest, GradeRequest, RoadRequest, VehicleReq
 use crate::http::state::AppState;
 use accel_model::dynamics::driver::PAPER_DT_S;
 use accel_model::following::discharge;
+use accel_model::rules;
 use accel_model::units::mps_to_kmh;
 
 /// A queue at a signal.
@@ -54,11 +55,9 @@ pub struct QueueDischargeRequest {
     pub road: RoadRequest,
     /// Distance of position 1's front behind the stop line at red, m, in [0, 10] (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.0, maximum = 10.0)]
     pub setback_m: Option<f64>,
     /// Step, s, in [0.01, 1] (default 0.1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.01, maximum = 1.0)]
     pub dt_s: Option<f64>,
 }
 
@@ -133,15 +132,27 @@ fn queue(
             "the grades are grades_percent; one result each",
         ));
     }
-    let dt = check_in("/dt_s", req.dt_s.unwrap_or(PAPER_DT_S), 0.01, 1.0)?;
-    let setback = check_in("/setback_m", req.setback_m.unwrap_or(1.0), 0.0, 10.0)?;
+    let dt = check_at(
+        "/dt_s",
+        &rules::FOLLOWING_DT_S,
+        req.dt_s.unwrap_or(PAPER_DT_S),
+    )?;
+    let setback = check_at(
+        "/setback_m",
+        &rules::SETBACK_M,
+        req.setback_m.unwrap_or(1.0),
+    )?;
     let (rule, reaction, braking, used) = car_following(&req.car_following, "/car_following")?;
     let bound = state.settings.max_steps.saturating_mul(10);
     let max_steps = bound / list.len();
     let mut results = Vec::with_capacity(req.grades_percent.len());
     let mut refs = Vec::new();
     for (gi, &g) in req.grades_percent.iter().enumerate() {
-        check_in(&format!("/grades_percent/{gi}"), g, -20.0, 20.0)?;
+        check_at(
+            &format!("/grades_percent/{gi}"),
+            &rules::QUEUE_GRADE_PERCENT,
+            g,
+        )?;
         let grade = GradeRequest::Constant { grade_percent: g };
         let mut queue = Vec::with_capacity(list.len());
         for (i, v) in list.iter().enumerate() {

@@ -64,7 +64,6 @@ pub struct SumoRequest {
     /// Step of `speedTable`, m/s, in [0.01, 10] (default 0.5: within 0.01 km/h of the model in
     /// a SUMO run); the friction–power crossover and the equilibrium speed are always points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(minimum = 0.01, maximum = 10.0)]
     pub speed_step_mps: Option<f64>,
     /// The vType id (default: the catalogue id, or `vehicle`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -92,7 +91,6 @@ pub struct SumoQuery {
     /// `grade_percent`).
     pub grades_percent: Option<String>,
     /// Step of `speedTable`, m/s (default 0.5).
-    #[param(minimum = 0.01, maximum = 10.0)]
     pub speed_step_mps: Option<f64>,
     /// γ, scaling `desAccelProfile` (default 1).
     pub acceleration_factor: Option<f64>,

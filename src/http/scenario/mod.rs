@@ -119,15 +119,12 @@ pub struct RoadRequest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<f64>,
     /// Rolling coefficient `C_r`, in [0, 20] (default 1.25).
-    #[schema(minimum = 0.0, maximum = 20.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_cr: Option<f64>,
     /// Rolling coefficient `c2`, per km/h, in [0, 1] (default 0.0328).
-    #[schema(minimum = 0.0, maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_c2: Option<f64>,
     /// Rolling coefficient `c3`, in [0, 50] (default 4.575).
-    #[schema(minimum = 0.0, maximum = 50.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_c3: Option<f64>,
     /// Altitude, m, in [−1000, 5000] (default 0): `C_h = 1 − 8.5e−5·H`. Not with
@@ -163,7 +160,6 @@ pub enum GradeRequest {
         #[schema(min_items = 1, max_items = 8)]
         coefficients: Vec<f64>,
         /// End of the valid range, m, in (0, 1e6].
-        #[schema(exclusive_minimum = 0.0, maximum = 1000000.0)]
         max_distance_m: f64,
     },
     /// Surveyed stations through a not-a-knot cubic spline; the grade is its slope, held
@@ -238,15 +234,12 @@ pub enum UntilRequest {
 #[serde(deny_unknown_fields)]
 pub struct CriterionRequest {
     /// The first step with |acceleration| below this, m/s², in (0, 10].
-    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub accel_below_mps2: Option<f64>,
     /// The first step within this many km/h of the equilibrium speed, in (0, 100].
-    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub within_kmh: Option<f64>,
     /// The first step within `(1 − fraction)·u_f` of `u_f`, fraction in (0, 1).
-    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fraction: Option<f64>,
 }

@@ -5,8 +5,9 @@
 //! `r = (θ^m − 1)/m = expm1(m·ln θ)/m`, whose terms never cancel:
 //! `b·(1 − θ^m)² = 2(m+1)(m+2)·a_avg·r²`, and so on; `m = 0` is then just `r = ln θ`.
 
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 use crate::kinematics::Kinematics;
+use crate::rules;
 
 /// Inputs of the calibration: final speed, distance and time to reach it, initial speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,7 +82,7 @@ impl Polynomial {
     /// Calibrates the model from `(u_f, x_f, t_f, u_0)` (Eq 10–13).
     ///
     /// # Errors
-    /// [`ModelError::Invalid`] naming `uf_kmh` (in (0, 500] km/h, at least 0.1 km/h above
+    /// [`ModelError::Invalid`] naming `uf_kmh` (in [0.1, 500] km/h, at least 0.1 km/h above
     /// `u0_kmh`), `xf_m` (in (0, 1e7]), `tf_s` (in [0.1, 1e5]) or `u0_kmh` (in [0, 500)).
     ///
     /// ```
@@ -99,10 +100,10 @@ impl Polynomial {
             tf_s,
             u0_mps,
         } = inputs;
-        check_range("u0_kmh", u0_mps * 3.6, 0.0, false, 500.0, true)?;
-        check_range("uf_kmh", uf_mps * 3.6, 0.0, true, 500.0, false)?;
-        check_range("xf_m", xf_m, 0.0, true, 1.0e7, false)?;
-        check_range("tf_s", tf_s, 0.1, false, 1.0e5, false)?;
+        rules::U0_KMH.check(u0_mps * 3.6)?;
+        rules::UF_KMH.check(uf_mps * 3.6)?;
+        rules::XF_M.check(xf_m)?;
+        rules::TF_S.check(tf_s)?;
         // A margin keeps ρ = (x_f/t_f − u_0)/(u_f − u_0) finite.
         if uf_mps * 3.6 < u0_mps * 3.6 + 0.1 {
             return Err(ModelError::invalid(

@@ -4,8 +4,9 @@
 use super::forces::{forces, CannotClimb};
 use super::road::Road;
 use super::vehicle::Vehicle;
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 use crate::numeric::illinois_root;
+use crate::rules;
 use crate::units::mps_to_kmh;
 
 /// The default criterion's threshold: the first step with |acceleration| below this, m/s².
@@ -100,13 +101,13 @@ impl EquilibriumCriterion {
     pub fn check(&self) -> Result<(), ModelError> {
         match *self {
             Self::AccelBelow { accel_mps2 } => {
-                check_range("accel_below_mps2", accel_mps2, 0.0, true, 10.0, false)?;
+                rules::ACCEL_BELOW_MPS2.check(accel_mps2)?;
             }
             Self::WithinKmh { speed_kmh } => {
-                check_range("within_kmh", speed_kmh, 0.0, true, 100.0, false)?;
+                rules::WITHIN_KMH.check(speed_kmh)?;
             }
             Self::FractionOfSpeed { fraction } => {
-                check_range("fraction", fraction, 0.0, true, 1.0, true)?;
+                rules::FRACTION.check(fraction)?;
             }
         }
         Ok(())

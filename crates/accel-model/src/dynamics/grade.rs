@@ -4,7 +4,7 @@
 //! A grade is a fraction (m/m: 0.03 = 3 %); the resistance uses `sin θ ≈ G` (Eq 29).
 
 use super::spline::CubicSpline;
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 use crate::numeric::golden_section_min;
 use crate::rules;
 
@@ -77,14 +77,7 @@ impl GradeProfile {
                 ));
             }
         }
-        check_range(
-            "max_distance_m",
-            max_distance_m,
-            0.0,
-            true,
-            MAX_PROFILE_LENGTH_M,
-            false,
-        )?;
+        crate::rules::MAX_DISTANCE_M.check(max_distance_m)?;
         let profile = Self::Polynomial {
             coefficients,
             max_distance_m,

@@ -1,7 +1,7 @@
 //! The road: friction, rolling resistance coefficients, altitude, grade profile (Eq 29).
 
 use super::grade::GradeProfile;
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 use crate::rules;
 
 /// The paper's tyre–pavement friction coefficient for good dry asphalt.
@@ -104,9 +104,9 @@ impl Road {
     /// [`ModelError::Invalid`] naming the first field out of range.
     pub fn new(spec: RoadSpec) -> Result<Self, ModelError> {
         rules::FRICTION_COEFFICIENT.check(spec.friction_coefficient)?;
-        check_range("rolling_cr", spec.rolling_cr, 0.0, false, 20.0, false)?;
-        check_range("rolling_c2", spec.rolling_c2, 0.0, false, 1.0, false)?;
-        check_range("rolling_c3", spec.rolling_c3, 0.0, false, 50.0, false)?;
+        rules::ROLLING_CR.check(spec.rolling_cr)?;
+        rules::ROLLING_C2.check(spec.rolling_c2)?;
+        rules::ROLLING_C3.check(spec.rolling_c3)?;
         rules::ALTITUDE_COEFFICIENT.check(spec.altitude_coefficient)?;
         Ok(Self { spec })
     }

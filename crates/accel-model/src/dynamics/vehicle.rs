@@ -2,7 +2,7 @@
 //! (Eq 26–28).
 
 use super::extended::Extension;
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
 use crate::rules;
 use crate::units::{kmh_to_mps, mps_to_kmh, G_MPS2};
 use std::sync::Arc;
@@ -114,19 +114,12 @@ impl Vehicle {
         rules::DRAG_COEFFICIENT.check(spec.drag_coefficient)?;
         match spec.power_factor {
             PowerFactor::Constant { beta } => {
-                check_range("power_factor/beta", beta, 0.0, true, 1.0, false)?;
+                rules::POWER_FACTOR_BETA.check(beta)?;
             }
             PowerFactor::Variable {
                 max_power_speed_kmh,
             } => {
-                check_range(
-                    "power_factor/max_power_speed_kmh",
-                    max_power_speed_kmh,
-                    1.0,
-                    false,
-                    500.0,
-                    false,
-                )?;
+                rules::MAX_POWER_SPEED_KMH.check(max_power_speed_kmh)?;
             }
         }
         Ok(Self {

@@ -11,7 +11,8 @@
 //!   `c_2 = 0` it is Pipes with `h_j = c_1`. The speed at a spacing is the smaller root of
 //!   `c_3·u² − (h − c_1 + c_3·u_f)·u + (h − c_1)·u_f − c_2 = 0`.
 
-use crate::error::{check_range, ModelError};
+use crate::error::ModelError;
+use crate::rules;
 use crate::units::mps_to_kmh;
 
 crate::vocabulary::words! {
@@ -52,14 +53,7 @@ pub enum SteadyState {
 
 /// The desired (free) speed, named in km/h as clients give it: in [1, 360] km/h.
 fn check_desired_speed(desired_speed_mps: f64) -> Result<f64, ModelError> {
-    check_range(
-        "desired_speed_kmh",
-        mps_to_kmh(desired_speed_mps),
-        1.0,
-        false,
-        360.0,
-        false,
-    )
+    rules::DESIRED_SPEED_KMH.check(mps_to_kmh(desired_speed_mps))
 }
 
 impl SteadyState {
@@ -72,8 +66,8 @@ impl SteadyState {
         time_gap_s: f64,
         desired_speed_mps: f64,
     ) -> Result<Self, ModelError> {
-        check_range("jam_spacing_m", jam_spacing_m, 2.0, false, 50.0, false)?;
-        check_range("time_gap_s", time_gap_s, 0.1, false, 10.0, false)?;
+        rules::JAM_SPACING_M.check(jam_spacing_m)?;
+        rules::TIME_GAP_S.check(time_gap_s)?;
         check_desired_speed(desired_speed_mps)?;
         Ok(Self::Pipes {
             jam_spacing_m,
@@ -94,22 +88,8 @@ impl SteadyState {
         jam_density_veh_per_km: f64,
     ) -> Result<Self, ModelError> {
         check_desired_speed(desired_speed_mps)?;
-        check_range(
-            "jam_density_veh_per_km",
-            jam_density_veh_per_km,
-            20.0,
-            false,
-            500.0,
-            false,
-        )?;
-        check_range(
-            "capacity_veh_per_h",
-            capacity_veh_per_h,
-            100.0,
-            false,
-            5000.0,
-            false,
-        )?;
+        rules::JAM_DENSITY_VEH_PER_KM.check(jam_density_veh_per_km)?;
+        rules::CAPACITY_VEH_PER_H.check(capacity_veh_per_h)?;
         let (uf, uc) = (desired_speed_mps, speed_at_capacity_mps);
         if !(uc.is_finite() && uc >= uf / 2.0 && uc < uf) {
             return Err(ModelError::invalid(
