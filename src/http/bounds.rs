@@ -74,6 +74,26 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
         rules::BOOST_TORQUE_RATIO,
     ),
     (
+        "/components/schemas/MotorRequest/properties/max_torque_nm",
+        rules::MAX_TORQUE_NM,
+    ),
+    (
+        "/components/schemas/MotorRequest/properties/reduction_ratio",
+        rules::REDUCTION_RATIO,
+    ),
+    (
+        "/components/schemas/MotorRequest/properties/wheel_radius_m",
+        rules::WHEEL_RADIUS_M,
+    ),
+    (
+        "/components/schemas/MotorRequest/properties/motors",
+        rules::MOTORS,
+    ),
+    (
+        "/components/schemas/VehicleRequest/properties/top_speed_limit_kmh",
+        rules::TOP_SPEED_LIMIT_KMH,
+    ),
+    (
         "/components/schemas/PhysicsRequest/properties/cg_height_to_wheelbase",
         rules::CG_HEIGHT_TO_WHEELBASE,
     ),

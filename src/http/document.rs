@@ -164,6 +164,7 @@ fn cross_field_rules(doc: &mut Value) {
             json!({ "anyOf": [given(&["id"]), given(&["specs"]), given(&SIX)] }),
             not_both("id", "specs"),
             not_both("specs", "driven_wheels"),
+            not_both("gearing", "motor"),
             json!({ "anyOf": [
                 { "required": ["physics"], "properties": { "physics": { "required": ["variant"], "properties": { "variant": { "const": "extended" } } } } },
                 paper_only

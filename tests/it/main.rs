@@ -7,6 +7,7 @@ mod support;
 mod api;
 mod batch;
 mod docs;
+mod electric_api;
 mod errors;
 mod extended_api;
 mod fleet_sumo;

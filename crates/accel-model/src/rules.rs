@@ -185,6 +185,13 @@ pub const RATED_RPM: Bound = Bound::closed("rated_rpm", "rpm", 1000.0, 20_000.0)
 pub const MAX_TORQUE_NM: Bound = Bound::above("max_torque_nm", "N·m", 0.0, 5000.0).extended();
 /// Engine speed at 120 km/h in top gear, rpm (a fleet table's column, for the final drive).
 pub const RPM_AT_120KMH: Bound = Bound::closed("rpm_at_120kmh", "rpm", 500.0, 20_000.0).extended();
+/// An electric drive's fixed reduction from the motors to the wheels, `G`.
+pub const REDUCTION_RATIO: Bound = Bound::closed("reduction_ratio", "", 1.0, 20.0).extended();
+/// How many motors an electric drive has.
+pub const MOTORS: Bound = Bound::closed("motors", "", 1.0, 4.0).extended();
+/// The maker's top-speed limit, km/h: the drive holds the speed there (docs/model.md §13).
+pub const TOP_SPEED_LIMIT_KMH: Bound =
+    Bound::closed("top_speed_limit_kmh", "km/h", 10.0, 500.0).extended();
 /// The boost plateau: peak torque over the torque at rated power.
 pub const BOOST_TORQUE_RATIO: Bound = Bound::closed("boost_torque_ratio", "", 1.0, 2.0).extended();
 
@@ -207,12 +214,7 @@ pub const ROLLING_C2: Bound = Bound::closed("rolling_c2", "1/(km/h)", 0.0, 1.0);
 /// Rolling coefficient `c_3` (Eq 29).
 pub const ROLLING_C3: Bound = Bound::closed("rolling_c3", "", 0.0, 50.0);
 /// The end of a polynomial grade's valid range, m.
-pub const MAX_DISTANCE_M: Bound = Bound::above(
-    "max_distance_m",
-    "m",
-    0.0,
-    crate::dynamics::grade::MAX_PROFILE_LENGTH_M,
-);
+pub const MAX_DISTANCE_M: Bound = Bound::above("max_distance_m", "m", 0.0, 1.0e6);
 
 /// Time step Δt, s.
 pub const DT_S: Bound = Bound::closed("dt_s", "s", 0.001, 1.0);
@@ -300,7 +302,15 @@ pub const SHIFT_TIME_S: Bound = Bound::closed("shift_time_s", "s", 0.0, 3.0).ext
 
 /// A vehicle's inputs, beside the bounds marked [`Reads::Extended`], that only the extended
 /// physics reads: the paper's model refuses them rather than ignore them.
-pub const EXTENDED_ONLY: [&str; 5] = ["gearing", "driven_wheels", "fuel", "transmission", "turbo"];
+pub const EXTENDED_ONLY: [&str; 7] = [
+    "gearing",
+    "driven_wheels",
+    "fuel",
+    "transmission",
+    "turbo",
+    "motor",
+    "top_speed_limit_kmh",
+];
 
 /// The extended physics' own parameters (a vehicle's `physics`), all extended-only.
 pub const EXTENDED_PHYSICS: [Bound; 4] = [
@@ -330,6 +340,9 @@ pub const ALL: &[Bound] = &[
     MAX_TORQUE_NM,
     RPM_AT_120KMH,
     BOOST_TORQUE_RATIO,
+    REDUCTION_RATIO,
+    MOTORS,
+    TOP_SPEED_LIMIT_KMH,
     GRADE_PERCENT,
     FRICTION_COEFFICIENT,
     ALTITUDE_M,

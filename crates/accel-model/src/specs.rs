@@ -9,7 +9,7 @@
 //! its physical range is in docs/model.md §11.
 
 use crate::dynamics::extended::{
-    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
+    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec, Motor,
 };
 use crate::dynamics::road::Surface;
 use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
@@ -47,6 +47,25 @@ pub const LAUNCH_RPM_FRACTION: f64 = 0.7;
 pub const MAX_RPM_FRACTION_PETROL: f64 = 1.05;
 /// Highest engine speed over rated speed, diesel (rated power well below the limiter).
 pub const MAX_RPM_FRACTION_DIESEL: f64 = 1.2;
+/// A traction motor's rotor inertia, kg·m² (the rotors of 100–250 kW motors are 0.03–0.1).
+pub const ROTOR_INERTIA_KG_M2: f64 = 0.05;
+
+/// The rotors' share of the mass factor per reduction squared, `k` of `δ = δ_0 + k·G²`
+/// (Eq 13.3): `n·J/(M·r²)`, `n` motors of [`ROTOR_INERTIA_KG_M2`] each.
+///
+/// ```
+/// use accel_model::dynamics::extended::{Motor, MotorSpec};
+/// use accel_model::specs::rotor_mass_factor_per_ratio2;
+/// let m = Motor::new(MotorSpec { max_torque_nm: 310.0, reduction_ratio: 11.5,
+///     wheel_radius_m: 0.35, motors: 2 }).unwrap();
+/// // 2 × 0.05/(2000 × 0.35²) = 4.0816e−4; with G = 11.5, δ − δ_0 = 0.054.
+/// assert!((rotor_mass_factor_per_ratio2(&m, 2000.0) - 0.1 / 245.0).abs() < 1e-15);
+/// ```
+pub fn rotor_mass_factor_per_ratio2(motor: &Motor, mass_kg: f64) -> f64 {
+    let r = motor.wheel_radius_m();
+    f64::from(motor.motors()) * ROTOR_INERTIA_KG_M2 / (mass_kg * r * r)
+}
+
 /// Traction interruption per shift, manual gearbox, s.
 pub const SHIFT_TIME_MANUAL_S: f64 = 0.3;
 /// Traction interruption per shift, automatic (torque converter or dual clutch), s.
@@ -317,10 +336,12 @@ pub fn default_extension(
             0.0
         },
         gearing,
+        motor: None,
         shift_time_s: match transmission {
             Transmission::Manual => SHIFT_TIME_MANUAL_S,
             Transmission::Automatic => SHIFT_TIME_AUTOMATIC_S,
         },
+        top_speed_limit_mps: None,
     })
 }
 
@@ -431,12 +452,15 @@ pub fn extension_estimates(ext: &ExtensionSpec) -> Vec<Estimate> {
             value: ext.mass_factor_base,
             rule: "1.04, wheels and driveline (Wong)",
         },
-        Estimate {
+    ];
+    // No shifts without a gearbox: an electric drive has one reduction.
+    if ext.motor.is_none() {
+        out.push(Estimate {
             field: "physics/shift_time_s",
             value: ext.shift_time_s,
             rule: "by gearbox: manual 0.3 s, automatic 0.1 s",
-        },
-    ];
+        });
+    }
     if let Some(g) = &ext.gearing {
         out.push(Estimate {
             field: "physics/mass_factor_per_ratio2",

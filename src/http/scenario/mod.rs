@@ -103,6 +103,15 @@ pub struct VehicleRequest {
     /// paper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gearing: Option<physics::GearingRequest>,
+    /// An electric drive instead of engine and gears (extended physics only, docs/model.md
+    /// §13): the motors' torque through one reduction up to their base speed, their power
+    /// above it. Not with `gearing`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor: Option<physics::MotorRequest>,
+    /// The maker's top-speed limit, km/h, in [10, 500] (extended physics only): the drive
+    /// holds the speed there, for combustion cars too.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_speed_limit_kmh: Option<f64>,
 }
 
 /// The power factor β of Eq 26: the model's input type, its schema `PowerFactorRequest`.

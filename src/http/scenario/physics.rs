@@ -47,5 +47,8 @@ impl PhysicsRequest {
 
 /// Gearing (extended physics only): the model's input type, its schema `GearingRequest`.
 pub use accel_model::build::GearingInput as GearingRequest;
+/// An electric drive (extended physics only): the model's input type, its schema
+/// `MotorRequest`.
+pub use accel_model::build::MotorInput as MotorRequest;
 /// Published specifications: the model's input type, its schema `SpecsRequest`.
 pub use accel_model::build::SpecsInput as SpecsRequest;

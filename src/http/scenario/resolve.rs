@@ -215,6 +215,8 @@ impl VehicleRequest {
             transmission: self.transmission,
             turbo: self.turbo,
             gearing: self.gearing.as_ref(),
+            motor: self.motor.as_ref(),
+            top_speed_limit_kmh: self.top_speed_limit_kmh,
         }
     }
 

@@ -15,6 +15,8 @@ crate::vocabulary::words! {
         Friction = "friction",
         /// No traction while the gear changes (extended physics only, docs/model.md §10.5).
         Shift = "shift",
+        /// The drive holds the maker's top-speed limit (extended physics only, §13).
+        SpeedLimit = "speed_limit",
     }
 }
 

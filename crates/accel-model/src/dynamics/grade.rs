@@ -13,8 +13,9 @@ use crate::rules;
 pub const MAX_ABS_GRADE: f64 = rules::GRADE_PERCENT.high / 100.0;
 /// Most polynomial coefficients accepted (degree 7).
 pub const MAX_POLYNOMIAL_COEFFICIENTS: usize = 8;
-/// The longest road a distance-varying profile may cover, m.
-pub const MAX_PROFILE_LENGTH_M: f64 = 1.0e6;
+/// The longest road a distance-varying profile may cover, m (the rule table's end of a
+/// polynomial grade).
+pub const MAX_PROFILE_LENGTH_M: f64 = rules::MAX_DISTANCE_M.high;
 
 /// The Smart Road's test-section grade, Eq 34: `G(x) = 0.059628 + 3.32e−6·x − 3.79e−8·x²
 /// + 1.42e−11·x³`, x in m, valid 0–1600 m.
@@ -77,7 +78,7 @@ impl GradeProfile {
                 ));
             }
         }
-        crate::rules::MAX_DISTANCE_M.check(max_distance_m)?;
+        rules::MAX_DISTANCE_M.check(max_distance_m)?;
         let profile = Self::Polynomial {
             coefficients,
             max_distance_m,

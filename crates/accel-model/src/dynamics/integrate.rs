@@ -215,6 +215,7 @@ fn run_into<R: Record>(
                 ext,
                 gamma,
                 shift: ShiftState::default(),
+                dt,
             },
         ),
     }?;

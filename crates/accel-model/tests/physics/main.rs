@@ -4,6 +4,7 @@
 
 mod support;
 
+mod electric;
 mod extended;
 mod following;
 mod model;

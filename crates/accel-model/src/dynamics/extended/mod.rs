@@ -11,7 +11,10 @@
 //! - **gearing and the full-load curve** (§10.4): the engine force in the gear an ideal
 //!   driver selects, from Leiderman's curve, the engine held at a launch speed while the
 //!   clutch slips, a torque ceiling when known (the launch limit), the limiter at `max_rpm`;
-//! - **shifts** (§10.5): no traction for the shift time when the gear changes.
+//! - **shifts** (§10.5): no traction for the shift time when the gear changes;
+//! - **an electric drive** (§13): motors through one reduction instead of engine and gears,
+//!   their torque up to the base speed and their power above it, `δ = δ_0 + k·G²`;
+//! - **a top-speed limit** (§13): the drive holds the maker's limit, never above it.
 //!
 //! Tyre–road friction by surface and the driveline efficiency by powertrain are inputs of
 //! the road and vehicle: the HTTP layer maps names to numbers.
@@ -19,9 +22,11 @@
 //! [`Vehicle`]: super::vehicle::Vehicle
 
 pub mod gearing;
+pub mod motor;
 pub mod traction;
 
 pub use gearing::{EngineCurve, Gearing, GearingSpec};
+pub use motor::{Motor, MotorSpec};
 pub use traction::{extended_equilibrium_speed_mps, steady_traction, ShiftState, Traction};
 
 use crate::error::ModelError;
@@ -60,7 +65,9 @@ pub struct Extension {
     mass_factor_base: f64,
     mass_factor_per_ratio2: f64,
     gearing: Option<Gearing>,
+    motor: Option<Motor>,
     shift_time_s: f64,
+    top_speed_limit_mps: Option<f64>,
 }
 
 /// The unchecked parts of an [`Extension`].
@@ -76,8 +83,13 @@ pub struct ExtensionSpec {
     pub mass_factor_per_ratio2: f64,
     /// Gearing and the full-load curve; none: the paper's `η·β·P/v`.
     pub gearing: Option<Gearing>,
+    /// An electric drive (not with `gearing`); none: the engine of `gearing`, or the paper's
+    /// power limit.
+    pub motor: Option<Motor>,
     /// Time without traction at each gear change, s, in [0, 3].
     pub shift_time_s: f64,
+    /// The maker's top-speed limit, m/s; none: the physics' own top speed.
+    pub top_speed_limit_mps: Option<f64>,
 }
 
 impl ExtensionSpec {
@@ -89,7 +101,9 @@ impl ExtensionSpec {
             mass_factor_base: 1.0,
             mass_factor_per_ratio2: 0.0,
             gearing: None,
+            motor: None,
             shift_time_s: 0.0,
+            top_speed_limit_mps: None,
         }
     }
 }
@@ -104,13 +118,24 @@ impl Extension {
         rules::MASS_FACTOR.check(spec.mass_factor_base)?;
         rules::MASS_FACTOR_PER_RATIO2.check(spec.mass_factor_per_ratio2)?;
         rules::SHIFT_TIME_S.check(spec.shift_time_s)?;
+        if spec.gearing.is_some() && spec.motor.is_some() {
+            return Err(ModelError::invalid(
+                "motor",
+                "an electric drive has one reduction, not a gearbox: give gearing or motor",
+            ));
+        }
+        if let Some(v) = spec.top_speed_limit_mps {
+            rules::TOP_SPEED_LIMIT_KMH.check(crate::units::mps_to_kmh(v))?;
+        }
         Ok(Self {
             axle: spec.axle,
             cg_height_to_wheelbase: spec.cg_height_to_wheelbase,
             mass_factor_base: spec.mass_factor_base,
             mass_factor_per_ratio2: spec.mass_factor_per_ratio2,
             gearing: spec.gearing,
+            motor: spec.motor,
             shift_time_s: spec.shift_time_s,
+            top_speed_limit_mps: spec.top_speed_limit_mps,
         })
     }
 
@@ -151,15 +176,25 @@ impl Extension {
         })
     }
 
-    /// The mass factor `δ` in `gear` (Eq 10.3): `δ_0 + k·(i_g·i_f)²`, `δ_0` without gearing.
+    /// The mass factor `δ` in `gear` (Eq 10.3): `δ_0 + k·(i_g·i_f)²`; with an electric drive
+    /// `δ_0 + k·G²` (Eq 13.3); `δ_0` without either.
     #[inline]
     pub fn mass_factor(&self, gear: Option<usize>) -> f64 {
-        match (&self.gearing, gear) {
-            (Some(g), Some(i)) => {
-                let ratio = g.overall_ratio(i);
-                self.mass_factor_base + self.mass_factor_per_ratio2 * ratio * ratio
-            }
-            _ => self.mass_factor_base,
-        }
+        let ratio = match (&self.gearing, gear, &self.motor) {
+            (Some(g), Some(i), _) => g.overall_ratio(i),
+            (None, _, Some(m)) => m.reduction_ratio(),
+            _ => return self.mass_factor_base,
+        };
+        self.mass_factor_base + self.mass_factor_per_ratio2 * ratio * ratio
+    }
+
+    /// The electric drive.
+    pub fn motor(&self) -> Option<&Motor> {
+        self.motor.as_ref()
+    }
+
+    /// The maker's top-speed limit, m/s.
+    pub fn top_speed_limit_mps(&self) -> Option<f64> {
+        self.top_speed_limit_mps
     }
 }

@@ -99,20 +99,30 @@ fn engine_force_n(
         return None;
     }
     let spec = vehicle.spec();
-    match (ext.gearing(), state.gear()) {
-        (Some(g), Some(gear)) => {
+    let force = match (ext.gearing(), state.gear(), ext.motor()) {
+        (Some(g), Some(gear), _) => {
             let eta = spec.efficiency;
-            Some(match g.wheel_force_n(gear, speed_mps, spec.power_kw) {
+            match g.wheel_force_n(gear, speed_mps, spec.power_kw) {
                 Some(f) => eta * f,
                 None => (eta * g.limiter_force_n(spec.power_kw)).min(r_n.max(0.0)),
-            })
+            }
         }
-        _ => Some(if speed_mps > 0.0 {
-            vehicle.power_limit_n(speed_mps)
-        } else {
-            f64::INFINITY
-        }),
-    }
+        // Eq 13.1: η·min(T·G/r, P/v).
+        (None, _, Some(m)) => spec.efficiency * m.wheel_force_n(speed_mps, spec.power_kw),
+        _ => {
+            if speed_mps > 0.0 {
+                vehicle.power_limit_n(speed_mps)
+            } else {
+                f64::INFINITY
+            }
+        }
+    };
+    // Eq 13.4: at the maker's limit the drive gives no more than the resistance (it holds the
+    // speed; above it, nothing).
+    Some(match ext.top_speed_limit_mps() {
+        Some(limit) if speed_mps >= limit => force.min(r_n).max(0.0),
+        _ => force,
+    })
 }
 
 /// The acceleration at the friction limit, m/s², and the tractive force there, N (§10.2).
@@ -173,8 +183,17 @@ pub fn traction(
             None => (0.0, Limit::Shift, -r_n / (delta * m)),
             Some(fe) => {
                 let ae = (fe - r_n) / (delta * m);
+                let held = ext.top_speed_limit_mps().is_some_and(|l| speed_mps >= l);
                 if ae < af {
-                    (fe, Limit::Power, ae)
+                    (
+                        fe,
+                        if held {
+                            Limit::SpeedLimit
+                        } else {
+                            Limit::Power
+                        },
+                        ae,
+                    )
                 } else {
                     (ff, Limit::Friction, af)
                 }
@@ -272,7 +291,9 @@ pub fn extended_equilibrium_speed_mps(
             break;
         }
     }
-    Ok(hi)
+    // Above the maker's limit the drive gives no more than the resistance (Eq 13.4): the root
+    // is the limit where the physics' own top speed is higher; never above it.
+    Ok(ext.top_speed_limit_mps().map_or(hi, |limit| hi.min(limit)))
 }
 
 /// The extended physics as a run steps it: the gear chosen and the shift carried from step to
@@ -288,6 +309,8 @@ pub(crate) struct Geared<'a> {
     pub gamma: f64,
     /// The gear engaged and the shift in progress.
     pub shift: ShiftState,
+    /// The step, s: the drive reaches the maker's limit in it, not past it.
+    pub dt: f64,
 }
 
 impl Propulsion for Geared<'_> {
@@ -299,6 +322,18 @@ impl Propulsion for Geared<'_> {
         self.shift.select(ext, vehicle.spec().power_kw, v, t);
         let shifting = self.shift.is_shifting(t);
         let step = traction(vehicle, self.road, ext, &self.shift, shifting, v, grade);
-        (step.forces, self.gamma * step.accel_mps2, shifting)
+        let (mut forces, mut a) = (step.forces, self.gamma * step.accel_mps2);
+        // Eq 13.4: the step that would pass the limit ends at it (v + a·Δt = v_max).
+        if let Some(limit) = ext.top_speed_limit_mps() {
+            let room = (limit - v) / self.dt;
+            if a > room && room >= 0.0 {
+                a = room;
+                let delta = ext.mass_factor(self.shift.gear());
+                forces.tractive_n =
+                    forces.resistance_n() + delta * vehicle.spec().mass_kg * a / self.gamma;
+                forces.limit = Limit::SpeedLimit;
+            }
+        }
+        (forces, a, shifting)
     }
 }

@@ -5,116 +5,21 @@
 //! which a caller only prefixes; inputs only the extended physics reads are refused under the
 //! paper's, never ignored.
 
-use crate::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec};
+use crate::dynamics::extended::{
+    DrivenAxle, Extension, ExtensionSpec, Gearing, GearingSpec, Motor, MotorSpec,
+};
 use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::error::ModelError;
 use crate::rules;
 use crate::specs::{
-    base_from_specs, default_extension, extension_estimates, Body, Estimate, Fuel, GearingFigures,
-    Physics, PublishedSpecs, Transmission,
+    base_from_specs, default_extension, extension_estimates, rotor_mass_factor_per_ratio2,
+    Estimate, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
 };
+use crate::units::kmh_to_mps;
 
-/// A vehicle by its published specifications: the service estimates mass, frontal area,
-/// drag coefficient, axle share and efficiency (docs/model.md §11) and reports each.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields)
-)]
-#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = SpecsRequest))]
-pub struct SpecsInput {
-    /// Rated engine power, kW.
-    pub power_kw: f64,
-    /// Empty mass, kg (75 kg are added for driver and fuel).
-    pub empty_mass_kg: f64,
-    /// Body type.
-    pub body: Body,
-    /// Width, m.
-    pub width_m: f64,
-    /// Height, m.
-    pub height_m: f64,
-    /// Driven wheels.
-    pub driven_wheels: DrivenAxle,
-}
+mod inputs;
 
-/// Gearing (extended physics only).
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields)
-)]
-#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = GearingRequest))]
-pub struct GearingInput {
-    /// Gear ratios, first gear first, 1–12 of them, each in (0, 10].
-    #[cfg_attr(feature = "utoipa", schema(min_items = 1, max_items = 12))]
-    pub gear_ratios: Vec<f64>,
-    /// Final drive ratio, in (0, 10].
-    pub final_drive: f64,
-    /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
-    pub wheel_radius_m: f64,
-    /// Engine speed at rated power, rpm, in [1000, 20000].
-    pub rated_rpm: f64,
-    /// Highest engine speed, rpm (default: rated × 1.05 petrol, × 1.2 diesel).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub max_rpm: Option<f64>,
-    /// Engine speed held while the clutch slips at launch, rpm (default rated × 0.7).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub launch_rpm: Option<f64>,
-    /// Peak engine torque, N·m (the launch limit), if known.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub max_torque_nm: Option<f64>,
-    /// The boost plateau of a turbocharged engine: peak torque over the torque at rated
-    /// power, in [1, 2] (default 1.3 with `"turbo": true`; given, the engine is turbocharged).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub boost_torque_ratio: Option<f64>,
-}
-
-/// The power factor β of Eq 26.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)
-)]
-#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema), schema(as = PowerFactorRequest))]
-pub enum PowerFactorInput {
-    /// A constant β in (0, 1] (default 1.0).
-    Constant {
-        /// β.
-        #[cfg_attr(feature = "serde", serde(default = "full_power"))]
-        beta: f64,
-    },
-    /// Eq 27: β rises linearly from `1/u_p` at rest to 1 at `u_p`. Default `u_p` from Eq 28
-    /// (`1164·(M/P)^−0.75`), fitted on trucks: on cars it gives far slower runs than observed.
-    Variable {
-        /// `u_p`, km/h, in [1, 500].
-        #[cfg_attr(
-            feature = "serde",
-            serde(default, skip_serializing_if = "Option::is_none")
-        )]
-        max_power_speed_kmh: Option<f64>,
-    },
-}
-
-/// β when none is given: the full power.
-#[cfg(feature = "serde")]
-fn full_power() -> f64 {
-    1.0
-}
+pub use inputs::{GearingInput, MotorInput, PowerFactorInput, SpecsInput};
 
 /// Everything a form may give of a vehicle besides its catalogue id, each optional.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -157,6 +62,10 @@ pub struct VehicleInputs<'a> {
     pub turbo: Option<bool>,
     /// Gearing.
     pub gearing: Option<&'a GearingInput>,
+    /// An electric drive (not with gearing).
+    pub motor: Option<&'a MotorInput>,
+    /// The maker's top-speed limit, km/h.
+    pub top_speed_limit_kmh: Option<f64>,
 }
 
 /// A vehicle built, with the physics it runs and every value estimated.
@@ -210,6 +119,8 @@ impl VehicleInputs<'_> {
             self.fuel.is_some(),
             self.transmission.is_some(),
             self.turbo.is_some(),
+            self.motor.is_some(),
+            self.top_speed_limit_kmh.is_some(),
         ];
         let extended_physics = [
             self.cg_height_to_wheelbase.is_some(),
@@ -332,7 +243,7 @@ impl VehicleInputs<'_> {
         let vehicle = if physics == Physics::Extended {
             let driven = self.driven_wheels.or(self.specs.map(|s| s.driven_wheels));
             let (ext, e) = self
-                .extension(driven, vehicle.spec().tractive_axle_fraction)
+                .extension(driven, vehicle.spec())
                 .map_err(|e| vec![e])?;
             estimated.extend(e);
             vehicle.with_extension(ext)
@@ -363,8 +274,9 @@ impl VehicleInputs<'_> {
     fn extension(
         &self,
         driven: Option<DrivenAxle>,
-        tractive_axle_fraction: f64,
+        base: &VehicleSpec,
     ) -> Result<(Extension, Vec<Estimate>), ModelError> {
+        let tractive_axle_fraction = base.tractive_axle_fraction;
         let mut estimates = Vec::new();
         let driven = match driven {
             Some(d) => d,
@@ -430,11 +342,40 @@ impl VehicleInputs<'_> {
         if let Some(v) = self.mass_factor {
             spec.mass_factor_base = v;
         }
+        if let Some(m) = self.motor {
+            if self.gearing.is_some() {
+                return Err(ModelError::invalid(
+                    "motor",
+                    "an electric drive has one reduction, not a gearbox: give gearing or motor",
+                ));
+            }
+            let motors = rules::MOTORS.check_as("motor/motors", m.motors.unwrap_or(1.0))?;
+            if motors.fract() != 0.0 {
+                return Err(ModelError::invalid(
+                    "motor/motors",
+                    "must be a whole number",
+                ));
+            }
+            let motor = Motor::new(MotorSpec {
+                max_torque_nm: m.max_torque_nm,
+                reduction_ratio: m.reduction_ratio,
+                wheel_radius_m: m.wheel_radius_m,
+                motors: motors as u8,
+            })
+            .map_err(|e| e.within("motor"))?;
+            spec.mass_factor_per_ratio2 = rotor_mass_factor_per_ratio2(&motor, base.mass_kg)
+                .min(rules::MASS_FACTOR_PER_RATIO2.high);
+            spec.motor = Some(motor);
+        }
+        if let Some(v) = self.top_speed_limit_kmh {
+            rules::TOP_SPEED_LIMIT_KMH.check(v)?;
+            spec.top_speed_limit_mps = Some(kmh_to_mps(v));
+        }
         if let Some(v) = self.mass_factor_per_ratio2 {
-            if v > 0.0 && spec.gearing.is_none() {
+            if v > 0.0 && spec.gearing.is_none() && spec.motor.is_none() {
                 return Err(ModelError::invalid(
                     "physics/mass_factor_per_ratio2",
-                    "needs vehicle.gearing (the overall ratio of the gear engaged)",
+                    "needs vehicle.gearing or vehicle.motor (the ratio to the wheels)",
                 ));
             }
             spec.mass_factor_per_ratio2 = v;
@@ -457,6 +398,13 @@ impl VehicleInputs<'_> {
                 .into_iter()
                 .filter(|e| !given(e.field)),
         );
+        if spec.motor.is_some() && !given("physics/mass_factor_per_ratio2") {
+            estimates.push(Estimate {
+                field: "physics/mass_factor_per_ratio2",
+                value: spec.mass_factor_per_ratio2,
+                rule: "the rotors' share: motors × 0.05 kg·m² / (M·r²), per reduction squared",
+            });
+        }
         let ext = Extension::new(spec).map_err(|e| e.within("physics"))?;
         Ok((ext, estimates))
     }
@@ -465,6 +413,7 @@ impl VehicleInputs<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::specs::Body;
 
     fn intrepid() -> VehicleSpec {
         VehicleSpec {

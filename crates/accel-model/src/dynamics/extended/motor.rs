@@ -1,0 +1,155 @@
+//! An electric drive (docs/model.md §13): one or more motors through one fixed reduction, the
+//! force at the wheels capped by the motors' torque up to their base speed and by their power
+//! above it. No gearbox, so no shifts.
+
+use crate::error::ModelError;
+use crate::rules;
+
+/// The motors and their reduction, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motor {
+    max_torque_nm: f64,
+    reduction_ratio: f64,
+    wheel_radius_m: f64,
+    motors: u8,
+}
+
+/// The unchecked parts of a [`Motor`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorSpec {
+    /// The whole system's torque at the motor shafts, N·m, in (0, 5000] (every motor's, summed:
+    /// what makers publish as the system torque).
+    pub max_torque_nm: f64,
+    /// The fixed reduction from the motors to the wheels, `G`, in [1, 20].
+    pub reduction_ratio: f64,
+    /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
+    pub wheel_radius_m: f64,
+    /// How many motors, 1 to 4 (their rotors' inertia; docs/model.md §13).
+    pub motors: u8,
+}
+
+impl Motor {
+    /// Checks every field, naming it.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming the first field out of range.
+    pub fn new(spec: MotorSpec) -> Result<Self, ModelError> {
+        rules::MAX_TORQUE_NM.check(spec.max_torque_nm)?;
+        rules::REDUCTION_RATIO.check(spec.reduction_ratio)?;
+        rules::WHEEL_RADIUS_M.check(spec.wheel_radius_m)?;
+        rules::MOTORS.check(f64::from(spec.motors))?;
+        Ok(Self {
+            max_torque_nm: spec.max_torque_nm,
+            reduction_ratio: spec.reduction_ratio,
+            wheel_radius_m: spec.wheel_radius_m,
+            motors: spec.motors,
+        })
+    }
+
+    /// The system torque, N·m.
+    pub fn max_torque_nm(&self) -> f64 {
+        self.max_torque_nm
+    }
+
+    /// The reduction `G`.
+    pub fn reduction_ratio(&self) -> f64 {
+        self.reduction_ratio
+    }
+
+    /// The wheel radius, m.
+    pub fn wheel_radius_m(&self) -> f64 {
+        self.wheel_radius_m
+    }
+
+    /// How many motors.
+    pub fn motors(&self) -> u8 {
+        self.motors
+    }
+
+    /// Eq 13.1, before the drive's efficiency η: the force at the wheels at `speed_mps` with
+    /// `power_kw` at the motors, `min(T·G/r, P/v)` (the torque's `T·G/r` at rest).
+    ///
+    /// ```
+    /// use accel_model::dynamics::extended::{Motor, MotorSpec};
+    /// let m = Motor::new(MotorSpec { max_torque_nm: 310.0, reduction_ratio: 11.5,
+    ///     wheel_radius_m: 0.35, motors: 1 }).unwrap();
+    /// // Torque-limited at rest and at 10 m/s: 310·11.5/0.35 = 10 185.7 N.
+    /// assert!((m.wheel_force_n(0.0, 125.0) - 310.0 * 11.5 / 0.35).abs() < 1e-9);
+    /// assert_eq!(m.wheel_force_n(10.0, 125.0), m.wheel_force_n(0.0, 125.0));
+    /// // Power-limited at 30 m/s: 125 000/30 = 4 166.7 N.
+    /// assert!((m.wheel_force_n(30.0, 125.0) - 125_000.0 / 30.0).abs() < 1e-9);
+    /// ```
+    #[inline]
+    pub fn wheel_force_n(&self, speed_mps: f64, power_kw: f64) -> f64 {
+        let torque = self.max_torque_nm * self.reduction_ratio / self.wheel_radius_m;
+        if speed_mps > 0.0 {
+            torque.min(1000.0 * power_kw / speed_mps)
+        } else {
+            torque
+        }
+    }
+
+    /// Eq 13.2: the base speed, m/s, where the torque's force meets the power's,
+    /// `v_b = P·r/(T·G)`.
+    pub fn base_speed_mps(&self, power_kw: f64) -> f64 {
+        1000.0 * power_kw * self.wheel_radius_m / (self.max_torque_nm * self.reduction_ratio)
+    }
+
+    /// The motor speed at `speed_mps`, rpm: `v·G/r` in rad/s.
+    pub fn motor_rpm(&self, speed_mps: f64) -> f64 {
+        speed_mps * self.reduction_ratio / self.wheel_radius_m * 60.0 / (2.0 * std::f64::consts::PI)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn q4() -> Motor {
+        Motor::new(MotorSpec {
+            max_torque_nm: 310.0,
+            reduction_ratio: 11.5,
+            wheel_radius_m: 0.35,
+            motors: 1,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn the_force_is_the_torques_to_the_base_speed_and_the_powers_above() {
+        let m = q4();
+        // v_b = 125 000·0.35/(310·11.5) = 12.272 m/s (hand calculation): both forces meet.
+        let vb = m.base_speed_mps(125.0);
+        assert_relative_eq!(vb, 125_000.0 * 0.35 / 3565.0, max_relative = 1e-15);
+        assert_relative_eq!(vb, 12.2721, epsilon = 1e-4);
+        assert_relative_eq!(
+            m.wheel_force_n(vb, 125.0),
+            310.0 * 11.5 / 0.35,
+            max_relative = 1e-12
+        );
+        // Below: the torque's; above: the power's (F·v = P).
+        assert_eq!(m.wheel_force_n(0.5 * vb, 125.0), 310.0 * 11.5 / 0.35);
+        assert_relative_eq!(m.wheel_force_n(2.0 * vb, 125.0) * 2.0 * vb, 125_000.0);
+        // 160 km/h turns the motor at 44.444·11.5/0.35 = 1 460.3 rad/s = 13 945.0 rpm.
+        assert_relative_eq!(m.motor_rpm(160.0 / 3.6), 13_945.0, epsilon = 0.01);
+    }
+
+    #[test]
+    fn every_field_is_checked_and_named() {
+        let bad = |f: fn(&mut MotorSpec)| {
+            let mut s = MotorSpec {
+                max_torque_nm: 310.0,
+                reduction_ratio: 11.5,
+                wheel_radius_m: 0.35,
+                motors: 1,
+            };
+            f(&mut s);
+            Motor::new(s).unwrap_err().field().to_owned()
+        };
+        assert_eq!(bad(|s| s.max_torque_nm = 0.0), "max_torque_nm");
+        assert_eq!(bad(|s| s.reduction_ratio = 0.5), "reduction_ratio");
+        assert_eq!(bad(|s| s.wheel_radius_m = 0.1), "wheel_radius_m");
+        assert_eq!(bad(|s| s.motors = 5), "motors");
+    }
+}
