@@ -26,6 +26,14 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
         rules::HEIGHT_M,
     ),
     (
+        "/components/schemas/SpecsRequest/properties/max_torque_nm",
+        rules::MAX_TORQUE_NM,
+    ),
+    (
+        "/components/schemas/SpecsRequest/properties/motors",
+        rules::MOTORS,
+    ),
+    (
         "/components/schemas/VehicleRequest/properties/power_kw",
         rules::POWER_KW,
     ),

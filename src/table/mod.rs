@@ -71,7 +71,14 @@ const KNOWN: [&str; 14] = [
     "rpm_at_120kmh",
 ];
 /// Read when present (besides [`KNOWN`]).
-const EXTRA: [&str; 1] = ["max_torque_nm"];
+const EXTRA: [&str; 6] = [
+    "max_torque_nm",
+    "powertrain",
+    "motors",
+    "reduction_ratio",
+    "top_speed_limit_kmh",
+    "drag_coefficient",
+];
 /// The target columns of the development table: allowed, not read.
 const TARGETS: [&str; 3] = ["t0_100_s", "vmax_kmh", "v_at_pmax_rpm_top_gear_kmh"];
 

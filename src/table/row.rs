@@ -8,7 +8,8 @@ use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::rules::{self, Bound};
 use accel_model::specs::{
-    vehicle_from_specs, Body, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
+    vehicle_from_specs, Body, Fuel, GearingFigures, Physics, Powertrain, PublishedSpecs,
+    Transmission,
 };
 use accel_model::vocabulary;
 
@@ -28,6 +29,10 @@ pub const COLUMNS: &[Bound] = &[
     RPM_AT_PMAX,
     rules::RPM_AT_120KMH,
     rules::MAX_TORQUE_NM,
+    rules::MOTORS,
+    rules::REDUCTION_RATIO,
+    rules::TOP_SPEED_LIMIT_KMH,
+    rules::DRAG_COEFFICIENT,
 ];
 
 /// A checked row: its id and its model vehicle.
@@ -80,6 +85,10 @@ pub fn parse_row(
     let rated_rpm = number(RPM_AT_PMAX, false);
     let rpm_120 = number(rules::RPM_AT_120KMH, false);
     let max_torque_nm = number(rules::MAX_TORQUE_NM, false);
+    let motors = number(rules::MOTORS, false);
+    let reduction_ratio = number(rules::REDUCTION_RATIO, false);
+    let top_speed_limit_kmh = number(rules::TOP_SPEED_LIMIT_KMH, false);
+    let drag_coefficient = number(rules::DRAG_COEFFICIENT, false);
     let mut word = |name: &str, required: bool| -> Option<String> {
         match cols.get(record, name) {
             None if required => {
@@ -94,6 +103,7 @@ pub fn parse_row(
     let fuel = word("fuel", false);
     let transmission = word("transmission", false);
     let turbo = word("turbo", false);
+    let powertrain = word("powertrain", false);
     let ratios = cols.get(record, "gear_ratios");
     // Each cell read by the model's vocabulary; a refused word is named by line and column.
     let e = &mut errors;
@@ -118,6 +128,40 @@ pub fn parse_row(
             .map_or(Ok(Transmission::Manual), vocabulary::read),
     );
     let turbo = cell(e, line, "turbo", vocabulary::turbo(turbo.as_deref()));
+    let powertrain = cell(
+        e,
+        line,
+        "powertrain",
+        powertrain
+            .as_deref()
+            .map_or(Ok(Powertrain::Ice), vocabulary::read),
+    );
+    let bev = powertrain == Some(Powertrain::Bev);
+    if motors.is_some_and(|n| n.fract() != 0.0) {
+        e.push(BadCell::at(line, "motors", "must be a whole number"));
+    }
+    // What only an electric drive has, and what it has not.
+    for (given, column, rule) in [
+        (
+            motors.is_some() && !bev,
+            "motors",
+            "is an electric car's: give powertrain bev",
+        ),
+        (
+            reduction_ratio.is_some() && !bev,
+            "reduction_ratio",
+            "is an electric car's: give powertrain bev",
+        ),
+        (
+            ratios.is_some() && bev,
+            "gear_ratios",
+            "an electric car has one reduction: give reduction_ratio",
+        ),
+    ] {
+        if given {
+            e.push(BadCell::at(line, column, rule));
+        }
+    }
     let gear_ratios = ratios.and_then(|s| cell(e, line, "gear_ratios", vocabulary::gear_ratios(s)));
     if !errors.is_empty() {
         return Err(errors);
@@ -127,10 +171,15 @@ pub fn parse_row(
         (Some(g), Some(r), Some(n)) => GearingFigures::from_table(g, r, n, final_drive, rpm_120),
         _ => None,
     };
-    let gearing_note = match (&gearing, final_drive) {
-        (None, _) => "none",
-        (Some(_), Some(_)) => "given",
-        (Some(_), None) => "final drive from rpm_at_120kmh",
+    let gearing_note = match (&gearing, final_drive, bev) {
+        (_, _, true) => match (reduction_ratio, top_speed_limit_kmh) {
+            (Some(_), _) => "one reduction, given",
+            (None, Some(_)) => "one reduction, from top_speed_limit_kmh",
+            (None, None) => "one reduction, typical",
+        },
+        (None, _, _) => "none",
+        (Some(_), Some(_), _) => "given",
+        (Some(_), None, _) => "final drive from rpm_at_120kmh",
     };
     let specs = PublishedSpecs {
         power_kw: power_kw.unwrap_or_default(),
@@ -144,6 +193,16 @@ pub fn parse_row(
         turbo: turbo.unwrap_or(false),
         gearing,
         max_torque_nm,
+        powertrain: powertrain.unwrap_or(Powertrain::Ice),
+        motors: motors.map(|n| n as u8),
+        reduction_ratio,
+        wheel_radius_m: if bev {
+            r_dyn_mm.map(|r| r / 1000.0)
+        } else {
+            None
+        },
+        top_speed_limit_kmh,
+        drag_coefficient,
     };
     match vehicle_from_specs(&specs, physics) {
         Ok((vehicle, _)) => Ok(FleetRow {
@@ -164,7 +223,12 @@ pub fn parse_row(
                 ["gearing", "final_drive"] => "final_drive",
                 ["gearing", "wheel_radius_m"] => "r_dyn_mm",
                 ["gearing", "rated_rpm" | "max_rpm" | "launch_rpm"] => "rpm_at_pmax",
-                ["gearing", "max_torque_nm"] => "max_torque_nm",
+                ["gearing", "max_torque_nm"] | ["motor", "max_torque_nm"] => "max_torque_nm",
+                ["motor", "reduction_ratio"] => "reduction_ratio",
+                ["motor", "wheel_radius_m"] => "r_dyn_mm",
+                ["motor", "motors"] => "motors",
+                ["top_speed_limit_kmh"] => "top_speed_limit_kmh",
+                ["drag_coefficient"] => "drag_coefficient",
                 ["power_kw"] => "power_kw",
                 ["empty_mass_kg" | "mass_kg"] => "empty_mass_kg",
                 ["width_m"] => "width_m",

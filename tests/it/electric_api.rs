@@ -85,3 +85,67 @@ async fn the_paper_refuses_a_motor_and_a_limit_and_a_motor_refuses_gears() {
     let p = r.problem(422, "invalid-input");
     assert_eq!(pointers(&p), ["/vehicle/motor/motors"]);
 }
+
+#[tokio::test]
+async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_row() {
+    // The Audi Q4 e-tron 40 of the development table: 125 kW, 310 N·m, 1 985 kg, rear drive,
+    // limited to 160 km/h.
+    let specs = json!({"power_kw": 125, "empty_mass_kg": 1985, "body": "suv_crossover",
+        "width_m": 1.865, "height_m": 1.632, "driven_wheels": "rear", "powertrain": "bev",
+        "max_torque_nm": 310, "motors": 1});
+    let r = post(
+        "/v1/trajectories?view=summary",
+        &json!({"vehicle": {"specs": specs, "physics": {"variant": "extended"},
+            "top_speed_limit_kmh": 160}, "road": {"surface": "dry"}}),
+    )
+    .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let v = r.json();
+    let estimated = &v["vehicle"]["estimated"];
+    // The reduction that turns the motor at 18 000 rpm at 160 km/h on 0.34 m wheels:
+    // 1 884.96 rad/s × 0.34 m / 44.444 m/s = 14.420 (hand calculation).
+    let g = estimated["motor/reduction_ratio"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!((g - 18_000.0 * std::f64::consts::PI / 30.0 * 0.34 / (160.0 / 3.6)).abs() < 1e-12);
+    assert!((g - 14.420).abs() < 1e-3, "{g}");
+    assert_eq!(estimated["efficiency"]["value"], 0.9);
+    assert_eq!(estimated["drag_coefficient"]["value"], 0.28);
+    assert_eq!(v["summary"]["equilibrium_speed_kmh"], 160.0);
+    let t100 = v["summary"]["time_to_100_kmh_s"].as_f64().unwrap();
+    let csv = "id,power_kw,max_torque_nm,motors,wheel_drive,carbody,width_m,height_m,empty_mass_kg,powertrain,top_speed_limit_kmh\n\
+               q4,125,310,1,rear,suv/crossover,1.865,1.632,1985,bev,160\n";
+    let r = send(body_request(
+        "/v1/fleet/predictions",
+        "text/csv",
+        csv.into(),
+    ))
+    .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let text = String::from_utf8(r.body).unwrap();
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let row = rows.records().next().unwrap().unwrap();
+    let cell = |name: &str| {
+        row.get(header.iter().position(|h| h == name).unwrap())
+            .unwrap()
+    };
+    // The table rounds to four decimals.
+    assert!(
+        (cell("t0_100_s").parse::<f64>().unwrap() - t100).abs() < 1e-4,
+        "{text}"
+    );
+    assert_eq!(cell("vmax_kmh"), "160");
+    assert_eq!(cell("gearing"), "one reduction, from top_speed_limit_kmh");
+    // An electric drive's columns on a combustion car's row are refused, named.
+    let csv = "id,power_kw,wheel_drive,carbody,width_m,height_m,empty_mass_kg,reduction_ratio\n\
+               a,74,front,hatchback,1.76,1.51,1225,9\n";
+    let r = send(body_request(
+        "/v1/fleet/predictions",
+        "text/csv",
+        csv.into(),
+    ))
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/lines/2/reduction_ratio"]);
+}

@@ -100,6 +100,10 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
         "SpecsRequest" => {
             r["vehicle"] = json!({"specs": serde_json::from_str::<Value>(SPECS).unwrap()});
             r["vehicle"]["specs"][field] = json!(x);
+            if field == "max_torque_nm" || field == "motors" {
+                r["vehicle"]["specs"]["powertrain"] = json!("bev");
+                r["vehicle"]["physics"] = json!({"variant": "extended"});
+            }
             format!("/vehicle/specs/{field}")
         }
         "VehicleRequest" => {

@@ -181,6 +181,11 @@ async fn every_bound_gets_one_verdict_in_every_form_and_the_document_states_it()
                     row.push_str(&format!(",{x}"));
                 }
             }
+            // An electric drive's own columns on an electric car's row.
+            if b.name == "motors" || b.name == "reduction_ratio" {
+                header.push_str(",powertrain");
+                row.push_str(",bev");
+            }
             let csv = format!("{header}\n{row}\n");
             let r = send(body_request(
                 "/v1/fleet/predictions",

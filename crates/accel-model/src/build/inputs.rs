@@ -2,7 +2,7 @@
 //! factor (their serde and schema behind the crate's features).
 
 use crate::dynamics::extended::DrivenAxle;
-use crate::specs::Body;
+use crate::specs::{Body, Powertrain};
 
 /// A vehicle by its published specifications: the service estimates mass, frontal area,
 /// drag coefficient, axle share and efficiency (docs/model.md §11) and reports each.
@@ -26,6 +26,25 @@ pub struct SpecsInput {
     pub height_m: f64,
     /// Driven wheels.
     pub driven_wheels: DrivenAxle,
+    /// What drives the car (default `ice`); `bev` under the extended physics: an electric drive
+    /// estimated from the specs (docs/model.md §13.1).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub powertrain: Option<Powertrain>,
+    /// An electric car's whole system torque, N·m, in (0, 5000] (extended physics only).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub max_torque_nm: Option<f64>,
+    /// An electric car's motors, a whole number in [1, 4] (extended physics only).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub motors: Option<f64>,
 }
 
 /// An electric drive (extended physics only, docs/model.md §13): the motors through one fixed

@@ -12,8 +12,9 @@ use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::error::ModelError;
 use crate::rules;
 use crate::specs::{
-    base_from_specs, default_extension, extension_estimates, rotor_mass_factor_per_ratio2,
-    Estimate, Fuel, GearingFigures, Physics, PublishedSpecs, Transmission,
+    base_from_specs, default_extension, electric, extension_estimates,
+    rotor_mass_factor_per_ratio2, Estimate, Fuel, GearingFigures, Physics, Powertrain,
+    PublishedSpecs, Transmission,
 };
 use crate::units::kmh_to_mps;
 
@@ -130,11 +131,19 @@ impl VehicleInputs<'_> {
         ];
         // Names put together only for an input given: this runs for every vehicle built.
         let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
+        let electric = self.specs.map_or([false; 2], |s| {
+            [s.max_torque_nm.is_some(), s.motors.is_some()]
+        });
         let errors: Vec<ModelError> = rules::EXTENDED_ONLY
             .iter()
             .map(|n| ("", *n))
             .zip(extended_only)
             .chain(physics.zip(extended_physics))
+            .chain(
+                [("specs/", "max_torque_nm"), ("specs/", "motors")]
+                    .into_iter()
+                    .zip(electric),
+            )
             .filter(|&(_, given)| given)
             .map(|((owner, name), _)| ModelError::invalid(format!("{owner}{name}"), rule))
             .collect();
@@ -167,6 +176,12 @@ impl VehicleInputs<'_> {
                     turbo: self.turbo.unwrap_or(false),
                     gearing: None,
                     max_torque_nm: None,
+                    powertrain: s.powertrain.unwrap_or(Powertrain::Ice),
+                    motors: None,
+                    reduction_ratio: None,
+                    wheel_radius_m: None,
+                    top_speed_limit_kmh: None,
+                    drag_coefficient: None,
                 };
                 let (spec, e) =
                     base_from_specs(&published, physics).map_err(|e| vec![e.within("specs")])?;
@@ -349,22 +364,43 @@ impl VehicleInputs<'_> {
                     "an electric drive has one reduction, not a gearbox: give gearing or motor",
                 ));
             }
-            let motors = rules::MOTORS.check_as("motor/motors", m.motors.unwrap_or(1.0))?;
-            if motors.fract() != 0.0 {
-                return Err(ModelError::invalid(
-                    "motor/motors",
-                    "must be a whole number",
-                ));
-            }
+            let motors = whole_motors("motor/motors", m.motors.unwrap_or(1.0))?;
             let motor = Motor::new(MotorSpec {
-                max_torque_nm: m.max_torque_nm,
+                max_torque_nm: Some(m.max_torque_nm),
                 reduction_ratio: m.reduction_ratio,
                 wheel_radius_m: m.wheel_radius_m,
-                motors: motors as u8,
+                motors,
             })
             .map_err(|e| e.within("motor"))?;
             spec.mass_factor_per_ratio2 = rotor_mass_factor_per_ratio2(&motor, base.mass_kg)
                 .min(rules::MASS_FACTOR_PER_RATIO2.high);
+            spec.motor = Some(motor);
+        } else if let Some(s) = self.specs.filter(|s| s.powertrain == Some(Powertrain::Bev)) {
+            // An electric car from its specs: the drive estimated as the fleet table's is.
+            if self.gearing.is_some() {
+                return Err(ModelError::invalid(
+                    "gearing",
+                    "an electric car has one reduction, not a gearbox: give motor instead",
+                ));
+            }
+            let motors = s
+                .motors
+                .map(|n| whole_motors("specs/motors", n))
+                .transpose()?;
+            if let Some(t) = s.max_torque_nm {
+                rules::MAX_TORQUE_NM.check_as("specs/max_torque_nm", t)?;
+            }
+            let published = PublishedSpecs {
+                max_torque_nm: s.max_torque_nm,
+                motors,
+                top_speed_limit_kmh: self.top_speed_limit_kmh,
+                ..PublishedSpecs::electric(s.power_kw, s.empty_mass_kg, s.body, s.driven_wheels)
+            };
+            let (motor, e) = electric::motor(&published)?;
+            estimates.extend(e);
+            spec.mass_factor_per_ratio2 = rotor_mass_factor_per_ratio2(&motor, base.mass_kg)
+                .min(rules::MASS_FACTOR_PER_RATIO2.high);
+            spec.shift_time_s = 0.0;
             spec.motor = Some(motor);
         }
         if let Some(v) = self.top_speed_limit_kmh {
@@ -398,15 +434,18 @@ impl VehicleInputs<'_> {
                 .into_iter()
                 .filter(|e| !given(e.field)),
         );
-        if spec.motor.is_some() && !given("physics/mass_factor_per_ratio2") {
-            estimates.push(Estimate {
-                field: "physics/mass_factor_per_ratio2",
-                value: spec.mass_factor_per_ratio2,
-                rule: "the rotors' share: motors × 0.05 kg·m² / (M·r²), per reduction squared",
-            });
-        }
         let ext = Extension::new(spec).map_err(|e| e.within("physics"))?;
         Ok((ext, estimates))
+    }
+}
+
+/// A count of motors: in the rule table's range and whole.
+fn whole_motors(field: &str, n: f64) -> Result<u8, ModelError> {
+    let n = rules::MOTORS.check_as(field, n)?;
+    if n.fract() == 0.0 {
+        Ok(n as u8)
+    } else {
+        Err(ModelError::invalid(field, "must be a whole number"))
     }
 }
 
@@ -460,6 +499,9 @@ mod tests {
                 width_m: 1.76,
                 height_m: 1.51,
                 driven_wheels: DrivenAxle::Front,
+                powertrain: None,
+                max_torque_nm: None,
+                motors: None,
             }),
             efficiency: Some(0.75),
             ..VehicleInputs::default()

@@ -24,7 +24,7 @@ fn electric(k: f64, limit_kmh: Option<f64>) -> Vehicle {
         power_factor: PowerFactor::FULL,
     };
     let motor = Motor::new(MotorSpec {
-        max_torque_nm: 310.0,
+        max_torque_nm: Some(310.0),
         reduction_ratio: 11.5,
         wheel_radius_m: 0.35,
         motors: 1,
@@ -143,7 +143,7 @@ fn a_combustion_car_takes_the_limit_too() {
 #[test]
 fn a_gearbox_and_an_electric_drive_are_refused_together() {
     let motor = Motor::new(MotorSpec {
-        max_torque_nm: 310.0,
+        max_torque_nm: Some(310.0),
         reduction_ratio: 11.5,
         wheel_radius_m: 0.35,
         motors: 1,

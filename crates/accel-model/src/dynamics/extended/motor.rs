@@ -8,7 +8,7 @@ use crate::rules;
 /// The motors and their reduction, checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motor {
-    max_torque_nm: f64,
+    max_torque_nm: Option<f64>,
     reduction_ratio: f64,
     wheel_radius_m: f64,
     motors: u8,
@@ -18,8 +18,8 @@ pub struct Motor {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotorSpec {
     /// The whole system's torque at the motor shafts, N·m, in (0, 5000] (every motor's, summed:
-    /// what makers publish as the system torque).
-    pub max_torque_nm: f64,
+    /// what makers publish as the system torque); none: the drive is power-limited only.
+    pub max_torque_nm: Option<f64>,
     /// The fixed reduction from the motors to the wheels, `G`, in [1, 20].
     pub reduction_ratio: f64,
     /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
@@ -34,7 +34,9 @@ impl Motor {
     /// # Errors
     /// [`ModelError::Invalid`] naming the first field out of range.
     pub fn new(spec: MotorSpec) -> Result<Self, ModelError> {
-        rules::MAX_TORQUE_NM.check(spec.max_torque_nm)?;
+        if let Some(t) = spec.max_torque_nm {
+            rules::MAX_TORQUE_NM.check(t)?;
+        }
         rules::REDUCTION_RATIO.check(spec.reduction_ratio)?;
         rules::WHEEL_RADIUS_M.check(spec.wheel_radius_m)?;
         rules::MOTORS.check(f64::from(spec.motors))?;
@@ -46,8 +48,8 @@ impl Motor {
         })
     }
 
-    /// The system torque, N·m.
-    pub fn max_torque_nm(&self) -> f64 {
+    /// The system torque, N·m, if known.
+    pub fn max_torque_nm(&self) -> Option<f64> {
         self.max_torque_nm
     }
 
@@ -67,11 +69,12 @@ impl Motor {
     }
 
     /// Eq 13.1, before the drive's efficiency η: the force at the wheels at `speed_mps` with
-    /// `power_kw` at the motors, `min(T·G/r, P/v)` (the torque's `T·G/r` at rest).
+    /// `power_kw` at the motors, `min(T·G/r, P/v)` (the torque's `T·G/r` at rest; `P/v`, and
+    /// infinite at rest, without a torque).
     ///
     /// ```
     /// use accel_model::dynamics::extended::{Motor, MotorSpec};
-    /// let m = Motor::new(MotorSpec { max_torque_nm: 310.0, reduction_ratio: 11.5,
+    /// let m = Motor::new(MotorSpec { max_torque_nm: Some(310.0), reduction_ratio: 11.5,
     ///     wheel_radius_m: 0.35, motors: 1 }).unwrap();
     /// // Torque-limited at rest and at 10 m/s: 310·11.5/0.35 = 10 185.7 N.
     /// assert!((m.wheel_force_n(0.0, 125.0) - 310.0 * 11.5 / 0.35).abs() < 1e-9);
@@ -81,7 +84,9 @@ impl Motor {
     /// ```
     #[inline]
     pub fn wheel_force_n(&self, speed_mps: f64, power_kw: f64) -> f64 {
-        let torque = self.max_torque_nm * self.reduction_ratio / self.wheel_radius_m;
+        let torque = self.max_torque_nm.map_or(f64::INFINITY, |t| {
+            t * self.reduction_ratio / self.wheel_radius_m
+        });
         if speed_mps > 0.0 {
             torque.min(1000.0 * power_kw / speed_mps)
         } else {
@@ -90,9 +95,10 @@ impl Motor {
     }
 
     /// Eq 13.2: the base speed, m/s, where the torque's force meets the power's,
-    /// `v_b = P·r/(T·G)`.
-    pub fn base_speed_mps(&self, power_kw: f64) -> f64 {
-        1000.0 * power_kw * self.wheel_radius_m / (self.max_torque_nm * self.reduction_ratio)
+    /// `v_b = P·r/(T·G)` (none without a torque).
+    pub fn base_speed_mps(&self, power_kw: f64) -> Option<f64> {
+        self.max_torque_nm
+            .map(|t| 1000.0 * power_kw * self.wheel_radius_m / (t * self.reduction_ratio))
     }
 
     /// The motor speed at `speed_mps`, rpm: `v·G/r` in rad/s.
@@ -108,7 +114,7 @@ mod tests {
 
     fn q4() -> Motor {
         Motor::new(MotorSpec {
-            max_torque_nm: 310.0,
+            max_torque_nm: Some(310.0),
             reduction_ratio: 11.5,
             wheel_radius_m: 0.35,
             motors: 1,
@@ -120,7 +126,7 @@ mod tests {
     fn the_force_is_the_torques_to_the_base_speed_and_the_powers_above() {
         let m = q4();
         // v_b = 125 000·0.35/(310·11.5) = 12.272 m/s (hand calculation): both forces meet.
-        let vb = m.base_speed_mps(125.0);
+        let vb = m.base_speed_mps(125.0).unwrap();
         assert_relative_eq!(vb, 125_000.0 * 0.35 / 3565.0, max_relative = 1e-15);
         assert_relative_eq!(vb, 12.2721, epsilon = 1e-4);
         assert_relative_eq!(
@@ -139,7 +145,7 @@ mod tests {
     fn every_field_is_checked_and_named() {
         let bad = |f: fn(&mut MotorSpec)| {
             let mut s = MotorSpec {
-                max_torque_nm: 310.0,
+                max_torque_nm: Some(310.0),
                 reduction_ratio: 11.5,
                 wheel_radius_m: 0.35,
                 motors: 1,
@@ -147,7 +153,7 @@ mod tests {
             f(&mut s);
             Motor::new(s).unwrap_err().field().to_owned()
         };
-        assert_eq!(bad(|s| s.max_torque_nm = 0.0), "max_torque_nm");
+        assert_eq!(bad(|s| s.max_torque_nm = Some(0.0)), "max_torque_nm");
         assert_eq!(bad(|s| s.reduction_ratio = 0.5), "reduction_ratio");
         assert_eq!(bad(|s| s.wheel_radius_m = 0.1), "wheel_radius_m");
         assert_eq!(bad(|s| s.motors = 5), "motors");

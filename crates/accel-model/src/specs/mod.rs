@@ -12,9 +12,13 @@ use crate::dynamics::extended::{
     DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec, Motor,
 };
 use crate::dynamics::road::Surface;
+use crate::units::kmh_to_mps;
+
+pub mod electric;
 use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::error::ModelError;
 use crate::rules;
+pub use electric::Powertrain;
 
 /// Mass of the driver and fuel added to the empty mass, kg (one 75 kg occupant, the EU
 /// "mass in running order" convention).
@@ -56,7 +60,7 @@ pub const ROTOR_INERTIA_KG_M2: f64 = 0.05;
 /// ```
 /// use accel_model::dynamics::extended::{Motor, MotorSpec};
 /// use accel_model::specs::rotor_mass_factor_per_ratio2;
-/// let m = Motor::new(MotorSpec { max_torque_nm: 310.0, reduction_ratio: 11.5,
+/// let m = Motor::new(MotorSpec { max_torque_nm: Some(310.0), reduction_ratio: 11.5,
 ///     wheel_radius_m: 0.35, motors: 2 }).unwrap();
 /// // 2 × 0.05/(2000 × 0.35²) = 4.0816e−4; with G = 11.5, δ − δ_0 = 0.054.
 /// assert!((rotor_mass_factor_per_ratio2(&m, 2000.0) - 0.1 / 245.0).abs() < 1e-15);
@@ -160,8 +164,45 @@ pub struct PublishedSpecs {
     pub turbo: bool,
     /// Gearing, if known: ratios, final drive, dynamic wheel radius (m), rated rpm.
     pub gearing: Option<GearingFigures>,
-    /// Peak engine torque, N·m, if known.
+    /// Peak engine torque, N·m, if known; an electric car's whole system torque.
     pub max_torque_nm: Option<f64>,
+    /// What drives the car.
+    pub powertrain: Powertrain,
+    /// An electric car's motors.
+    pub motors: Option<u8>,
+    /// An electric car's reduction.
+    pub reduction_ratio: Option<f64>,
+    /// An electric car's dynamic wheel radius, m (a combustion car's is its gearing's).
+    pub wheel_radius_m: Option<f64>,
+    /// The maker's top-speed limit, km/h.
+    pub top_speed_limit_kmh: Option<f64>,
+    /// The published drag coefficient (wins over the estimate by body).
+    pub drag_coefficient: Option<f64>,
+}
+
+impl PublishedSpecs {
+    /// An electric car's specs: these, and nothing else known.
+    pub fn electric(power_kw: f64, empty_mass_kg: f64, body: Body, driven: DrivenAxle) -> Self {
+        Self {
+            power_kw,
+            empty_mass_kg,
+            body,
+            width_m: 0.0,
+            height_m: 0.0,
+            driven,
+            fuel: Fuel::Petrol,
+            transmission: Transmission::Automatic,
+            turbo: false,
+            gearing: None,
+            max_torque_nm: None,
+            powertrain: Powertrain::Bev,
+            motors: None,
+            reduction_ratio: None,
+            wheel_radius_m: None,
+            top_speed_limit_kmh: None,
+            drag_coefficient: None,
+        }
+    }
 }
 
 /// The gearing figures of a brochure.
@@ -360,13 +401,24 @@ pub fn base_from_specs(
     rules::HEIGHT_M.check(specs.height_m)?;
     let mass_kg = specs.empty_mass_kg + OCCUPANT_KG;
     let frontal_area_m2 = FRONTAL_AREA_FILL * specs.width_m * specs.height_m;
-    let drag_coefficient = specs.body.drag_coefficient();
-    let tractive_axle_fraction = driven_axle_share(specs.driven, physics);
-    let efficiency = match physics {
-        Physics::Paper => PAPER_EFFICIENCY,
-        Physics::Extended => DRIVELINE_EFFICIENCY,
+    let bev = specs.powertrain == Powertrain::Bev;
+    if let Some(cd) = specs.drag_coefficient {
+        rules::DRAG_COEFFICIENT.check(cd)?;
+    }
+    let drag_coefficient = match (specs.drag_coefficient, bev) {
+        (Some(cd), _) => cd,
+        (None, false) => specs.body.drag_coefficient(),
+        // The paper's mapping is the baseline of the data, the same for every powertrain.
+        (None, true) if physics == Physics::Extended => specs.body.electric_drag_coefficient(),
+        (None, true) => specs.body.drag_coefficient(),
     };
-    let estimates = vec![
+    let tractive_axle_fraction = driven_axle_share(specs.driven, physics);
+    let efficiency = match (physics, bev) {
+        (Physics::Paper, _) => PAPER_EFFICIENCY,
+        (Physics::Extended, false) => DRIVELINE_EFFICIENCY,
+        (Physics::Extended, true) => electric::DRIVE_EFFICIENCY,
+    };
+    let mut estimates = vec![
         Estimate {
             field: "mass_kg",
             value: mass_kg,
@@ -376,11 +428,6 @@ pub fn base_from_specs(
             field: "frontal_area_m2",
             value: frontal_area_m2,
             rule: "0.85 × width × height",
-        },
-        Estimate {
-            field: "drag_coefficient",
-            value: drag_coefficient,
-            rule: "by body: hatchback/MPV 0.30, sedan/coupé 0.27, station wagon/cabriolet 0.28, SUV/crossover 0.35",
         },
         Estimate {
             field: "tractive_axle_fraction",
@@ -393,12 +440,27 @@ pub fn base_from_specs(
         Estimate {
             field: "efficiency",
             value: efficiency,
-            rule: match physics {
-                Physics::Paper => "0.70, the mean of the paper's Table 1",
-                Physics::Extended => "driveline efficiency 0.81 (gearbox, final drive, accessories)",
+            rule: match (physics, bev) {
+                (Physics::Paper, _) => "0.70, the mean of the paper's Table 1",
+                (Physics::Extended, false) => "driveline efficiency 0.81 (gearbox, final drive, accessories)",
+                (Physics::Extended, true) => "electric drive efficiency 0.90 (inverter, motors, one reduction)",
             },
         },
     ];
+    if specs.drag_coefficient.is_none() {
+        estimates.insert(
+            2,
+            Estimate {
+                field: "drag_coefficient",
+                value: drag_coefficient,
+                rule: if bev && physics == Physics::Extended {
+                    "by body, electric: sedan/coupé 0.24, hatchback/station wagon/SUV 0.28, MPV/cabriolet 0.30"
+                } else {
+                    "by body: hatchback/MPV 0.30, sedan/coupé 0.27, station wagon/cabriolet 0.28, SUV/crossover 0.35"
+                },
+            },
+        );
+    }
     let spec = VehicleSpec {
         power_kw: specs.power_kw,
         efficiency,
@@ -424,14 +486,41 @@ pub fn vehicle_from_specs(
     let vehicle = match physics {
         Physics::Paper => vehicle,
         Physics::Extended => {
-            let ext = default_extension(
-                specs.driven,
-                specs.fuel,
-                specs.transmission,
-                specs.turbo,
-                specs.gearing.as_ref(),
-                specs.max_torque_nm,
-            )?;
+            let mut ext = match specs.powertrain {
+                Powertrain::Ice => default_extension(
+                    specs.driven,
+                    specs.fuel,
+                    specs.transmission,
+                    specs.turbo,
+                    specs.gearing.as_ref(),
+                    specs.max_torque_nm,
+                )?,
+                Powertrain::Bev => {
+                    let (motor, e) = electric::motor(specs)?;
+                    estimates.extend(e);
+                    ExtensionSpec {
+                        mass_factor_per_ratio2: rotor_mass_factor_per_ratio2(
+                            &motor,
+                            vehicle.spec().mass_kg,
+                        )
+                        .min(rules::MASS_FACTOR_PER_RATIO2.high),
+                        motor: Some(motor),
+                        shift_time_s: 0.0,
+                        ..default_extension(
+                            specs.driven,
+                            specs.fuel,
+                            specs.transmission,
+                            false,
+                            None,
+                            None,
+                        )?
+                    }
+                }
+            };
+            if let Some(limit) = specs.top_speed_limit_kmh {
+                rules::TOP_SPEED_LIMIT_KMH.check(limit)?;
+                ext.top_speed_limit_mps = Some(kmh_to_mps(limit));
+            }
             estimates.extend(extension_estimates(&ext));
             vehicle.with_extension(Extension::new(ext)?)
         }
@@ -459,6 +548,13 @@ pub fn extension_estimates(ext: &ExtensionSpec) -> Vec<Estimate> {
             field: "physics/shift_time_s",
             value: ext.shift_time_s,
             rule: "by gearbox: manual 0.3 s, automatic 0.1 s",
+        });
+    }
+    if ext.motor.is_some() {
+        out.push(Estimate {
+            field: "physics/mass_factor_per_ratio2",
+            value: ext.mass_factor_per_ratio2,
+            rule: "the rotors' share: motors × 0.05 kg·m² / (M·r²), per reduction squared",
         });
     }
     if let Some(g) = &ext.gearing {

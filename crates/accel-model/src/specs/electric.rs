@@ -1,0 +1,95 @@
+//! Electric cars from published specifications (docs/model.md §13.1): the drive's efficiency,
+//! the reduction, the wheel radius and the drag coefficient when not published, each by a
+//! stated rule; nothing per car.
+
+use super::{Body, Estimate, PublishedSpecs};
+use crate::dynamics::extended::{Motor, MotorSpec};
+use crate::error::ModelError;
+use crate::rules;
+use crate::units::kmh_to_mps;
+
+crate::vocabulary::words! {
+    /// What drives the car.
+    #[schema = "Powertrain"]
+    pub enum Powertrain {
+        /// A combustion engine through a gearbox.
+        Ice = "ice" | "combustion" | "petrol/diesel",
+        /// A battery-electric drive: motors through one reduction.
+        Bev = "bev" | "electric" | "ev",
+    }
+}
+
+/// The electric drive's efficiency at full load (inverter, motor, one reduction: 0.85–0.93).
+pub const DRIVE_EFFICIENCY: f64 = 0.90;
+/// The motors' highest speed, rpm, that the maker's top speed is taken to meet when the
+/// reduction is not published (modern permanent-magnet and induction motors: 15 000–21 000).
+pub const MAX_MOTOR_RPM: f64 = 18_000.0;
+/// The reduction when neither it nor the top-speed limit is published (single reductions of
+/// electric cars: 8–12).
+pub const TYPICAL_REDUCTION: f64 = 10.0;
+/// The dynamic wheel radius when not published, m (225/45 R18 to 255/45 R20: 0.32–0.36).
+pub const WHEEL_RADIUS_M: f64 = 0.34;
+
+impl Body {
+    /// The drag coefficient of an electric car by body when not published: lower than a
+    /// combustion car's (closed grille, flat floor, no exhaust), the middle of 2020s cars.
+    pub fn electric_drag_coefficient(self) -> f64 {
+        match self {
+            Self::Sedan | Self::Coupe => 0.24,
+            Self::Hatchback | Self::Stationwagon | Self::SuvCrossover => 0.28,
+            Self::Mpv | Self::Cabriolet => 0.30,
+        }
+    }
+}
+
+/// The electric drive of published specs, with what it estimated: the reduction `G` given,
+/// else the one that turns the motors at [`MAX_MOTOR_RPM`] at the top-speed limit,
+/// `G = (2π·n_max/60)·r/v_max`, else [`TYPICAL_REDUCTION`]; the wheel radius given or
+/// [`WHEEL_RADIUS_M`]; one motor unless given. Without a published torque the drive is
+/// power-limited only (`P/v`, the traction limit at launch).
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming `max_torque_nm`, `reduction_ratio` or `motors`.
+pub fn motor(specs: &PublishedSpecs) -> Result<(Motor, Vec<Estimate>), ModelError> {
+    let mut estimates = Vec::new();
+    let r = match specs.wheel_radius_m {
+        Some(r) => r,
+        None => {
+            estimates.push(Estimate {
+                field: "motor/wheel_radius_m",
+                value: WHEEL_RADIUS_M,
+                rule: "0.34 m, the dynamic radius of 18–20 inch wheels",
+            });
+            WHEEL_RADIUS_M
+        }
+    };
+    let g = match (specs.reduction_ratio, specs.top_speed_limit_kmh) {
+        (Some(g), _) => g,
+        (None, Some(limit)) => {
+            let g = (MAX_MOTOR_RPM * 2.0 * std::f64::consts::PI / 60.0 * r / kmh_to_mps(limit))
+                .clamp(rules::REDUCTION_RATIO.low, rules::REDUCTION_RATIO.high);
+            estimates.push(Estimate {
+                field: "motor/reduction_ratio",
+                value: g,
+                rule: "the reduction that turns the motors at 18 000 rpm at the top-speed limit",
+            });
+            g
+        }
+        (None, None) => {
+            estimates.push(Estimate {
+                field: "motor/reduction_ratio",
+                value: TYPICAL_REDUCTION,
+                rule: "10, a typical single reduction (no top-speed limit to size it by)",
+            });
+            TYPICAL_REDUCTION
+        }
+    };
+    let motor = Motor::new(MotorSpec {
+        max_torque_nm: specs.max_torque_nm,
+        reduction_ratio: g,
+        wheel_radius_m: r,
+        motors: specs.motors.unwrap_or(1),
+    })
+    .map_err(|e| e.within("motor"))?;
+    Ok((motor, estimates))
+}
