@@ -149,3 +149,36 @@ async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_r
     let p = r.problem(422, "invalid-input");
     assert_eq!(pointers(&p), ["/lines/2/reduction_ratio"]);
 }
+
+#[tokio::test]
+async fn an_electric_vtype_tops_out_at_the_limit() {
+    let r = post(
+        "/v1/sumo/vtype",
+        &json!({"vehicle": electric(), "road": {"friction_coefficient": 1.1}}),
+    )
+    .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let xml = String::from_utf8(r.body).unwrap();
+    // maxSpeed is the limit, 160/3.6 = 44.444444 m/s (to the microsecond the writer rounds to).
+    assert!(xml.contains("maxSpeed=\"44.444444\""), "{xml}");
+    let table = |name: &str| -> Vec<f64> {
+        let start = xml.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        let end = start + xml[start..].find('"').unwrap();
+        xml[start..end]
+            .split(' ')
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let (speeds, accel) = (table("speedTable"), table("maxAccelProfile"));
+    assert_eq!(*speeds.last().unwrap(), 44.444444);
+    assert_eq!(*accel.last().unwrap(), 0.0);
+    // At rest the motor's torque: (η·T·G/r − R)/(δ·M), R = 9.8066·2000·1.25/1000·4.575.
+    let k = 0.05 / (2000.0 * 0.35 * 0.35);
+    let want = (0.9 * 310.0 * 11.5 / 0.35 - 9.8066 * 2000.0 * 1.25 / 1000.0 * 4.575)
+        / ((1.0 + k * 11.5 * 11.5) * 2000.0);
+    assert!(
+        (accel[0] - want).abs() < 1e-6,
+        "{} against {want}",
+        accel[0]
+    );
+}

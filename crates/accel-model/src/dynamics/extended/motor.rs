@@ -142,6 +142,23 @@ mod tests {
     }
 
     #[test]
+    fn without_a_torque_the_drive_gives_its_power_alone() {
+        let m = Motor::new(MotorSpec {
+            max_torque_nm: None,
+            ..MotorSpec {
+                max_torque_nm: Some(310.0),
+                reduction_ratio: 11.5,
+                wheel_radius_m: 0.35,
+                motors: 1,
+            }
+        })
+        .unwrap();
+        assert_eq!(m.wheel_force_n(0.0, 125.0), f64::INFINITY);
+        assert_eq!(m.wheel_force_n(5.0, 125.0), 25_000.0);
+        assert_eq!(m.base_speed_mps(125.0), None);
+    }
+
+    #[test]
     fn every_field_is_checked_and_named() {
         let bad = |f: fn(&mut MotorSpec)| {
             let mut s = MotorSpec {
