@@ -125,6 +125,30 @@ fn the_drive_holds_the_makers_limit_and_never_passes_it() {
 }
 
 #[test]
+fn down_a_grade_the_drive_holds_the_limit_too() {
+    // On −8 % the car would coast past 160 km/h; the drive holds the limit (recuperating).
+    let down = accel_model::dynamics::road::Road::new(accel_model::dynamics::road::RoadSpec {
+        friction_coefficient: 1.1,
+        ..accel_model::dynamics::road::RoadSpec::with_grade(
+            accel_model::dynamics::grade::GradeProfile::constant_percent(-8.0).unwrap(),
+        )
+    })
+    .unwrap();
+    let run = run_for(electric(0.0, Some(160.0)), down.clone(), 120.0);
+    let t = &run.trajectory;
+    let top = t.speed_mps.iter().copied().fold(0.0, f64::max);
+    assert!(top <= 160.0 / 3.6, "{} km/h", top * 3.6);
+    assert_relative_eq!(
+        *t.speed_mps.last().unwrap(),
+        160.0 / 3.6,
+        max_relative = 1e-12
+    );
+    // Holding it takes a braking force: the grade's pull less the resistance.
+    assert!(*t.tractive_force_n.last().unwrap() < 0.0);
+    assert_eq!(t.limit.last(), Some(&Limit::SpeedLimit));
+}
+
+#[test]
 fn a_combustion_car_takes_the_limit_too() {
     // The Intrepid under the extended physics (power limit, no gearing) limited to 120 km/h.
     let v = intrepid().with_extension(

@@ -323,10 +323,11 @@ impl Propulsion for Geared<'_> {
         let shifting = self.shift.is_shifting(t);
         let step = traction(vehicle, self.road, ext, &self.shift, shifting, v, grade);
         let (mut forces, mut a) = (step.forces, self.gamma * step.accel_mps2);
-        // Eq 13.4: the step that would pass the limit ends at it (v + a·Δt = v_max).
+        // Eq 13.4: the step that would pass the limit ends at it (v + a·Δt = v_max); down a
+        // grade steep enough to pass it coasting, the drive holds it too (recuperating).
         if let Some(limit) = ext.top_speed_limit_mps() {
             let room = (limit - v) / self.dt;
-            if a > room && room >= 0.0 {
+            if a > room {
                 a = room;
                 let delta = ext.mass_factor(self.shift.gear());
                 forces.tractive_n =
