@@ -46,6 +46,11 @@ pub struct Config {
     /// Origins allowed by CORS, comma-separated (`*` for any; default none).
     #[arg(long, env = "ACCEL_CORS_ORIGINS", value_delimiter = ',')]
     pub cors_origins: Vec<String>,
+    /// Who may embed the pages (the dashboard, `/docs`) in a frame: the Content-Security-Policy
+    /// `frame-ancestors` sources, space-separated (`'self'`, `https://planner.example`; default
+    /// `'none'`).
+    #[arg(long, env = "ACCEL_FRAME_ANCESTORS", default_value = "'none'", value_parser = frame_ancestors)]
+    pub frame_ancestors: String,
     /// Time a request head (start line and headers) may take to arrive, in milliseconds;
     /// a slower client is disconnected.
     #[arg(long, env = "ACCEL_HEADER_TIMEOUT_MS", default_value_t = 5_000)]
@@ -124,6 +129,15 @@ pub fn probe(bind: SocketAddr) -> bool {
     s.read_exact(&mut head).is_ok() && &head[9..12] == b"200"
 }
 
+/// `--frame-ancestors`: a source list the policy can carry as it is.
+fn frame_ancestors(s: &str) -> Result<String, String> {
+    if crate::http::guard::is_frame_ancestors(s) {
+        Ok(s.to_owned())
+    } else {
+        Err("must be CSP sources separated by spaces: 'none', 'self', or schemes and hosts (https://planner.example, *.example.org)".into())
+    }
+}
+
 impl Config {
     /// The HTTP layer's settings.
     pub fn settings(&self) -> Settings {
@@ -133,6 +147,7 @@ impl Config {
             body_limit: self.body_limit,
             concurrency_limit: self.concurrency_limit.max(1),
             cors_origins: self.cors_origins.clone(),
+            frame_ancestors: self.frame_ancestors.clone(),
             max_steps: self.max_steps.clamp(1, 10_000_000),
             body_timeout: Duration::from_millis(self.body_timeout_ms.max(1)),
             max_header_bytes: self.max_header_bytes.max(1024),

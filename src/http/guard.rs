@@ -1,11 +1,68 @@
 //! What the router checks of every request before any handler: the size of its head, and the
-//! client's `x-request-id`, which is echoed and logged and so must be harmless.
+//! client's `x-request-id`, which is echoed and logged and so must be harmless; and the
+//! headers every answer carries for a browser's sake.
 
 use axum::extract::Request;
+use axum::http::{header, HeaderValue};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 
 use super::error::ApiError;
+
+/// The pages' Content-Security-Policy before its `frame-ancestors`: the service's own scripts,
+/// styles, images (and the data URIs of the documentation's icons) and requests; no inline
+/// script, no `eval`, no plugins. The one inline style allowed, by its hash, is the `<style>`
+/// that the bundled Swagger UI (`/docs`) adds to the page itself; the browser test sees no
+/// violation on `/docs` with it (a new Swagger UI with another style would show one).
+const PAGE_POLICY: &str = "default-src 'none'; script-src 'self'; style-src 'self' 'sha256-RL3ie0nH+Lzz2YNqQN83mnU0J1ot4QL7b99vMdIX99w='; img-src 'self' data:; font-src 'self'; connect-src 'self'; base-uri 'none'; form-action 'self'; frame-ancestors";
+
+/// Whether `s` is a `frame-ancestors` source list this service writes as given: `'none'`
+/// alone, or sources of `'self'`, schemes (`https:`) and hosts (`https://planner.example`,
+/// `*.example.org:8443`), space-separated, at most 1 000 characters.
+pub fn is_frame_ancestors(s: &str) -> bool {
+    let sources: Vec<&str> = s.split(' ').collect();
+    let source = |t: &str| {
+        t == "'self'"
+            || (!t.is_empty()
+                && !t.starts_with('\'')
+                && t.bytes()
+                    .all(|b| b.is_ascii_alphanumeric() || b"-._:/*".contains(&b)))
+    };
+    s.len() <= 1000 && (s == "'none'" || sources.iter().all(|t| source(t)))
+}
+
+/// Every answer: `X-Content-Type-Options: nosniff` and `Referrer-Policy: no-referrer`; an
+/// HTML page also its Content-Security-Policy, `frame-ancestors` as configured.
+pub async fn security_headers(
+    frame_ancestors: std::sync::Arc<HeaderValue>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let mut res = next.run(req).await;
+    let headers = res.headers_mut();
+    headers.insert(
+        header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
+    );
+    headers.insert(
+        header::REFERRER_POLICY,
+        HeaderValue::from_static("no-referrer"),
+    );
+    let html = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|t| t.starts_with("text/html"));
+    if html {
+        headers.insert(header::CONTENT_SECURITY_POLICY, (*frame_ancestors).clone());
+    }
+    res
+}
+
+/// The pages' whole policy with these `frame-ancestors` (checked by [`is_frame_ancestors`]).
+pub fn page_policy(frame_ancestors: &str) -> HeaderValue {
+    HeaderValue::from_str(&format!("{PAGE_POLICY} {frame_ancestors}"))
+        .unwrap_or_else(|_| HeaderValue::from_static("default-src 'none'; frame-ancestors 'none'"))
+}
 
 /// The longest `x-request-id` kept from a client.
 pub const MAX_REQUEST_ID: usize = 128;

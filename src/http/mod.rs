@@ -175,6 +175,11 @@ pub fn app(state: AppState) -> Router {
     // route on its own and clone every layer's service at each request (measured in
     // docs/performance.md).
     let stack = ServiceBuilder::new()
+        // Outermost: every answer carries these, a CORS preflight's and a 503's too.
+        .layer(middleware::from_fn({
+            let policy = std::sync::Arc::new(guard::page_policy(&settings.frame_ancestors));
+            move |req: Request, next: Next| guard::security_headers(policy.clone(), req, next)
+        }))
         .layer(option_layer(cors))
         .layer(middleware::from_fn(guard::sanitize_request_id))
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))

@@ -26,6 +26,8 @@ pub struct Settings {
     pub concurrency_limit: usize,
     /// Origins allowed by CORS (`*` for any); empty for none.
     pub cors_origins: Vec<String>,
+    /// The pages' `frame-ancestors` sources ([`crate::http::guard::is_frame_ancestors`]).
+    pub frame_ancestors: String,
     /// Most integration steps of one run.
     pub max_steps: usize,
     /// Longest a request body may take to arrive (then 408).
@@ -55,6 +57,7 @@ impl Default for Settings {
             body_limit: 2 * 1024 * 1024,
             concurrency_limit: 512,
             cors_origins: Vec::new(),
+            frame_ancestors: "'none'".into(),
             max_steps: 100_000,
             body_timeout: Duration::from_secs(5),
             max_header_bytes: 16 * 1024,

@@ -205,6 +205,13 @@ try:
     logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
     unexpected = [e for e in logs if not (e.get("source") == "network" and "422" in e["message"])]
     check("no console error", not unexpected, unexpected)
+
+    # The interactive documentation under the same Content-Security-Policy: it renders the
+    # document, and no policy violation (nor any other error) reaches the console.
+    d.get(f"{BASE}/docs/")
+    wait(d, "document.querySelectorAll('.opblock').length > 10")
+    logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
+    check("/docs renders under the policy, no console error", not logs, logs)
 finally:
     d.quit()
 

@@ -11,6 +11,7 @@ mod electric_api;
 mod errors;
 mod extended_api;
 mod fleet_sumo;
+mod headers;
 mod limits;
 mod outputs;
 mod rule_table;
