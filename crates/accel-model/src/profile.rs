@@ -212,22 +212,13 @@ mod tests {
     use super::*;
     use crate::dynamics::grade::GradeProfile;
     use crate::dynamics::road::RoadSpec;
-    use crate::dynamics::vehicle::{PowerFactor, VehicleSpec};
+    use crate::dynamics::vehicle::Vehicle;
     use crate::dynamics::{simulate, Driver, Scenario, Simulation, StopCondition};
     use approx::assert_relative_eq;
 
     /// Table 1: the 1995 Dodge Intrepid.
     fn intrepid() -> Vehicle {
-        Vehicle::new(VehicleSpec {
-            power_kw: 120.1,
-            efficiency: 0.68,
-            mass_kg: 2040.0,
-            tractive_axle_fraction: 0.535,
-            frontal_area_m2: 2.3,
-            drag_coefficient: 0.31,
-            power_factor: PowerFactor::FULL,
-        })
-        .unwrap()
+        crate::table1::vehicle("dodge-intrepid-1995").unwrap()
     }
 
     #[test]

@@ -455,15 +455,7 @@ mod tests {
     use crate::specs::Body;
 
     fn intrepid() -> VehicleSpec {
-        VehicleSpec {
-            power_kw: 120.1,
-            efficiency: 0.68,
-            mass_kg: 2040.0,
-            tractive_axle_fraction: 0.535,
-            frontal_area_m2: 2.3,
-            drag_coefficient: 0.31,
-            power_factor: PowerFactor::FULL,
-        }
+        crate::table1::row("dodge-intrepid-1995").unwrap().spec()
     }
 
     #[test]

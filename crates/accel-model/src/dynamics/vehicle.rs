@@ -197,16 +197,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     pub(crate) fn intrepid() -> Vehicle {
-        Vehicle::new(VehicleSpec {
-            power_kw: 120.1,
-            efficiency: 0.68,
-            mass_kg: 2040.0,
-            tractive_axle_fraction: 0.535,
-            frontal_area_m2: 2.30,
-            drag_coefficient: 0.31,
-            power_factor: PowerFactor::FULL,
-        })
-        .unwrap()
+        crate::table1::vehicle("dodge-intrepid-1995").unwrap()
     }
 
     #[test]
