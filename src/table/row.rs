@@ -7,6 +7,7 @@ use super::{BadCell, Columns};
 use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::vehicle::Vehicle;
 use accel_model::rules::{self, Bound};
+use accel_model::specs::electric;
 use accel_model::specs::{
     vehicle_from_specs, Body, Fuel, GearingFigures, Physics, Powertrain, PublishedSpecs,
     Transmission,
@@ -137,9 +138,18 @@ pub fn parse_row(
             .map_or(Ok(Powertrain::Ice), vocabulary::read),
     );
     let bev = powertrain == Some(Powertrain::Bev);
-    if motors.is_some_and(|n| n.fract() != 0.0) {
-        e.push(BadCell::at(line, "motors", "must be a whole number"));
-    }
+    // In range (read above) and whole: the model's rule for a count of motors.
+    let motors = motors.and_then(|n| match electric::motors("motors", n) {
+        Ok(n) => Some(n),
+        Err(err) => {
+            let rule = match &err {
+                accel_model::ModelError::Invalid { rule, .. } => rule.clone(),
+                other => other.to_string(),
+            };
+            e.push(BadCell::at(line, "motors", &rule));
+            None
+        }
+    });
     // What only an electric drive has, and what it has not.
     for (given, column, rule) in [
         (
@@ -194,7 +204,7 @@ pub fn parse_row(
         gearing,
         max_torque_nm,
         powertrain: powertrain.unwrap_or(Powertrain::Ice),
-        motors: motors.map(|n| n as u8),
+        motors,
         reduction_ratio,
         wheel_radius_m: if bev {
             r_dyn_mm.map(|r| r / 1000.0)

@@ -145,6 +145,7 @@ fn queue(
     let (rule, reaction, braking, used) = car_following(&req.car_following, "/car_following")?;
     let bound = state.settings.max_steps.saturating_mul(10);
     let max_steps = bound / list.len();
+    let limits = state.limits();
     let mut results = Vec::with_capacity(req.grades_percent.len());
     let mut refs = Vec::new();
     for (gi, &g) in req.grades_percent.iter().enumerate() {
@@ -159,7 +160,7 @@ fn queue(
             // A vehicle's pointer: /vehicle for the identical queue, /vehicles/i for a mixed one.
             let (d, r) = dynamics_of(
                 &state.catalogue,
-                &state.limits(),
+                &limits,
                 v,
                 &req.road,
                 Some(grade.clone()),
@@ -184,18 +185,13 @@ fn queue(
                 0.0,
             ));
         }
-        let d =
-            discharge(&queue, setback, dt, max_steps, &state.limits().cancel).map_err(
-                |e| match e {
-                    accel_model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
-                        detail: format!(
-                            "{e} (on {g} %: a vehicle that cannot climb it never crosses)"
-                        ),
-                        pointer: format!("/grades_percent/{gi}"),
-                    },
-                    other => ApiError::from_model_at("", other),
-                },
-            )?;
+        let d = discharge(&queue, setback, dt, max_steps, &limits.cancel).map_err(|e| match e {
+            accel_model::ModelError::StepLimit { .. } => ApiError::TooManySteps {
+                detail: format!("{e} (on {g} %: a vehicle that cannot climb it never crosses)"),
+                pointer: format!("/grades_percent/{gi}"),
+            },
+            other => ApiError::from_model_at("", other),
+        })?;
         results.push(QueueResult {
             grade_percent: g,
             crossing_speeds_kmh: d

@@ -12,9 +12,8 @@ use crate::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
 use crate::error::ModelError;
 use crate::rules;
 use crate::specs::{
-    base_from_specs, default_extension, electric, extension_estimates,
-    rotor_mass_factor_per_ratio2, Estimate, Fuel, GearingFigures, Physics, Powertrain,
-    PublishedSpecs, Transmission,
+    base_from_specs, default_extension, electric, extension_estimates, Estimate, Fuel,
+    GearingFigures, Physics, Powertrain, PublishedSpecs, Transmission,
 };
 use crate::units::kmh_to_mps;
 
@@ -364,7 +363,7 @@ impl VehicleInputs<'_> {
                     "an electric drive has one reduction, not a gearbox: give gearing or motor",
                 ));
             }
-            let motors = whole_motors("motor/motors", m.motors.unwrap_or(1.0))?;
+            let motors = electric::motors("motor/motors", m.motors.unwrap_or(1.0))?;
             let motor = Motor::new(MotorSpec {
                 max_torque_nm: Some(m.max_torque_nm),
                 reduction_ratio: m.reduction_ratio,
@@ -372,8 +371,8 @@ impl VehicleInputs<'_> {
                 motors,
             })
             .map_err(|e| e.within("motor"))?;
-            spec.mass_factor_per_ratio2 = rotor_mass_factor_per_ratio2(&motor, base.mass_kg)
-                .min(rules::MASS_FACTOR_PER_RATIO2.high);
+            spec.mass_factor_per_ratio2 =
+                electric::rotor_mass_factor_per_ratio2(&motor, base.mass_kg);
             spec.motor = Some(motor);
         } else if let Some(s) = self.specs.filter(|s| s.powertrain == Some(Powertrain::Bev)) {
             // An electric car from its specs: the drive estimated as the fleet table's is.
@@ -385,21 +384,20 @@ impl VehicleInputs<'_> {
             }
             let motors = s
                 .motors
-                .map(|n| whole_motors("specs/motors", n))
+                .map(|n| electric::motors("specs/motors", n))
                 .transpose()?;
             if let Some(t) = s.max_torque_nm {
                 rules::MAX_TORQUE_NM.check_as("specs/max_torque_nm", t)?;
             }
-            let published = PublishedSpecs {
+            let (motor, e) = electric::motor(&electric::DriveFigures {
                 max_torque_nm: s.max_torque_nm,
                 motors,
                 top_speed_limit_kmh: self.top_speed_limit_kmh,
-                ..PublishedSpecs::electric(s.power_kw, s.empty_mass_kg, s.body, s.driven_wheels)
-            };
-            let (motor, e) = electric::motor(&published)?;
+                ..Default::default()
+            })?;
             estimates.extend(e);
-            spec.mass_factor_per_ratio2 = rotor_mass_factor_per_ratio2(&motor, base.mass_kg)
-                .min(rules::MASS_FACTOR_PER_RATIO2.high);
+            spec.mass_factor_per_ratio2 =
+                electric::rotor_mass_factor_per_ratio2(&motor, base.mass_kg);
             spec.shift_time_s = 0.0;
             spec.motor = Some(motor);
         }
@@ -436,16 +434,6 @@ impl VehicleInputs<'_> {
         );
         let ext = Extension::new(spec).map_err(|e| e.within("physics"))?;
         Ok((ext, estimates))
-    }
-}
-
-/// A count of motors: in the rule table's range and whole.
-fn whole_motors(field: &str, n: f64) -> Result<u8, ModelError> {
-    let n = rules::MOTORS.check_as(field, n)?;
-    if n.fract() == 0.0 {
-        Ok(n as u8)
-    } else {
-        Err(ModelError::invalid(field, "must be a whole number"))
     }
 }
 

@@ -2,7 +2,7 @@
 //! the reduction, the wheel radius and the drag coefficient when not published, each by a
 //! stated rule; nothing per car.
 
-use super::{Body, Estimate, PublishedSpecs};
+use super::{Body, Estimate};
 use crate::dynamics::extended::{Motor, MotorSpec};
 use crate::error::ModelError;
 use crate::rules;
@@ -30,6 +30,55 @@ pub const TYPICAL_REDUCTION: f64 = 10.0;
 /// The dynamic wheel radius when not published, m (225/45 R18 to 255/45 R20: 0.32–0.36).
 pub const WHEEL_RADIUS_M: f64 = 0.34;
 
+/// A traction motor's rotor inertia, kg·m² (the rotors of 100–250 kW motors are 0.03–0.1).
+pub const ROTOR_INERTIA_KG_M2: f64 = 0.05;
+
+/// The rotors' share of the mass factor per reduction squared, `k` of `δ = δ_0 + k·G²`
+/// (Eq 13.3): `n·J/(M·r²)`, `n` motors of [`ROTOR_INERTIA_KG_M2`] each (at most the rule
+/// table's bound of `k`).
+///
+/// ```
+/// use accel_model::dynamics::extended::{Motor, MotorSpec};
+/// use accel_model::specs::electric::rotor_mass_factor_per_ratio2;
+/// let m = Motor::new(MotorSpec { max_torque_nm: Some(310.0), reduction_ratio: 11.5,
+///     wheel_radius_m: 0.35, motors: 2 }).unwrap();
+/// // 2 × 0.05/(2000 × 0.35²) = 4.0816e−4; with G = 11.5, δ − δ_0 = 0.054.
+/// assert!((rotor_mass_factor_per_ratio2(&m, 2000.0) - 0.1 / 245.0).abs() < 1e-15);
+/// ```
+pub fn rotor_mass_factor_per_ratio2(motor: &Motor, mass_kg: f64) -> f64 {
+    let r = motor.wheel_radius_m();
+    (f64::from(motor.motors()) * ROTOR_INERTIA_KG_M2 / (mass_kg * r * r))
+        .min(rules::MASS_FACTOR_PER_RATIO2.high)
+}
+
+/// What is known of an electric drive: published, or given by a form.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriveFigures {
+    /// The whole system's torque, N·m.
+    pub max_torque_nm: Option<f64>,
+    /// The motors.
+    pub motors: Option<u8>,
+    /// The reduction.
+    pub reduction_ratio: Option<f64>,
+    /// The dynamic wheel radius, m.
+    pub wheel_radius_m: Option<f64>,
+    /// The maker's top-speed limit, km/h.
+    pub top_speed_limit_kmh: Option<f64>,
+}
+
+/// A count of motors as a form gives it: in the rule table's range, and whole.
+///
+/// # Errors
+/// [`ModelError::Invalid`] naming `field`.
+pub fn motors(field: &str, n: f64) -> Result<u8, ModelError> {
+    let n = rules::MOTORS.check_as(field, n)?;
+    if n.fract() == 0.0 {
+        Ok(n as u8)
+    } else {
+        Err(ModelError::invalid(field, "must be a whole number"))
+    }
+}
+
 impl Body {
     /// The drag coefficient of an electric car by body when not published: lower than a
     /// combustion car's (closed grille, flat floor, no exhaust), the middle of 2020s cars.
@@ -50,7 +99,7 @@ impl Body {
 ///
 /// # Errors
 /// [`ModelError::Invalid`] naming `max_torque_nm`, `reduction_ratio` or `motors`.
-pub fn motor(specs: &PublishedSpecs) -> Result<(Motor, Vec<Estimate>), ModelError> {
+pub fn motor(specs: &DriveFigures) -> Result<(Motor, Vec<Estimate>), ModelError> {
     let mut estimates = Vec::new();
     let r = match specs.wheel_radius_m {
         Some(r) => r,

@@ -9,7 +9,7 @@
 //! its physical range is in docs/model.md §11.
 
 use crate::dynamics::extended::{
-    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec, Motor,
+    DrivenAxle, EngineCurve, Extension, ExtensionSpec, Gearing, GearingSpec,
 };
 use crate::dynamics::road::Surface;
 use crate::units::kmh_to_mps;
@@ -51,25 +51,6 @@ pub const LAUNCH_RPM_FRACTION: f64 = 0.7;
 pub const MAX_RPM_FRACTION_PETROL: f64 = 1.05;
 /// Highest engine speed over rated speed, diesel (rated power well below the limiter).
 pub const MAX_RPM_FRACTION_DIESEL: f64 = 1.2;
-/// A traction motor's rotor inertia, kg·m² (the rotors of 100–250 kW motors are 0.03–0.1).
-pub const ROTOR_INERTIA_KG_M2: f64 = 0.05;
-
-/// The rotors' share of the mass factor per reduction squared, `k` of `δ = δ_0 + k·G²`
-/// (Eq 13.3): `n·J/(M·r²)`, `n` motors of [`ROTOR_INERTIA_KG_M2`] each.
-///
-/// ```
-/// use accel_model::dynamics::extended::{Motor, MotorSpec};
-/// use accel_model::specs::rotor_mass_factor_per_ratio2;
-/// let m = Motor::new(MotorSpec { max_torque_nm: Some(310.0), reduction_ratio: 11.5,
-///     wheel_radius_m: 0.35, motors: 2 }).unwrap();
-/// // 2 × 0.05/(2000 × 0.35²) = 4.0816e−4; with G = 11.5, δ − δ_0 = 0.054.
-/// assert!((rotor_mass_factor_per_ratio2(&m, 2000.0) - 0.1 / 245.0).abs() < 1e-15);
-/// ```
-pub fn rotor_mass_factor_per_ratio2(motor: &Motor, mass_kg: f64) -> f64 {
-    let r = motor.wheel_radius_m();
-    f64::from(motor.motors()) * ROTOR_INERTIA_KG_M2 / (mass_kg * r * r)
-}
-
 /// Traction interruption per shift, manual gearbox, s.
 pub const SHIFT_TIME_MANUAL_S: f64 = 0.3;
 /// Traction interruption per shift, automatic (torque converter or dual clutch), s.
@@ -181,26 +162,14 @@ pub struct PublishedSpecs {
 }
 
 impl PublishedSpecs {
-    /// An electric car's specs: these, and nothing else known.
-    pub fn electric(power_kw: f64, empty_mass_kg: f64, body: Body, driven: DrivenAxle) -> Self {
-        Self {
-            power_kw,
-            empty_mass_kg,
-            body,
-            width_m: 0.0,
-            height_m: 0.0,
-            driven,
-            fuel: Fuel::Petrol,
-            transmission: Transmission::Automatic,
-            turbo: false,
-            gearing: None,
-            max_torque_nm: None,
-            powertrain: Powertrain::Bev,
-            motors: None,
-            reduction_ratio: None,
-            wheel_radius_m: None,
-            top_speed_limit_kmh: None,
-            drag_coefficient: None,
+    /// What the specs give of an electric drive.
+    pub fn drive(&self) -> electric::DriveFigures {
+        electric::DriveFigures {
+            max_torque_nm: self.max_torque_nm,
+            motors: self.motors,
+            reduction_ratio: self.reduction_ratio,
+            wheel_radius_m: self.wheel_radius_m,
+            top_speed_limit_kmh: self.top_speed_limit_kmh,
         }
     }
 }
@@ -496,14 +465,13 @@ pub fn vehicle_from_specs(
                     specs.max_torque_nm,
                 )?,
                 Powertrain::Bev => {
-                    let (motor, e) = electric::motor(specs)?;
+                    let (motor, e) = electric::motor(&specs.drive())?;
                     estimates.extend(e);
                     ExtensionSpec {
-                        mass_factor_per_ratio2: rotor_mass_factor_per_ratio2(
+                        mass_factor_per_ratio2: electric::rotor_mass_factor_per_ratio2(
                             &motor,
                             vehicle.spec().mass_kg,
-                        )
-                        .min(rules::MASS_FACTOR_PER_RATIO2.high),
+                        ),
                         motor: Some(motor),
                         shift_time_s: 0.0,
                         ..default_extension(

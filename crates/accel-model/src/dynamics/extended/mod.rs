@@ -197,4 +197,10 @@ impl Extension {
     pub fn top_speed_limit_mps(&self) -> Option<f64> {
         self.top_speed_limit_mps
     }
+
+    /// Whether the drive holds the limit at `speed_mps` (at it or above: Eq 13.4).
+    #[inline]
+    pub fn holds_limit(&self, speed_mps: f64) -> bool {
+        self.top_speed_limit_mps.is_some_and(|l| speed_mps >= l)
+    }
 }

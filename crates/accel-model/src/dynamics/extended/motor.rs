@@ -145,12 +145,9 @@ mod tests {
     fn without_a_torque_the_drive_gives_its_power_alone() {
         let m = Motor::new(MotorSpec {
             max_torque_nm: None,
-            ..MotorSpec {
-                max_torque_nm: Some(310.0),
-                reduction_ratio: 11.5,
-                wheel_radius_m: 0.35,
-                motors: 1,
-            }
+            reduction_ratio: 11.5,
+            wheel_radius_m: 0.35,
+            motors: 1,
         })
         .unwrap();
         assert_eq!(m.wheel_force_n(0.0, 125.0), f64::INFINITY);

@@ -119,9 +119,10 @@ fn engine_force_n(
     };
     // Eq 13.4: at the maker's limit the drive gives no more than the resistance (it holds the
     // speed; above it, nothing).
-    Some(match ext.top_speed_limit_mps() {
-        Some(limit) if speed_mps >= limit => force.min(r_n).max(0.0),
-        _ => force,
+    Some(if ext.holds_limit(speed_mps) {
+        force.min(r_n).max(0.0)
+    } else {
+        force
     })
 }
 
@@ -183,17 +184,13 @@ pub fn traction(
             None => (0.0, Limit::Shift, -r_n / (delta * m)),
             Some(fe) => {
                 let ae = (fe - r_n) / (delta * m);
-                let held = ext.top_speed_limit_mps().is_some_and(|l| speed_mps >= l);
                 if ae < af {
-                    (
-                        fe,
-                        if held {
-                            Limit::SpeedLimit
-                        } else {
-                            Limit::Power
-                        },
-                        ae,
-                    )
+                    let limit = if ext.holds_limit(speed_mps) {
+                        Limit::SpeedLimit
+                    } else {
+                        Limit::Power
+                    };
+                    (fe, limit, ae)
                 } else {
                     (ff, Limit::Friction, af)
                 }
