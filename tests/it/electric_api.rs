@@ -1,5 +1,5 @@
 //! An electric drive and a top-speed limit through the JSON vehicle (docs/api.md): the numbers
-//! of docs/model.md §13 by hand, the limit held, and both refused under the paper's physics.
+//! of docs/electric.md by hand, the limit held, and both refused under the paper's physics.
 
 use crate::support::*;
 use serde_json::{json, Value};

@@ -189,7 +189,7 @@ pub const RPM_AT_120KMH: Bound = Bound::closed("rpm_at_120kmh", "rpm", 500.0, 20
 pub const REDUCTION_RATIO: Bound = Bound::closed("reduction_ratio", "", 1.0, 20.0).extended();
 /// How many motors an electric drive has.
 pub const MOTORS: Bound = Bound::closed("motors", "", 1.0, 4.0).extended();
-/// The maker's top-speed limit, km/h: the drive holds the speed there (docs/model.md §13).
+/// The maker's top-speed limit, km/h: the drive holds the speed there (docs/electric.md).
 pub const TOP_SPEED_LIMIT_KMH: Bound =
     Bound::closed("top_speed_limit_kmh", "km/h", 10.0, 500.0).extended();
 /// The boost plateau: peak torque over the torque at rated power.

@@ -104,7 +104,7 @@ pub struct VehicleRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gearing: Option<physics::GearingRequest>,
     /// An electric drive instead of engine and gears (extended physics only, docs/model.md
-    /// §13): the motors' torque through one reduction up to their base speed, their power
+    /// docs/electric.md): the motors' torque through one reduction up to their base speed, their power
     /// above it. Not with `gearing`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<physics::MotorRequest>,

@@ -27,7 +27,7 @@ pub struct SpecsInput {
     /// Driven wheels.
     pub driven_wheels: DrivenAxle,
     /// What drives the car (default `ice`); `bev` under the extended physics: an electric drive
-    /// estimated from the specs (docs/model.md §13.1).
+    /// estimated from the specs (docs/electric.md).
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
@@ -47,7 +47,7 @@ pub struct SpecsInput {
     pub motors: Option<f64>,
 }
 
-/// An electric drive (extended physics only, docs/model.md §13): the motors through one fixed
+/// An electric drive (extended physics only, docs/electric.md): the motors through one fixed
 /// reduction, no gearbox.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(

@@ -15,7 +15,7 @@ crate::vocabulary::words! {
         Friction = "friction",
         /// No traction while the gear changes (extended physics only, docs/model.md §10.5).
         Shift = "shift",
-        /// The drive holds the maker's top-speed limit (extended physics only, §13).
+        /// The drive holds the maker's top-speed limit (extended physics only, docs/electric.md).
         SpeedLimit = "speed_limit",
     }
 }

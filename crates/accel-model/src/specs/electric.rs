@@ -1,4 +1,4 @@
-//! Electric cars from published specifications (docs/model.md §13.1): the drive's efficiency,
+//! Electric cars from published specifications (docs/electric.md): the drive's efficiency,
 //! the reduction, the wheel radius and the drag coefficient when not published, each by a
 //! stated rule; nothing per car.
 

@@ -1,4 +1,4 @@
-//! The electric drive and the top-speed limit (docs/model.md §13) against hand calculations:
+//! The electric drive and the top-speed limit (docs/electric.md) against hand calculations:
 //! the motors' torque to the base speed and their power above it, the rotating inertia of
 //! their reduction, the limit held and never passed.
 

@@ -12,9 +12,9 @@
 //!   driver selects, from Leiderman's curve, the engine held at a launch speed while the
 //!   clutch slips, a torque ceiling when known (the launch limit), the limiter at `max_rpm`;
 //! - **shifts** (§10.5): no traction for the shift time when the gear changes;
-//! - **an electric drive** (§13): motors through one reduction instead of engine and gears,
+//! - **an electric drive** (docs/electric.md): motors through one reduction instead of engine and gears,
 //!   their torque up to the base speed and their power above it, `δ = δ_0 + k·G²`;
-//! - **a top-speed limit** (§13): the drive holds the maker's limit, never above it.
+//! - **a top-speed limit** (docs/electric.md): the drive holds the maker's limit, never above it.
 //!
 //! Tyre–road friction by surface and the driveline efficiency by powertrain are inputs of
 //! the road and vehicle: the HTTP layer maps names to numbers.

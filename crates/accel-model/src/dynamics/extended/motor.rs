@@ -1,4 +1,4 @@
-//! An electric drive (docs/model.md §13): one or more motors through one fixed reduction, the
+//! An electric drive (docs/electric.md): one or more motors through one fixed reduction, the
 //! force at the wheels capped by the motors' torque up to their base speed and by their power
 //! above it. No gearbox, so no shifts.
 
@@ -24,7 +24,7 @@ pub struct MotorSpec {
     pub reduction_ratio: f64,
     /// Dynamic rolling radius of the driven wheels, m, in [0.15, 0.8].
     pub wheel_radius_m: f64,
-    /// How many motors, 1 to 4 (their rotors' inertia; docs/model.md §13).
+    /// How many motors, 1 to 4 (their rotors' inertia; docs/electric.md).
     pub motors: u8,
 }
 
