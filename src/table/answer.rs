@@ -137,7 +137,7 @@ impl PredictionRow<'_> {
         // The 80 % intervals (docs/model.md §11.5) are those of the extended physics.
         let within = match (p, self.row.vehicle.extension()) {
             (Some(p), Some(ext)) if self.row.physics == Physics::Extended => {
-                Some(intervals::of(ext.axle(), p.t0_100_s, p.vmax_kmh))
+                Some(intervals::of(ext, p.t0_100_s, p.vmax_kmh))
             }
             _ => None,
         };

@@ -33,15 +33,17 @@ import statistics
 import sys
 import urllib.request
 
+import posted
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 CRATE = os.path.join(HERE, "..", "..", "crates", "accel-model", "src", "intervals.rs")
 LIMITER_KMH = 250.0
 LEVEL = 0.8
 
 
-def post(base, path):
+def post(base, path, limit=True):
     with open(path, "rb") as f:
-        body = f.read()
+        body = posted.body(path) if limit else f.read()
     req = urllib.request.Request(
         f"{base}/v1/fleet/predictions?physics=extended", data=body,
         headers={"Content-Type": "text/csv"}, method="POST")
@@ -63,14 +65,15 @@ def interval(p, pair):
     return p * math.exp(-hi), p * math.exp(-lo)
 
 
-def samples(truth, pred):
-    """(drive, kind, predicted, published) of every car with both values."""
+def samples(truth, pred, speeds, electric):
+    """(drive, kind, predicted, published) of every car with both values: the times of
+    `pred`, the top speeds of `speeds`."""
     out = []
-    for t, p in zip(truth, pred):
+    for t, p, s in zip(truth, pred, speeds):
         if p["t0_100_s"]:
             out.append((t["wheel_drive"], "t", float(p["t0_100_s"]), float(t["t0_100_s"])))
-        if float(t["vmax_kmh"]) != LIMITER_KMH:
-            out.append((t["wheel_drive"], "v", float(p["vmax_kmh"]), float(t["vmax_kmh"])))
+        if electric or float(t["vmax_kmh"]) != LIMITER_KMH:
+            out.append((t["wheel_drive"], "v", float(s["vmax_kmh"]), float(t["vmax_kmh"])))
     return out
 
 
@@ -105,11 +108,11 @@ def cross_validate(cars, by_drive, reps=40, folds=5, seed=20261217):
 DRIVES = (("front", "front"), ("rear", "rear"), ("front+rear", "all"))
 
 
-def crate_constants():
+def crate_constants(names):
     """The crate's pairs: {(const, drive): (lower, upper)}."""
     text = open(CRATE).read()
     got = {}
-    for name in ("T0_100", "VMAX"):
+    for name in names:
         body = re.search(r"pub const " + name + r": ByDrive = ByDrive \{(.*?)\n\};", text, re.S)
         for drive, field in DRIVES:
             m = body and re.search(field + r": Ratios \{\s*lower: ([-0-9.e]+),\s*upper: ([-0-9.e]+),?\s*\}", body.group(1))
@@ -123,10 +126,12 @@ def main():
     path = args[1] if len(args) > 1 else os.path.join(HERE, "fleet-dev.csv")
     with open(path, newline="") as f:
         truth = list(csv.DictReader(f))
+    electric = posted.electric(path)
+    names = ("ELECTRIC_T0_100", "ELECTRIC_VMAX") if electric else ("T0_100", "VMAX")
     pred = post(base, path)
-    cars = samples(truth, pred)
+    cars = samples(truth, pred, post(base, path, limit=False) if electric else pred, electric)
     derived = {}
-    for kind, name in (("t", "T0_100"), ("v", "VMAX")):
+    for kind, name in zip(("t", "v"), names):
         print(f"pub const {name}: ByDrive = ByDrive {{")
         for drive, field in DRIVES:
             rs = [math.log(p / y) for d, k, p, y in cars if k == kind and d == drive]
@@ -146,7 +151,7 @@ def main():
     if "--check" not in sys.argv:
         return 0
     ok = True
-    crate = crate_constants()
+    crate = crate_constants(names)
     for key, pair in derived.items():
         same = crate[key] is not None and all(abs(a - b) < 1e-12 for a, b in zip(crate[key], pair))
         if not same:
@@ -155,18 +160,23 @@ def main():
     # The answer's columns: the rule applied to its own predictions (to the 4 decimals written).
     checked = 0
     for t, row in zip(truth, pred):
-        for col, name in (("t0_100_s", "T0_100"), ("vmax_kmh", "VMAX")):
+        for col, name in zip(("t0_100_s", "vmax_kmh"), names):
             if not row[col]:
                 continue
             lo, hi = interval(float(row[col]), derived[(name, t["wheel_drive"])])
+            if electric and col == "vmax_kmh":
+                lo = hi = float(t["vmax_kmh"])  # the limit given, held
             got = float(row[col + "_low"]), float(row[col + "_high"])
             checked += 1
             if abs(got[0] - lo) > 2e-4 or abs(got[1] - hi) > 2e-4:
                 print("FAIL", row["id"], col, got, (lo, hi))
                 ok = False
     print(f"interval columns: {checked} checked")
-    for kind in ("t", "v"):
-        ok &= 75.0 <= results[True][(kind, "all")] <= 85.0
+    if electric:
+        ok &= 70.0 <= results[True][("t", "all")] <= 90.0
+    else:
+        for kind in ("t", "v"):
+            ok &= 75.0 <= results[True][(kind, "all")] <= 85.0
     print("check:", "ok" if ok else "FAILED")
     return 0 if ok else 1
 

@@ -9,7 +9,8 @@
 //! predictions and, in the test command, fails when they are not the ones below (so a change
 //! of the physics must recalibrate them), and reports what they cover out of fold.
 
-use crate::dynamics::extended::DrivenAxle;
+use crate::dynamics::extended::{DrivenAxle, Extension};
+use crate::units::mps_to_kmh;
 
 /// The lower and upper conformal log ratios `ln(predicted / published)` of one drive type.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,6 +94,43 @@ pub const VMAX: ByDrive = ByDrive {
     },
 };
 
+/// An electric car's 0–100 km/h ratios (26 front-, 31 rear-, 56 all-wheel-drive cars of
+/// `tests/fleet/ev-dev.csv`, posted with the published top speed as `top_speed_limit_kmh`;
+/// the Leapmotor T03, limited to 100 km/h, has no time).
+pub const ELECTRIC_T0_100: ByDrive = ByDrive {
+    front: Ratios {
+        lower: -0.183201944221262,
+        upper: 0.10115669195973792,
+    },
+    rear: Ratios {
+        lower: -0.13250670770943884,
+        upper: 0.11419027084014773,
+    },
+    all: Ratios {
+        lower: -0.1998201088040855,
+        upper: 0.16736019165379437,
+    },
+};
+
+/// An electric car's top speed without a top-speed limit given, the physics' own (26, 32, 56
+/// cars): every published top speed is the maker's limit, 20–40 % under what the drive
+/// could reach, so both ratios are above 0 and the interval lies below the prediction. With
+/// the limit given and held, the interval is the limit itself.
+pub const ELECTRIC_VMAX: ByDrive = ByDrive {
+    front: Ratios {
+        lower: 0.2184581921414886,
+        upper: 0.5175986350534114,
+    },
+    rear: Ratios {
+        lower: 0.200488050520753,
+        upper: 0.47853337862322864,
+    },
+    all: Ratios {
+        lower: 0.26966333058543834,
+        upper: 0.525594360437812,
+    },
+};
+
 /// The 80 % intervals of a prediction: `(low, high)` of the 0–100 km/h time (s) and of the
 /// top speed (km/h).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,11 +141,25 @@ pub struct Intervals {
     pub vmax_kmh: (f64, f64),
 }
 
-/// The intervals of a prediction of a car with `axle` driven.
-pub fn of(axle: DrivenAxle, t0_100_s: Option<f64>, vmax_kmh: f64) -> Intervals {
+/// The intervals of a prediction of a car of extended physics `ext`: by its driven axle, from
+/// the electric tables for an electric drive; a top speed held at the car's given limit is
+/// the limit itself (the maker's figure, not a prediction).
+pub fn of(ext: &Extension, t0_100_s: Option<f64>, vmax_kmh: f64) -> Intervals {
+    let axle = ext.axle();
+    let (t, v) = match ext.motor() {
+        Some(_) => (ELECTRIC_T0_100, ELECTRIC_VMAX),
+        None => (T0_100, VMAX),
+    };
+    let held = ext
+        .top_speed_limit_mps()
+        .is_some_and(|l| (mps_to_kmh(l) - vmax_kmh).abs() <= 1e-9 * vmax_kmh);
     Intervals {
-        t0_100_s: t0_100_s.map(|t| T0_100.of(axle).interval(t)),
-        vmax_kmh: VMAX.of(axle).interval(vmax_kmh),
+        t0_100_s: t0_100_s.map(|s| t.of(axle).interval(s)),
+        vmax_kmh: if held {
+            (vmax_kmh, vmax_kmh)
+        } else {
+            v.of(axle).interval(vmax_kmh)
+        },
     }
 }
 
@@ -117,7 +169,7 @@ mod tests {
 
     #[test]
     fn every_interval_holds_its_prediction_when_the_ratios_straddle_zero() {
-        for table in [T0_100, VMAX] {
+        for table in [T0_100, VMAX, ELECTRIC_T0_100] {
             for axle in [DrivenAxle::Front, DrivenAxle::Rear, DrivenAxle::All] {
                 let r = table.of(axle);
                 assert!(r.lower < 0.0 && r.upper > 0.0, "{axle:?}");
@@ -125,5 +177,40 @@ mod tests {
                 assert!(lo < 10.0 && 10.0 < hi);
             }
         }
+        // An electric car's own top speed is above every maker's limit: the interval below it.
+        for axle in [DrivenAxle::Front, DrivenAxle::Rear, DrivenAxle::All] {
+            let (lo, hi) = ELECTRIC_VMAX.of(axle).interval(200.0);
+            assert!(lo < hi && hi < 200.0, "{axle:?}");
+        }
+    }
+
+    #[test]
+    fn an_electric_car_takes_its_own_ratios_and_a_held_limit_is_its_interval() {
+        use crate::dynamics::extended::{ExtensionSpec, Motor, MotorSpec};
+        let motor = Motor::new(MotorSpec {
+            max_torque_nm: Some(310.0),
+            reduction_ratio: 11.5,
+            wheel_radius_m: 0.35,
+            motors: 1,
+        })
+        .unwrap();
+        let spec = |motor: Option<Motor>, limit_kmh: Option<f64>| {
+            Extension::new(ExtensionSpec {
+                motor,
+                top_speed_limit_mps: limit_kmh.map(crate::units::kmh_to_mps),
+                ..ExtensionSpec::neutral(DrivenAxle::Rear)
+            })
+            .unwrap()
+        };
+        let ev = of(&spec(Some(motor.clone()), None), Some(8.0), 200.0);
+        assert_eq!(ev.t0_100_s, Some(ELECTRIC_T0_100.rear.interval(8.0)));
+        assert_eq!(ev.vmax_kmh, ELECTRIC_VMAX.rear.interval(200.0));
+        let ice = of(&spec(None, None), Some(8.0), 200.0);
+        assert_eq!(ice.t0_100_s, Some(T0_100.rear.interval(8.0)));
+        // 160 km/h held: the limit; a car under its limit of 250 keeps the ratios.
+        let held = of(&spec(Some(motor.clone()), Some(160.0)), Some(8.0), 160.0);
+        assert_eq!(held.vmax_kmh, (160.0, 160.0));
+        let under = of(&spec(Some(motor), Some(250.0)), Some(8.0), 200.0);
+        assert_eq!(under.vmax_kmh, ELECTRIC_VMAX.rear.interval(200.0));
     }
 }

@@ -114,7 +114,7 @@ fn intervals_of(req: &ScenarioRequest, resolved: &Resolved, sum: &Summary) -> Op
     let ext = resolved.scenario.vehicle.extension()?;
     let vmax_kmh = mps_to_kmh(sum.equilibrium_speed_mps?);
     Some(intervals::of(
-        ext.axle(),
+        ext,
         sum.to_100_kmh.map(|(t, _)| t),
         vmax_kmh,
     ))
@@ -292,7 +292,7 @@ mod tests {
     use crate::http::encode::TRAJECTORY_COLUMNS;
     use crate::http::output::round;
     use crate::http::scenario::{GradeRequest, Limits, VehicleRequest};
-    use accel_model::dynamics::extended::DrivenAxle;
+    use accel_model::dynamics::extended::{DrivenAxle, Extension, ExtensionSpec};
 
     proptest::proptest! {
         /// For any finite value and any `decimals`, the integer-digit writer gives a number
@@ -338,7 +338,11 @@ mod tests {
         ] {
             let (vehicle, run) = run_of("geo-metro-1996", grade);
             // With and without the intervals of a vehicle from published specs.
-            let within = Some(intervals::of(DrivenAxle::Rear, Some(8.0), 200.0));
+            let within = Some(intervals::of(
+                &Extension::new(ExtensionSpec::neutral(DrivenAxle::Rear)).unwrap(),
+                Some(8.0),
+                200.0,
+            ));
             for within in [None, within] {
                 let fast = json::json_body(&vehicle, &run, decimals, within).unwrap();
                 let typed = serde_json::to_vec(&respond(&vehicle, &run, decimals, within)).unwrap();
