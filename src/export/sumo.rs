@@ -3,8 +3,12 @@
 
 use std::fmt::Write as _;
 
+use accel_model::energy_model::EnergyModel;
 use accel_model::profile::AccelProfile;
 use accel_model::units::mps_to_kmh;
+
+/// The vType attributes this service sets for an electric car too (SUMO's energy model).
+pub const RESERVED_ELECTRIC: [&str; 2] = ["emissionClass", "mass"];
 
 /// The vType attributes this service sets; a caller's attributes may not set them.
 pub const RESERVED: [&str; 7] = [
@@ -79,6 +83,9 @@ pub struct VType<'a> {
     pub profile: &'a AccelProfile,
     /// A sentence to add to the comment (how the profile was adjusted), if any.
     pub note: Option<&'a str>,
+    /// An electric car's parameters of SUMO's energy model (`emissionClass="MMPEVEM"`, its
+    /// `mass` and a `<param>` each), if any.
+    pub energy: Option<&'a EnergyModel>,
 }
 
 /// How the vTypes are written.
@@ -260,11 +267,21 @@ fn write_vtype(
         comment.push(' ');
         comment.push_str(note);
     }
+    if v.energy.is_some() {
+        comment.push_str(" Electric: no gearbox, so no shift factor; maxSpeed is the drive's limit. The profile is the model's acceleration at the fastest mean speed of a 0.1 s step from each speed, 0.1 % under it, so that SUMO's electric energy model (MMPEVEM, whose parameters follow from the same vehicle) never sees a step beyond the motor's torque or power: step at 0.1 s or finer.");
+    }
     let max_accel = p.accel_mps2.iter().copied().fold(0.0, f64::max);
     let _ = writeln!(out, "{indent}<!-- {} -->", comment_text(&comment));
     let _ = write!(out, "{indent}<vType id=\"{}\"", xml_escape(id));
     if let Some(w) = probability {
         let _ = write!(out, " probability=\"{w}\"");
+    }
+    if let Some(e) = v.energy {
+        let _ = write!(
+            out,
+            " emissionClass=\"MMPEVEM\" mass=\"{}\"",
+            (e.mass_kg * 1e6).round() / 1e6
+        );
     }
     let _ = write!(
         out,
@@ -276,13 +293,27 @@ fn write_vtype(
     for (k, v) in options.attributes {
         let _ = write!(out, " {k}=\"{}\"", xml_escape(v));
     }
-    let _ = writeln!(
+    let _ = write!(
         out,
-        " speedTable=\"{}\" maxAccelProfile=\"{}\" desAccelProfile=\"{}\"/>",
+        " speedTable=\"{}\" maxAccelProfile=\"{}\" desAccelProfile=\"{}\"",
         list(p.speed_mps.iter().copied()),
         list(p.accel_mps2.iter().copied()),
         list(p.accel_mps2.iter().map(|a| a * gamma)),
     );
+    match v.energy {
+        None => out.push_str("/>\n"),
+        Some(e) => {
+            out.push_str(">\n");
+            for (key, value) in e.params() {
+                let _ = writeln!(
+                    out,
+                    "{indent}    <param key=\"{key}\" value=\"{}\"/>",
+                    xml_escape(&value)
+                );
+            }
+            let _ = writeln!(out, "{indent}</vType>");
+        }
+    }
 }
 
 #[cfg(test)]
@@ -319,6 +350,7 @@ mod tests {
             acceleration_factor: 1.0,
             profile: &p,
             note: None,
+            energy: None,
         };
         write_vtypes(&options, &[v])
     }

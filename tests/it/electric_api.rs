@@ -172,13 +172,54 @@ async fn an_electric_vtype_tops_out_at_the_limit() {
     let (speeds, accel) = (table("speedTable"), table("maxAccelProfile"));
     assert_eq!(*speeds.last().unwrap(), 44.444444);
     assert_eq!(*accel.last().unwrap(), 0.0);
-    // At rest the motor's torque: (η·T·G/r − R)/(δ·M), R = 9.8066·2000·1.25/1000·4.575.
+    // SUMO's electric energy model, with the vehicle's own figures.
+    for p in [
+        "emissionClass=\"MMPEVEM\" mass=\"2000\"",
+        "<param key=\"maximumTorque\" value=\"310\"/>",
+        "<param key=\"maximumPower\" value=\"150000\"/>",
+        "<param key=\"gearRatio\" value=\"11.5\"/>",
+        "<param key=\"gearEfficiency\" value=\"0.9\"/>",
+        "<param key=\"wheelRadius\" value=\"0.35\"/>",
+    ] {
+        assert!(xml.contains(p), "{p} in {xml}");
+    }
+    // At rest the motor's torque: a_0 = (η·T·G/r − R)/(δ·M), R = 9.8066·2000·1.25/1000·4.575.
+    // The profile for SUMO's energy model takes it at the fastest mean speed of a 0.1 s step
+    // from rest, v = 0.5 + a_0·0.05 m/s (u in km/h: R grows by Eq 29's c2 and drag terms),
+    // 0.1 % under it.
     let k = 0.05 / (2000.0 * 0.35 * 0.35);
-    let want = (0.9 * 310.0 * 11.5 / 0.35 - 9.8066 * 2000.0 * 1.25 / 1000.0 * 4.575)
-        / ((1.0 + k * 11.5 * 11.5) * 2000.0);
+    let mass = (1.0 + k * 11.5 * 11.5) * 2000.0;
+    let force = 0.9 * 310.0 * 11.5 / 0.35;
+    let resistance = |u: f64| {
+        9.8066 * 2000.0 * 1.25 / 1000.0 * (0.0328 * u + 4.575) + 0.047285 * 0.28 * 2.4 * u * u
+    };
+    let a0 = (force - resistance(0.0)) / mass;
+    let u = (0.5 + a0 * 0.05) * 3.6;
+    let want = 0.999 * (force - resistance(u)) / mass;
     assert!(
         (accel[0] - want).abs() < 1e-6,
         "{} against {want}",
         accel[0]
     );
+}
+
+#[tokio::test]
+async fn an_electric_vtypes_energy_model_is_the_services_to_set() {
+    for name in ["emissionClass", "mass"] {
+        let r = post(
+            "/v1/sumo/vtype",
+            &json!({"vehicle": electric(), "attributes": {name: "x"}}),
+        )
+        .await;
+        assert_eq!(r.status, 422, "{name}");
+        assert_eq!(pointers(&r.json()), [format!("/attributes/{name}")]);
+    }
+    // A combustion car's emission class is the caller's.
+    let r = post(
+        "/v1/sumo/vtype",
+        &json!({"vehicle": {"id": "dodge-intrepid-1995"}, "attributes": {"emissionClass": "HBEFA4/PC_petrol_Euro-4"}}),
+    )
+    .await;
+    assert_eq!(r.status, 200);
+    assert!(!String::from_utf8(r.body).unwrap().contains("MMPEVEM"));
 }

@@ -13,3 +13,5 @@ export SUMO_HOME
 "$VENV/bin/python" tests/sumo/check.py "$BASE" target/sumo
 # A fleet as one vTypeDistribution: the types drawn by weight, each type's 0–100 km/h time.
 "$VENV/bin/python" tests/sumo/fleet.py "$BASE" target/sumo
+# Electric cars under SUMO's electric energy model (MMPEVEM): no NaN, 0–100 km/h within 5 %.
+"$VENV/bin/python" tests/sumo/electric.py "$BASE" target/sumo

@@ -15,7 +15,8 @@
 //! - [`calibration`]: fitting parameters of a scenario to observed runs;
 //! - [`fleet`]: a fleet row's prediction, and [`intervals`], its 80 % prediction intervals;
 //! - [`kinematics`]: a trajectory of any model on a common time base;
-//! - [`profile`]: the maximum acceleration against speed, a(v), for other tools;
+//! - [`profile`]: the maximum acceleration against speed, a(v), for other tools, and
+//!   [`energy_model`], an electric car's parameters of SUMO's energy model;
 //! - [`table1`]: the 13 test vehicles of the paper's Table 1;
 //! - [`numeric`], [`units`], [`error`], [`cancel`]: what the others share.
 
@@ -24,6 +25,7 @@ pub mod calibration;
 pub mod cancel;
 pub mod comparison;
 pub mod dynamics;
+pub mod energy_model;
 pub mod error;
 pub mod fleet;
 pub mod following;

@@ -27,6 +27,7 @@ use crate::http::state::AppState;
 use crate::table::{self, not_csv, parse_row, read_header, BadCell, BadCells, FleetRow};
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
+use accel_model::energy_model::{electric_vtype, EnergyModel};
 use accel_model::fleet::predict;
 use accel_model::profile::{accel_profile, AccelProfile, SIM_STEP_S, SPEED_STEP_MPS};
 use accel_model::rules;
@@ -202,21 +203,33 @@ fn distribution(
     let unreachable = |line: u64, reason: String| {
         ApiError::Unreachable(vec![FieldError::at_cell(line, "", &reason)])
     };
-    let mut profiles: Vec<(AccelProfile, String)> = Vec::with_capacity(rows.len());
+    let mut profiles: Vec<(AccelProfile, String, Option<EnergyModel>)> =
+        Vec::with_capacity(rows.len());
     for r in &rows {
         let vehicle = r.row.vehicle();
         let prediction =
             predict(vehicle, &flat, max_steps).map_err(|e| unreachable(r.line, e.to_string()))?;
         let on_flat = accel_profile(vehicle, &flat, 0.0, SPEED_STEP_MPS)
             .map_err(|e| unreachable(r.line, e.to_string()))?;
-        // The shifts on average: the factor that gives the predicted 0–100 km/h time.
-        let factor = on_flat.shift_factor(prediction.t0_100_s);
         let profile = if grade_percent == 0.0 {
-            on_flat
+            on_flat.clone()
         } else {
             accel_profile(vehicle, &graded, grade_percent / 100.0, SPEED_STEP_MPS)
                 .map_err(|e| unreachable(r.line, format!("on the {grade_percent} % grade: {e}")))?
         };
+        // An electric car: no shifts, its profile stepped for SUMO's energy model.
+        if let Some((stepped, energy)) =
+            electric_vtype(vehicle, &graded, grade_percent / 100.0, &profile)
+        {
+            let note = format!(
+                "Fleet row {}: published specifications under the extended physics.",
+                r.row.id()
+            );
+            profiles.push((stepped, note, Some(energy)));
+            continue;
+        }
+        // The shifts on average: the factor that gives the predicted 0–100 km/h time.
+        let factor = on_flat.shift_factor(prediction.t0_100_s);
         let note = match (factor, prediction.t0_100_s) {
             (Some(k), Some(t)) => format!(
                 "Fleet row {}: published specifications under the extended physics; gear shifts carried on average, every acceleration times {k:.6}, so that a run from rest on the flat stepped at {SIM_STEP_S} s reaches 100 km/h in the predicted {t:.4} s.",
@@ -227,12 +240,12 @@ fn distribution(
                 r.row.id()
             ),
         };
-        profiles.push((profile.scaled(factor.unwrap_or(1.0)), note));
+        profiles.push((profile.scaled(factor.unwrap_or(1.0)), note, None));
     }
     let members: Vec<Member<'_>> = rows
         .iter()
         .zip(&profiles)
-        .map(|(r, (profile, note))| Member {
+        .map(|(r, (profile, note, energy))| Member {
             id: r.row.id(),
             probability: r.weight,
             vtype: VType {
@@ -244,6 +257,7 @@ fn distribution(
                 acceleration_factor: 1.0,
                 profile,
                 note: Some(note),
+                energy: energy.as_ref(),
             },
         })
         .collect();

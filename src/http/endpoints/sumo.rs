@@ -13,7 +13,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::export::sumo::{
     is_attribute_name, is_vtype_id, is_xml_char, write_vtypes, VType, VTypeOptions,
-    CAR_FOLLOW_MODELS, RESERVED,
+    CAR_FOLLOW_MODELS, RESERVED, RESERVED_ELECTRIC,
 };
 use crate::http::cache::{cached_request, Hand};
 use crate::http::error::{invalid, ApiError, FieldError};
@@ -26,6 +26,7 @@ use crate::http::scenario::{
 use crate::http::state::AppState;
 use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::road::Surface;
+use accel_model::energy_model::electric_vtype;
 use accel_model::profile::{accel_profile, SPEED_STEP_MPS};
 use accel_model::specs::Physics;
 
@@ -246,7 +247,22 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
                 "speed_step_mps" => ApiError::from_model_at("", e),
                 _ => ApiError::Unreachable(vec![FieldError::new(&grade_pointer, &e.to_string())]),
             })?;
-        results.push((g, resolved, profile));
+        let (profile, energy) = match electric_vtype(&s.vehicle, &s.road, g / 100.0, &profile) {
+            Some((stepped, energy)) => (stepped, Some(energy)),
+            None => (profile, None),
+        };
+        if energy.is_some() {
+            if let Some(name) = RESERVED_ELECTRIC
+                .iter()
+                .find(|n| attributes.contains_key(**n))
+            {
+                return Err(invalid(
+                    &format!("/attributes/{name}"),
+                    "is set by the service for an electric car (SUMO's energy model)",
+                ));
+            }
+        }
+        results.push((g, resolved, profile, energy));
     }
     let base_id = req
         .vtype_id
@@ -271,7 +287,7 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
         .collect();
     let vtypes: Vec<VType<'_>> = results
         .iter()
-        .map(|(g, resolved, profile)| VType {
+        .map(|(g, resolved, profile, energy)| VType {
             grade_percent: *g,
             vehicle_id: resolved.vehicle_id.as_deref(),
             vehicle_name: resolved.vehicle_name.as_deref(),
@@ -280,6 +296,7 @@ fn vtypes(state: &AppState, req: &SumoRequest) -> Result<Vec<u8>, ApiError> {
             acceleration_factor: resolved.scenario.driver.acceleration_factor(),
             profile,
             note: None,
+            energy: energy.as_ref(),
         })
         .collect();
     let options = VTypeOptions {

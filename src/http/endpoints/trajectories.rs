@@ -113,11 +113,7 @@ fn intervals_of(req: &ScenarioRequest, resolved: &Resolved, sum: &Summary) -> Op
     req.vehicle.specs.as_ref()?;
     let ext = resolved.scenario.vehicle.extension()?;
     let vmax_kmh = mps_to_kmh(sum.equilibrium_speed_mps?);
-    Some(intervals::of(
-        ext,
-        sum.to_100_kmh.map(|(t, _)| t),
-        vmax_kmh,
-    ))
+    Some(intervals::of(ext, sum.to_100_kmh.map(|(t, _)| t), vmax_kmh))
 }
 
 /// The speeds and decimals of a `POST /v1/trajectories` query that asks for `view=summary`,

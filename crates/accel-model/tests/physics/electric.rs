@@ -13,7 +13,7 @@ use approx::assert_relative_eq;
 
 /// A 2 t electric car of 150 kW and 310 N·m through 11.5 on 0.35 m wheels, η = 0.9, rear
 /// drive, no weight transfer.
-fn electric(k: f64, limit_kmh: Option<f64>) -> Vehicle {
+pub fn electric(k: f64, limit_kmh: Option<f64>) -> Vehicle {
     let spec = VehicleSpec {
         power_kw: 150.0,
         efficiency: 0.9,

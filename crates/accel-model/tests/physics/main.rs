@@ -5,6 +5,7 @@
 mod support;
 
 mod electric;
+mod energy_model;
 mod extended;
 mod following;
 mod model;

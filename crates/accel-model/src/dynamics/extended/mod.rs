@@ -198,6 +198,14 @@ impl Extension {
         self.top_speed_limit_mps
     }
 
+    /// The same extension without a top-speed limit: the drive's own force at every speed.
+    pub fn without_limit(&self) -> Self {
+        Self {
+            top_speed_limit_mps: None,
+            ..self.clone()
+        }
+    }
+
     /// Whether the drive holds the limit at `speed_mps` (at it or above: Eq 13.4).
     #[inline]
     pub fn holds_limit(&self, speed_mps: f64) -> bool {
