@@ -34,6 +34,10 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
         rules::MOTORS,
     ),
     (
+        "/components/schemas/SpecsRequest/properties/reduction_ratio",
+        rules::REDUCTION_RATIO,
+    ),
+    (
         "/components/schemas/VehicleRequest/properties/power_kw",
         rules::POWER_KW,
     ),

@@ -102,14 +102,14 @@ async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_r
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
     let v = r.json();
     let estimated = &v["vehicle"]["estimated"];
-    // The reduction that turns the motor at 18 000 rpm at 160 km/h on 0.34 m wheels:
-    // 1 884.96 rad/s × 0.34 m / 44.444 m/s = 14.420 (hand calculation).
+    // The reduction that turns the motor at 21 000 rpm at 160 km/h on 0.34 m wheels:
+    // 2 199.11 rad/s × 0.34 m / 44.444 m/s = 16.824 (hand calculation).
     let g = estimated["motor/reduction_ratio"]["value"]
         .as_f64()
         .unwrap();
-    assert!((g - 18_000.0 * std::f64::consts::PI / 30.0 * 0.34 / (160.0 / 3.6)).abs() < 1e-12);
-    assert!((g - 14.420).abs() < 1e-3, "{g}");
-    assert_eq!(estimated["efficiency"]["value"], 0.9);
+    assert!((g - 21_000.0 * std::f64::consts::PI / 30.0 * 0.34 / (160.0 / 3.6)).abs() < 1e-12);
+    assert!((g - 16.824).abs() < 1e-3, "{g}");
+    assert_eq!(estimated["efficiency"]["value"], 0.85);
     assert_eq!(estimated["drag_coefficient"]["value"], 0.28);
     assert_eq!(v["summary"]["equilibrium_speed_kmh"], 160.0);
     let t100 = v["summary"]["time_to_100_kmh_s"].as_f64().unwrap();

@@ -99,16 +99,16 @@ pub const VMAX: ByDrive = ByDrive {
 /// the Leapmotor T03, limited to 100 km/h, has no time).
 pub const ELECTRIC_T0_100: ByDrive = ByDrive {
     front: Ratios {
-        lower: -0.183201944221262,
-        upper: 0.10115669195973792,
+        lower: -0.1267102650563753,
+        upper: 0.16229890529422494,
     },
     rear: Ratios {
-        lower: -0.13250670770943884,
-        upper: 0.11419027084014773,
+        lower: -0.12166181706913887,
+        upper: 0.08749935314799086,
     },
     all: Ratios {
-        lower: -0.1998201088040855,
-        upper: 0.16736019165379437,
+        lower: -0.16300170061330074,
+        upper: 0.17713451621763376,
     },
 };
 
@@ -118,16 +118,16 @@ pub const ELECTRIC_T0_100: ByDrive = ByDrive {
 /// the limit given and held, the interval is the limit itself.
 pub const ELECTRIC_VMAX: ByDrive = ByDrive {
     front: Ratios {
-        lower: 0.2184581921414886,
-        upper: 0.5175986350534114,
+        lower: 0.1981538946106036,
+        upper: 0.49733503358349157,
     },
     rear: Ratios {
-        lower: 0.200488050520753,
-        upper: 0.47853337862322864,
+        lower: 0.18023439669152866,
+        upper: 0.4583703033485904,
     },
     all: Ratios {
-        lower: 0.26966333058543834,
-        upper: 0.525594360437812,
+        lower: 0.2493861815185668,
+        upper: 0.505553751836889,
     },
 };
 

@@ -320,6 +320,10 @@ pub const EXTENDED_PHYSICS: [Bound; 4] = [
     SHIFT_TIME_S,
 ];
 
+/// The published figures of an electric drive (a vehicle's `specs`, a fleet row's columns):
+/// read for `powertrain` `bev` under the extended physics only.
+pub const ELECTRIC_SPECS: [Bound; 3] = [MAX_TORQUE_NM, MOTORS, REDUCTION_RATIO];
+
 /// Every bound of the table, for the forms that walk it.
 pub const ALL: &[Bound] = &[
     POWER_KW,

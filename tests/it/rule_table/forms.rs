@@ -1,6 +1,7 @@
 //! Where each property of the document is sent: a request that gives it a value, the pointer
 //! an error about it names, and the operation.
 
+use accel_model::rules;
 use serde_json::{json, Value};
 
 const SPECS: &str = r#"{"power_kw":74,"empty_mass_kg":1225,"body":"hatchback","width_m":1.76,"height_m":1.51,"driven_wheels":"front"}"#;
@@ -100,7 +101,7 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
         "SpecsRequest" => {
             r["vehicle"] = json!({"specs": serde_json::from_str::<Value>(SPECS).unwrap()});
             r["vehicle"]["specs"][field] = json!(x);
-            if field == "max_torque_nm" || field == "motors" {
+            if rules::ELECTRIC_SPECS.iter().any(|b| b.name == field) {
                 r["vehicle"]["specs"]["powertrain"] = json!("bev");
                 r["vehicle"]["physics"] = json!({"variant": "extended"});
             }

@@ -45,6 +45,13 @@ pub struct SpecsInput {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub motors: Option<f64>,
+    /// An electric car's reduction `G`, in [1, 20] (extended physics only; default: the rule
+    /// of docs/electric.md from the top-speed limit).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub reduction_ratio: Option<f64>,
 }
 
 /// An electric drive (extended physics only, docs/electric.md): the motors through one fixed

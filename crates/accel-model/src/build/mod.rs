@@ -130,19 +130,20 @@ impl VehicleInputs<'_> {
         ];
         // Names put together only for an input given: this runs for every vehicle built.
         let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
-        let electric = self.specs.map_or([false; 2], |s| {
-            [s.max_torque_nm.is_some(), s.motors.is_some()]
+        let electric = self.specs.map_or([false; 3], |s| {
+            [
+                s.max_torque_nm.is_some(),
+                s.motors.is_some(),
+                s.reduction_ratio.is_some(),
+            ]
         });
+        let specs = rules::ELECTRIC_SPECS.iter().map(|b| ("specs/", b.name));
         let errors: Vec<ModelError> = rules::EXTENDED_ONLY
             .iter()
             .map(|n| ("", *n))
             .zip(extended_only)
             .chain(physics.zip(extended_physics))
-            .chain(
-                [("specs/", "max_torque_nm"), ("specs/", "motors")]
-                    .into_iter()
-                    .zip(electric),
-            )
+            .chain(specs.zip(electric))
             .filter(|&(_, given)| given)
             .map(|((owner, name), _)| ModelError::invalid(format!("{owner}{name}"), rule))
             .collect();
@@ -389,9 +390,13 @@ impl VehicleInputs<'_> {
             if let Some(t) = s.max_torque_nm {
                 rules::MAX_TORQUE_NM.check_as("specs/max_torque_nm", t)?;
             }
+            if let Some(g) = s.reduction_ratio {
+                rules::REDUCTION_RATIO.check_as("specs/reduction_ratio", g)?;
+            }
             let (motor, e) = electric::motor(&electric::DriveFigures {
                 max_torque_nm: s.max_torque_nm,
                 motors,
+                reduction_ratio: s.reduction_ratio,
                 top_speed_limit_kmh: self.top_speed_limit_kmh,
                 ..Default::default()
             })?;

@@ -43,6 +43,7 @@ fn a_vehicle_from_specs_reports_each_estimate_and_an_inline_one_needs_all_six() 
             powertrain: None,
             max_torque_nm: None,
             motors: None,
+            reduction_ratio: None,
         }),
         efficiency: Some(0.75),
         ..VehicleInputs::default()

@@ -19,11 +19,14 @@ crate::vocabulary::words! {
     }
 }
 
-/// The electric drive's efficiency at full load (inverter, motor, one reduction: 0.85–0.93).
-pub const DRIVE_EFFICIENCY: f64 = 0.90;
+/// The electric drive's efficiency at full load, from the maker's rated power to the wheels
+/// (inverter, motor, one reduction: 0.85–0.93), chosen by cross-validation on the
+/// development table within that range (`tests/fleet/constants_cv.py`).
+pub const DRIVE_EFFICIENCY: f64 = 0.85;
 /// The motors' highest speed, rpm, that the maker's top speed is taken to meet when the
-/// reduction is not published (modern permanent-magnet and induction motors: 15 000–21 000).
-pub const MAX_MOTOR_RPM: f64 = 18_000.0;
+/// reduction is not published (modern permanent-magnet and induction motors: 15 000–21 000),
+/// chosen with [`DRIVE_EFFICIENCY`] by cross-validation, at the top of that range.
+pub const MAX_MOTOR_RPM: f64 = 21_000.0;
 /// The reduction when neither it nor the top-speed limit is published (single reductions of
 /// electric cars: 8–12).
 pub const TYPICAL_REDUCTION: f64 = 10.0;
@@ -120,7 +123,7 @@ pub fn motor(specs: &DriveFigures) -> Result<(Motor, Vec<Estimate>), ModelError>
             estimates.push(Estimate {
                 field: "motor/reduction_ratio",
                 value: g,
-                rule: "the reduction that turns the motors at 18 000 rpm at the top-speed limit",
+                rule: "the reduction that turns the motors at 21 000 rpm at the top-speed limit",
             });
             g
         }

@@ -357,7 +357,7 @@ pub fn base_from_specs(
             rule: match (physics, bev) {
                 (Physics::Paper, _) => "0.70, the mean of the paper's Table 1",
                 (Physics::Extended, false) => "driveline efficiency 0.81 (gearbox, final drive, accessories)",
-                (Physics::Extended, true) => "electric drive efficiency 0.90 (inverter, motors, one reduction)",
+                (Physics::Extended, true) => "electric drive efficiency 0.85 (inverter, motors, one reduction, at full load)",
             },
         },
     ];
