@@ -28,6 +28,11 @@ pub struct Config {
     /// A folder of vehicle JSON files to serve instead of the built-in catalogue.
     #[arg(long, env = "ACCEL_VEHICLES")]
     pub vehicles: Option<PathBuf>,
+    /// The folder of the development tables whose cars join the catalogue (`fleet-dev.csv`,
+    /// `ev-dev.csv`, each beside its licence; vehicles/README.md). Default `vehicles`, if it
+    /// holds them (else the catalogue is the vehicles alone, with a warning).
+    #[arg(long, env = "ACCEL_TABLES")]
+    pub tables: Option<PathBuf>,
     /// Bytes of computed responses kept in the cache.
     #[arg(long, env = "ACCEL_CACHE_BYTES", default_value_t = 40 * 1024 * 1024)]
     pub cache_bytes: u64,

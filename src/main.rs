@@ -1,7 +1,9 @@
 //! The binary: configuration, tracing, bind, serve, graceful shutdown.
 
+use std::path::Path;
 use std::process::ExitCode;
 
+use accel_profiles::catalogue::tables::{DEFAULT_TABLES, TABLES};
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::config::{probe, Config, LogFormat};
 use accel_profiles::http::{app, openapi_json, AppState};
@@ -58,6 +60,27 @@ async fn main() -> ExitCode {
                 return ExitCode::FAILURE;
             }
         },
+    };
+    // The development tables' cars: from the folder given, or from `vehicles/` if it is there.
+    let catalogue = match &config.tables {
+        Some(dir) => catalogue.with_tables(dir),
+        None if Path::new(DEFAULT_TABLES).join(TABLES[0].file).is_file() => {
+            catalogue.with_tables(Path::new(DEFAULT_TABLES))
+        }
+        None => {
+            tracing::warn!(
+                "no {DEFAULT_TABLES}/{} here: the catalogue holds no development-table cars (--tables DIR)",
+                TABLES[0].file
+            );
+            Ok(catalogue)
+        }
+    };
+    let catalogue = match catalogue {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: vehicle catalogue: {e}");
+            return ExitCode::FAILURE;
+        }
     };
     let state = AppState::new(catalogue, config.settings());
     let mut limits = config.server_limits();

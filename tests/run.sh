@@ -65,17 +65,17 @@ python3 tests/reliability/hostile.py "$BASE"
 bash tests/readme.sh "$BASE"
 # Real cars: the fleet development table through POST /v1/fleet/predictions, both physics;
 # the paper mapping must give the data's baseline, the extended physics its recorded figures.
-python3 tests/fleet/mape.py "$BASE" tests/fleet/fleet-dev.csv --check
+python3 tests/fleet/mape.py "$BASE" vehicles/fleet-dev.csv --check
 # The 80 % prediction intervals: the crate's constants the ones the stated method derives, every
 # answer's interval columns that rule, and what they cover out of fold (docs/model.md §11.5).
-python3 tests/fleet/intervals.py "$BASE" tests/fleet/fleet-dev.csv --check
+python3 tests/fleet/intervals.py "$BASE" vehicles/fleet-dev.csv --check
 # The physics' constants: still the choice of the cross-validation (docs/model.md §11.4).
-python3 tests/fleet/constants_cv.py "$BASE" tests/fleet/fleet-dev.csv --check
+python3 tests/fleet/constants_cv.py "$BASE" vehicles/fleet-dev.csv --check
 # The same three for electric cars (docs/electric.md), posted with the published top speed as
 # their limit: the recorded figures, the crate's electric ratios, the constants' choice.
-python3 tests/fleet/mape.py "$BASE" tests/fleet/ev-dev.csv --check
-python3 tests/fleet/intervals.py "$BASE" tests/fleet/ev-dev.csv --check
-python3 tests/fleet/constants_cv.py "$BASE" tests/fleet/ev-dev.csv --check
+python3 tests/fleet/mape.py "$BASE" vehicles/ev-dev.csv --check
+python3 tests/fleet/intervals.py "$BASE" vehicles/ev-dev.csv --check
+python3 tests/fleet/constants_cv.py "$BASE" vehicles/ev-dev.csv --check
 # Python: the requests + pandas example, and a client generated from the OpenAPI document.
 bash tests/python.sh "$BASE"
 # Clients that send all before they read (urllib, requests): a 100 000-item batch and a

@@ -151,7 +151,7 @@ def main() -> None:
     print(f"\nPlatoon as Arrow: {len(long)} rows, the last follower at "
           f"{long[long.vehicle == 3].speed_kmh.iloc[-1]:.1f} km/h after 30 s")
     # A fleet: the development table of real cars, the extended physics against the paper's.
-    cars = pd.read_csv(pathlib.Path(__file__).resolve().parents[2] / "tests/fleet/fleet-dev.csv")
+    cars = pd.read_csv(pathlib.Path(__file__).resolve().parents[2] / "vehicles/fleet-dev.csv")
     ext, paper = fleet_predictions(cars), fleet_predictions(cars, "paper")
     # The same rows as Arrow (a record batch per 256 rows): the CSV's very values.
     r = session.post(f"{BASE}/v1/fleet/predictions", data=cars.to_csv(index=False).encode(),

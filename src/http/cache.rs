@@ -25,7 +25,7 @@ pub fn etag_of(key: &str, body_len: usize) -> HeaderValue {
         .expect("hex is a valid header value")
 }
 
-fn not_modified(headers: &HeaderMap, etag: &HeaderValue) -> bool {
+pub(crate) fn not_modified(headers: &HeaderMap, etag: &HeaderValue) -> bool {
     headers
         .get(header::IF_NONE_MATCH)
         .and_then(|v| v.to_str().ok())

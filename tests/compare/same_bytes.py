@@ -90,7 +90,7 @@ def extra():
     with both physics as CSV and Arrow, every catalogue vehicle's trajectory as JSON, CSV and
     Arrow, a batch of 2 000 NDJSON items)."""
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-    with open(os.path.join(root, "tests", "fleet", "fleet-dev.csv"), "rb") as f:
+    with open(os.path.join(root, "vehicles", "fleet-dev.csv"), "rb") as f:
         table = f.read()
     for physics in ("paper", "extended"):
         for accept in ("text/csv", ARROW):

@@ -5,7 +5,7 @@ import csv
 import io
 import pathlib
 
-DEV = pathlib.Path(__file__).resolve().parents[1] / "fleet/fleet-dev.csv"
+DEV = pathlib.Path(__file__).resolve().parents[2] / "vehicles/fleet-dev.csv"
 TARGETS = ("t0_100_s", "vmax_kmh", "v_at_pmax_rpm_top_gear_kmh")
 
 

@@ -68,7 +68,7 @@ GRIDS = {
 }
 
 
-# Electric cars (an electric table: tests/fleet/ev-dev.csv, posted with the published top
+# Electric cars (an electric table: vehicles/ev-dev.csv, posted with the published top
 # speed as the limit): (μ, h/L, η, the motors' top speed in rpm that sizes the reduction);
 # the service's defaults first (docs/electric.md).
 EV_DEFAULT = (1.1, 0.25, 0.85, 21000)
@@ -133,7 +133,7 @@ def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     check = "--check" in sys.argv[1:]
     base = args[0] if args else "http://127.0.0.1:8080"
-    path = args[1] if len(args) > 1 else os.path.join(HERE, "fleet-dev.csv")
+    path = args[1] if len(args) > 1 else os.path.join(HERE, "..", "..", "vehicles", "fleet-dev.csv")
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     electric = posted.electric(path)

@@ -123,7 +123,7 @@ def crate_constants(names):
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     base = args[0] if args else "http://127.0.0.1:8080"
-    path = args[1] if len(args) > 1 else os.path.join(HERE, "fleet-dev.csv")
+    path = args[1] if len(args) > 1 else os.path.join(HERE, "..", "..", "vehicles", "fleet-dev.csv")
     with open(path, newline="") as f:
         truth = list(csv.DictReader(f))
     electric = posted.electric(path)

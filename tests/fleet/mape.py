@@ -3,14 +3,14 @@
 
     python3 tests/fleet/mape.py [BASE_URL] [CSV] [--physics extended|paper] [--check]
 
-BASE_URL defaults to http://127.0.0.1:8080, CSV to tests/fleet/fleet-dev.csv (the
+BASE_URL defaults to http://127.0.0.1:8080, CSV to vehicles/fleet-dev.csv (the
 development half, EUPL: see LICENSE-EUPL-1.1-co2mpas_driver.txt beside it). The table's
 `t0_100_s` and `vmax_kmh` are the published figures; cars listed at exactly 250 km/h (the
 electronic limiter) are left out of the top-speed figure. Also prints a two-fold split
 (odd and even rows) so that a figure can be read against its spread. With --check, exits 1
 if the paper mapping does not reproduce the baseline of the data's README (16.7 / 8.7 /
 63.2 / 9.4 / 6.3 %) or the extended physics does worse than it did when its constants were
-chosen (docs/model.md §11.4). An electric table (tests/fleet/ev-dev.csv) is posted with
+chosen (docs/model.md §11.4). An electric table (vehicles/ev-dev.csv) is posted with
 `top_speed_limit_kmh` at the published top speed, as the electric goal is judged; with
 --check the extended physics must do no worse than when its constants were chosen
 (docs/electric.md).
@@ -64,7 +64,7 @@ def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     flags = [a for a in sys.argv[1:] if a.startswith("--")]
     base = args[0] if args else "http://127.0.0.1:8080"
-    path = args[1] if len(args) > 1 else os.path.join(HERE, "fleet-dev.csv")
+    path = args[1] if len(args) > 1 else os.path.join(HERE, "..", "..", "vehicles", "fleet-dev.csv")
     physics = ["extended", "paper"]
     for f in flags:
         if f.startswith("--physics="):

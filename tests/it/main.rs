@@ -6,6 +6,7 @@ mod support;
 
 mod api;
 mod batch;
+mod catalogue;
 mod docs;
 mod electric_api;
 mod errors;

@@ -333,7 +333,7 @@ async fn a_platoon_as_arrow_is_the_json_answer_in_long_form_bit_for_bit() {
 async fn fleet_predictions_as_arrow_are_the_csv_answer_cell_for_cell() {
     use arrow_array::{Array, Float64Array, StringArray};
     // The development table eight times over: 608 rows, three record batches.
-    let table = include_str!("../fleet/fleet-dev.csv");
+    let table = include_str!("../../vehicles/fleet-dev.csv");
     let (head, rows) = table.split_once('\n').unwrap();
     let body = format!("{head}\n{}", rows.repeat(8));
     let request = |accept: &str| {

@@ -1,8 +1,8 @@
 """Electric cars in a real SUMO with its electric energy model (MMPEVEM).
 
-A mixed fleet: six electric cars of tests/fleet/ev-dev.csv (front, rear and all-wheel drive,
+A mixed fleet: six electric cars of vehicles/ev-dev.csv (front, rear and all-wheel drive,
 one without a published torque; `top_speed_limit_kmh` at the published top speed) and two
-combustion cars of tests/fleet/fleet-dev.csv, as one table to `POST /v1/fleet/sumo-vtypes`;
+combustion cars of vehicles/fleet-dev.csv, as one table to `POST /v1/fleet/sumo-vtypes`;
 and one electric car as JSON to `POST /v1/sumo/vtype`. Each electric vType must carry
 `emissionClass="MMPEVEM"`, its `mass`, every parameter MMPEVEM reads and `maxSpeed` at the
 limit (the combustion ones none of it). Each alone from rest (σ 0, step 0.1 s, emission output):
@@ -50,9 +50,9 @@ def post(path, body, ctype, accept="*/*"):
 
 def fleet():
     """The mixed table (union of both tables' columns, the id first) and its electric ids."""
-    with open(os.path.join(HERE, "..", "fleet", "ev-dev.csv"), newline="") as f:
+    with open(os.path.join(HERE, "..", "..", "vehicles", "ev-dev.csv"), newline="") as f:
         ev = list(csv.DictReader(f))
-    with open(os.path.join(HERE, "..", "fleet", "fleet-dev.csv"), newline="") as f:
+    with open(os.path.join(HERE, "..", "..", "vehicles", "fleet-dev.csv"), newline="") as f:
         ice = list(csv.DictReader(f))
     picked, counts = [], {}
     for r in ev:

@@ -40,7 +40,7 @@ def post(path, body):
 
 def table():
     """Ten rows of the development table spanning drives and gearboxes, with weights 1–4."""
-    with open(os.path.join(HERE, "..", "fleet", "fleet-dev.csv"), newline="") as f:
+    with open(os.path.join(HERE, "..", "..", "vehicles", "fleet-dev.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     picked, counts = [], {}
     want = {("front", "manual"): 3, ("front", "automatic"): 2, ("rear", "manual"): 1,

@@ -2,7 +2,7 @@
 //! (docs/model.md §11.5): split-conformal on the development table's relative errors, by
 //! drive type.
 //!
-//! For each of the development table's cars (`tests/fleet/fleet-dev.csv`) of a drive type,
+//! For each of the development table's cars (`vehicles/fleet-dev.csv`) of a drive type,
 //! the log ratio `r = ln(predicted / published)`; with the `n` ratios sorted, the interval of
 //! a new car's published value is `[p·e^(−r_(⌈0.9(n+1)⌉)), p·e^(−r_(⌊0.1(n+1)⌋))]` for its
 //! prediction `p`. `tests/fleet/intervals.py` derives these numbers from the service's own
@@ -95,7 +95,7 @@ pub const VMAX: ByDrive = ByDrive {
 };
 
 /// An electric car's 0–100 km/h ratios (26 front-, 31 rear-, 56 all-wheel-drive cars of
-/// `tests/fleet/ev-dev.csv`, posted with the published top speed as `top_speed_limit_kmh`;
+/// `vehicles/ev-dev.csv`, posted with the published top speed as `top_speed_limit_kmh`;
 /// the Leapmotor T03, limited to 100 km/h, has no time).
 pub const ELECTRIC_T0_100: ByDrive = ByDrive {
     front: Ratios {

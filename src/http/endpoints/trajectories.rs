@@ -52,7 +52,7 @@ async fn answer(
             }
             let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
             let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
-            let within = intervals_of(req, &resolved, &run.summary);
+            let within = intervals_of(&resolved, &run.summary);
             Ok(match format {
                 Format::Json => (
                     json::json_body(&VehicleRef::from(&resolved), &run, decimals, within)?,
@@ -101,7 +101,7 @@ pub(crate) fn summary_answer(
     to_json(&SummaryView {
         vehicle: VehicleRef::from(&resolved),
         summary: summary_from(&sum, decimals)
-            .with_intervals(intervals_of(req, &resolved, &sum), decimals),
+            .with_intervals(intervals_of(&resolved, &sum), decimals),
         to_speeds,
     })
 }
@@ -109,8 +109,10 @@ pub(crate) fn summary_answer(
 /// The 80 % prediction intervals (docs/model.md §11.5) of a run's 0–100 km/h time and top
 /// speed, for a vehicle from published specifications under the extended physics (what
 /// they are calibrated for, as the fleet table's); none for any other vehicle.
-fn intervals_of(req: &ScenarioRequest, resolved: &Resolved, sum: &Summary) -> Option<Intervals> {
-    req.vehicle.specs.as_ref()?;
+fn intervals_of(resolved: &Resolved, sum: &Summary) -> Option<Intervals> {
+    if !resolved.from_specs {
+        return None;
+    }
     let ext = resolved.scenario.vehicle.extension()?;
     let vmax_kmh = mps_to_kmh(sum.equilibrium_speed_mps?);
     Some(intervals::of(ext, sum.to_100_kmh.map(|(t, _)| t), vmax_kmh))

@@ -1,18 +1,54 @@
 //! `GET /v1/vehicles` and `GET /v1/vehicles/{id}`: the catalogue.
 
+use std::hash::{Hash, Hasher};
+
 use axum::extract::State;
+use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
+use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::catalogue::Entry;
-use crate::http::error::{ApiError, Problem};
-use crate::http::extract::{ApiPath, NoQuery};
+use crate::http::cache::not_modified;
+use crate::http::error::{invalid, ApiError, Problem};
+use crate::http::extract::{ApiPath, ApiQuery, NoQuery};
 use crate::http::state::AppState;
 use accel_model::dynamics::equilibrium_speed_mps;
+use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::road::Road;
+use accel_model::specs::Powertrain;
 use accel_model::units::mps_to_kmh;
+
+/// The most vehicles of one page, and the default.
+pub const MAX_LIMIT: usize = 1000;
+/// The page's length when none is given.
+pub const DEFAULT_LIMIT: usize = 500;
+/// The longest free-text search.
+pub const MAX_Q_CHARS: usize = 100;
+
+/// The query of `GET /v1/vehicles`: filters (all must hold) and the page.
+#[derive(Debug, Default, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct ListQuery {
+    /// Only this powertrain (`ice`, `bev`).
+    #[param(inline)]
+    pub powertrain: Option<Powertrain>,
+    /// Only these driven wheels (`front`, `rear`, `all`); Table 1's cars have none listed.
+    #[param(inline)]
+    pub wheel_drive: Option<DrivenAxle>,
+    /// Only this body, as the tables write it (`hatchback`, `sedan`, `suv/crossover`, ...).
+    pub body: Option<String>,
+    /// Free text: every word must occur in the make, model or name (case-insensitive; at
+    /// most 100 characters).
+    pub q: Option<String>,
+    /// Vehicles in the page, 1 to 1000 (default 500).
+    pub limit: Option<usize>,
+    /// Where the page starts: the `next_cursor` of the page before.
+    pub cursor: Option<String>,
+}
 
 /// A catalogue vehicle's key specifications.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
@@ -34,17 +70,50 @@ pub struct VehicleSummary {
     pub mass_kg: f64,
     /// Power-to-mass ratio, kW/t.
     pub power_to_mass_kw_per_t: f64,
-    /// Equilibrium (top) speed on a flat road at sea level with the paper's defaults, km/h.
+    /// Equilibrium (top) speed on a flat road at sea level with the paper's defaults, km/h
+    /// (a table's car: with its own physics, on dry asphalt).
     pub flat_road_equilibrium_speed_kmh: f64,
+    /// Powertrain, drive, body, physics, published figures, source and licence.
+    #[serde(flatten)]
+    pub listed: Listed,
 }
 
-/// The catalogue.
+/// What the list shows and filters a catalogue vehicle by.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct Listed {
+    /// What drives it.
+    pub powertrain: Powertrain,
+    /// The driven wheels, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_drive: Option<DrivenAxle>,
+    /// The body, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+    /// `paper` (Table 1 and vehicle files) or `extended` (a table's car, from its specs).
+    pub physics: accel_model::specs::Physics,
+    /// The published 0–100 km/h time, s, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub published_t0_100_s: Option<f64>,
+    /// The published top speed, km/h, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub published_vmax_kmh: Option<f64>,
+    /// Where the values come from.
+    pub source: String,
+    /// The SPDX licence of the data.
+    #[schema(example = "MIT OR Apache-2.0")]
+    pub license: String,
+}
+
+/// The catalogue, or a page of it.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct VehicleList {
-    /// Number of vehicles.
+    /// Number of vehicles that pass the filters (in every page).
     pub count: usize,
-    /// The vehicles, in Table 1's order.
+    /// This page's vehicles, in the catalogue's order (Table 1's first).
     pub vehicles: Vec<VehicleSummary>,
+    /// The `cursor` of the next page; absent on the last.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub next_cursor: Option<String>,
 }
 
 /// One vehicle with every parameter, its source and its notes.
@@ -82,40 +151,131 @@ pub struct VehicleDetail {
     pub crossover_speed_kmh: Option<f64>,
     /// Equilibrium speed, flat road, sea level, paper defaults, km/h.
     pub flat_road_equilibrium_speed_kmh: f64,
-    /// Where the values come from.
-    pub source: String,
     /// Known faults of the source and other remarks.
     pub notes: Vec<String>,
+    /// Powertrain, drive, body, physics, published figures and licence.
+    #[serde(flatten)]
+    pub listed: Listed,
 }
 
 fn flat_uf_kmh(e: &Entry) -> f64 {
     // Every catalogue vehicle moves on a flat road (validated ranges guarantee F > R at rest).
-    equilibrium_speed_mps(&e.vehicle, &Road::flat(), 0.0).map_or(0.0, mps_to_kmh)
+    let road = if e.vehicle.extension().is_some() {
+        Road::new(accel_model::dynamics::road::RoadSpec {
+            friction_coefficient: accel_model::dynamics::road::Surface::Dry.friction_coefficient(),
+            ..Road::flat().spec().clone()
+        })
+        .unwrap_or_else(|_| Road::flat())
+    } else {
+        Road::flat()
+    };
+    equilibrium_speed_mps(&e.vehicle, &road, 0.0).map_or(0.0, mps_to_kmh)
 }
 
-/// The catalogue: the 13 test vehicles of Rakha, Snare & Dion (2004), Table 1.
+fn summary(e: &Entry) -> VehicleSummary {
+    VehicleSummary {
+        id: e.file.id.clone(),
+        name: e.file.name.clone(),
+        epa_class: e.file.epa_class.clone(),
+        power_kw: e.file.power_kw,
+        mass_kg: e.file.mass_kg,
+        power_to_mass_kw_per_t: e.file.power_kw / e.file.mass_kg * 1000.0,
+        flat_road_equilibrium_speed_kmh: flat_uf_kmh(e),
+        listed: listed(e),
+    }
+}
+
+fn listed(e: &Entry) -> Listed {
+    Listed {
+        powertrain: e.listing.powertrain,
+        wheel_drive: e.listing.wheel_drive,
+        body: e.listing.body.clone(),
+        physics: if e.vehicle.extension().is_some() {
+            accel_model::specs::Physics::Extended
+        } else {
+            accel_model::specs::Physics::Paper
+        },
+        published_t0_100_s: e.listing.published_t0_100_s,
+        published_vmax_kmh: e.listing.published_vmax_kmh,
+        source: e.file.source.clone(),
+        license: e.listing.license.into(),
+    }
+}
+
+/// Whether `e` passes every filter of `q` (the words of `q.q` already lowercased).
+fn passes(e: &Entry, q: &ListQuery, words: &[String]) -> bool {
+    let text = format!("{} {} {}", e.file.make, e.file.model, e.file.name).to_lowercase();
+    q.powertrain.is_none_or(|p| p == e.listing.powertrain)
+        && q.wheel_drive
+            .is_none_or(|w| Some(w) == e.listing.wheel_drive)
+        && q.body
+            .as_ref()
+            .is_none_or(|b| e.listing.body.as_deref() == Some(b.as_str()))
+        && words.iter().all(|w| text.contains(w.as_str()))
+}
+
+/// The catalogue: the 13 test vehicles of Rakha, Snare & Dion (2004), Table 1, then the cars
+/// of the development tables (combustion and electric, from their published specifications),
+/// filtered and paged. The answer has an `ETag`; `If-None-Match` with it answers 304.
 #[utoipa::path(get, path = "/v1/vehicles", tag = "vehicles",
-    responses((status = 200, description = "The catalogue", body = VehicleList),
+    params(ListQuery),
+    responses((status = 200, description = "The catalogue, or the page asked for", body = VehicleList),
+        (status = 304, description = "Not modified (`If-None-Match` holds the answer's ETag)"),
+        crate::http::responses::QueryErrors,
         crate::http::responses::HeadErrors))]
-async fn list(_: NoQuery, State(state): State<AppState>) -> Json<VehicleList> {
-    let vehicles: Vec<VehicleSummary> = state
+async fn list(
+    ApiQuery(q): ApiQuery<ListQuery>,
+    headers: HeaderMap,
+    State(state): State<AppState>,
+) -> Result<Response, ApiError> {
+    let limit = q.limit.unwrap_or(DEFAULT_LIMIT);
+    if !(1..=MAX_LIMIT).contains(&limit) {
+        return Err(invalid("/limit", &format!("must be 1 to {MAX_LIMIT}")));
+    }
+    let text = q.q.as_deref().unwrap_or("");
+    if text.chars().count() > MAX_Q_CHARS {
+        return Err(invalid("/q", &format!("at most {MAX_Q_CHARS} characters")));
+    }
+    let words: Vec<String> = text.split_whitespace().map(str::to_lowercase).collect();
+    let matching: Vec<&Entry> = state
         .catalogue
         .entries()
         .iter()
-        .map(|e| VehicleSummary {
-            id: e.file.id.clone(),
-            name: e.file.name.clone(),
-            epa_class: e.file.epa_class.clone(),
-            power_kw: e.file.power_kw,
-            mass_kg: e.file.mass_kg,
-            power_to_mass_kw_per_t: e.file.power_kw / e.file.mass_kg * 1000.0,
-            flat_road_equilibrium_speed_kmh: flat_uf_kmh(e),
-        })
+        .filter(|e| passes(e, &q, &words))
         .collect();
-    Json(VehicleList {
-        count: vehicles.len(),
-        vehicles,
-    })
+    let start = match q.cursor.as_deref() {
+        None => 0,
+        Some(c) => c
+            .parse::<usize>()
+            .ok()
+            .filter(|&n| n > 0 && n < matching.len())
+            .ok_or_else(|| invalid("/cursor", "is not a next_cursor of this list"))?,
+    };
+    let end = (start + limit).min(matching.len());
+    let body = VehicleList {
+        count: matching.len(),
+        vehicles: matching[start..end].iter().map(|e| summary(e)).collect(),
+        next_cursor: (end < matching.len()).then(|| end.to_string()),
+    };
+    let bytes = serde_json::to_vec(&body).map_err(|e| ApiError::Internal(e.to_string()))?;
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut h);
+    let etag = HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), bytes.len()))
+        .map_err(|e| ApiError::Internal(e.to_string()))?;
+    let mut res = if not_modified(&headers, &etag) {
+        StatusCode::NOT_MODIFIED.into_response()
+    } else {
+        (
+            [(
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("application/json"),
+            )],
+            bytes,
+        )
+            .into_response()
+    };
+    res.headers_mut().insert(header::ETAG, etag);
+    Ok(res)
 }
 
 /// One catalogue vehicle: every parameter as printed, its source and the notes on Table 1's
@@ -153,8 +313,8 @@ async fn detail(
         drag_coefficient: f.drag_coefficient,
         crossover_speed_kmh: e.vehicle.crossover_speed_mps(0.6).map(mps_to_kmh),
         flat_road_equilibrium_speed_kmh: flat_uf_kmh(e),
-        source: f.source.clone(),
         notes: f.notes.clone(),
+        listed: listed(e),
     }))
 }
 

@@ -54,6 +54,9 @@ pub struct Resolved {
     pub physics: Physics,
     /// The values the service estimated (published specs, extended-physics defaults).
     pub estimated: Vec<Estimate>,
+    /// Whether the vehicle is one of published specifications under the extended physics
+    /// (given inline, or a development table's car): what the 80 % intervals are for.
+    pub from_specs: bool,
 }
 
 impl Resolved {
@@ -131,9 +134,13 @@ impl ScenarioRequest {
                 None
             }
         };
+        // The vehicle's physics as resolved (a development table's car runs the extended one).
+        let physics = vehicle
+            .as_ref()
+            .map_or(self.vehicle.physics(), |v| v.physics);
         let road = self
             .road
-            .to_model(&below(base, "/road"), self.vehicle.physics())
+            .to_model(&below(base, "/road"), physics)
             .map_err(|e| errors.push(e))
             .ok();
         let driver = Driver::new(
@@ -166,6 +173,7 @@ impl ScenarioRequest {
                     vehicle_name: v.name,
                     physics: v.physics,
                     estimated,
+                    from_specs: v.from_specs,
                 })
             }
             _ => Err(ApiError::Invalid(errors)),
@@ -184,6 +192,7 @@ struct ResolvedVehicle {
     name: Option<String>,
     physics: Physics,
     estimated: Vec<Estimate>,
+    from_specs: bool,
 }
 
 impl VehicleRequest {
@@ -230,6 +239,36 @@ impl VehicleRequest {
             )
         };
         let inputs = self.inputs();
+        // A development table's car runs the extended physics of its specs (unless the paper's
+        // is asked for): the request's six inputs override its estimates, its drive stays.
+        let table_car = self
+            .id
+            .as_ref()
+            .and_then(|id| catalogue.vehicle(id))
+            .and_then(|e| e.vehicle.extension().map(|x| (e, x)))
+            .filter(|_| self.physics() == Physics::Extended || self.physics.is_none());
+        if let Some((entry, ext)) = table_car {
+            if self.specs.is_some() {
+                return Err(VehicleError::Invalid(vec![FieldError::new(
+                    &format!("{base}/specs"),
+                    "give a catalogue id or published specs, not both",
+                )]));
+            }
+            let six = VehicleInputs {
+                physics: None,
+                ..self.inputs()
+            };
+            six.check().map_err(refused)?;
+            let built = six.build(Some(entry.vehicle.spec())).map_err(refused)?;
+            return Ok(ResolvedVehicle {
+                vehicle: built.vehicle.with_extension(ext.clone()),
+                id: self.id.clone(),
+                name: Some(self.name.clone().unwrap_or_else(|| entry.file.name.clone())),
+                physics: Physics::Extended,
+                estimated: Vec::new(),
+                from_specs: true,
+            });
+        }
         inputs.check().map_err(refused)?;
         let (entry, id, name) = match (&self.id, &self.specs) {
             (Some(_), Some(_)) => {
@@ -254,6 +293,7 @@ impl VehicleRequest {
             name,
             physics: built.physics,
             estimated: built.estimated,
+            from_specs: self.specs.is_some() && built.physics == Physics::Extended,
         })
     }
 }

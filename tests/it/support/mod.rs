@@ -25,6 +25,28 @@ pub fn service() -> Router {
     ))
 }
 
+/// The built-in catalogue and the development tables' cars of `vehicles/`, loaded once.
+pub fn catalogue_with_tables() -> Catalogue {
+    static CATALOGUE: std::sync::OnceLock<Catalogue> = std::sync::OnceLock::new();
+    CATALOGUE
+        .get_or_init(|| {
+            Catalogue::builtin()
+                .with_tables(std::path::Path::new("vehicles"))
+                .expect("the development tables load")
+        })
+        .clone()
+}
+
+/// The production router over [`catalogue_with_tables`].
+pub fn service_with_tables() -> Router {
+    app(AppState::new(catalogue_with_tables(), Settings::default()))
+}
+
+/// One request through [`service_with_tables`].
+pub async fn send_with_tables(req: Request<Body>) -> Reply {
+    reply(service_with_tables().oneshot(req).await.unwrap()).await
+}
+
 pub struct Reply {
     pub status: StatusCode,
     pub content_type: String,
@@ -54,7 +76,10 @@ impl Reply {
 }
 
 pub async fn send(req: Request<Body>) -> Reply {
-    let res = service().oneshot(req).await.unwrap();
+    reply(service().oneshot(req).await.unwrap()).await
+}
+
+async fn reply(res: axum::response::Response) -> Reply {
     let status = res.status();
     let headers = res.headers().clone();
     let content_type = headers

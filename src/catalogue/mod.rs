@@ -1,11 +1,16 @@
 //! The catalogue: the 13 test vehicles of the paper's Table 1 (§8), the physics crate's
-//! [`accel_model::table1`], or the vehicle files of a folder, validated when loaded.
+//! [`accel_model::table1`], or the vehicle files of a folder, validated when loaded; and the
+//! cars of the development tables of `vehicles/` ([`tables`]), read at start.
+
+pub mod tables;
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+use accel_model::specs::Powertrain;
 use accel_model::table1::{self, Row, TABLE_1};
 
 /// Most vehicle files read from a folder.
@@ -77,13 +82,50 @@ impl From<&Row> for VehicleFile {
     }
 }
 
+/// What the list shows and filters a vehicle by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Listing {
+    /// What drives it.
+    pub powertrain: Powertrain,
+    /// The driven wheels, where known (a table's cars).
+    pub wheel_drive: Option<DrivenAxle>,
+    /// The body as the table gives it, where known.
+    pub body: Option<String>,
+    /// The SPDX licence of its data.
+    pub license: &'static str,
+    /// The published 0–100 km/h time, s, where the table gives it.
+    pub published_t0_100_s: Option<f64>,
+    /// The published top speed, km/h, where the table gives it.
+    pub published_vmax_kmh: Option<f64>,
+}
+
+/// The licence of the paper's Table 1 as this project transcribed it (the repository's own).
+pub const TABLE_1_LICENSE: &str = "MIT OR Apache-2.0";
+
+impl Listing {
+    /// A vehicle of Table 1 or of a folder of files: a combustion car of the paper's model.
+    fn paper() -> Self {
+        Self {
+            powertrain: Powertrain::Ice,
+            wheel_drive: None,
+            body: None,
+            license: TABLE_1_LICENSE,
+            published_t0_100_s: None,
+            published_vmax_kmh: None,
+        }
+    }
+}
+
 /// A catalogue vehicle: its file and the validated model vehicle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Entry {
     /// The file as read.
     pub file: VehicleFile,
-    /// The model vehicle (constant power factor β = 1).
+    /// The model vehicle (constant power factor β = 1); a table's car carries the extended
+    /// physics of its specs.
     pub vehicle: Vehicle,
+    /// What the list shows of it.
+    pub listing: Listing,
 }
 
 /// A vehicle file that could not be used.
@@ -113,6 +155,7 @@ impl Catalogue {
                 .map(|row| Entry {
                     file: VehicleFile::from(row),
                     vehicle: row.vehicle(),
+                    listing: Listing::paper(),
                 })
                 .collect(),
         }
@@ -200,9 +243,34 @@ impl Catalogue {
                 power_factor: PowerFactor::FULL,
             })
             .map_err(|e| bad(e.field(), e.to_string()))?;
-            entries.push(Entry { file, vehicle });
+            entries.push(Entry {
+                file,
+                vehicle,
+                listing: Listing::paper(),
+            });
         }
         Ok(Self { entries })
+    }
+
+    /// This catalogue and the cars of every development table in `dir` ([`tables::TABLES`]),
+    /// after its own.
+    ///
+    /// # Errors
+    /// A table or its licence missing, a bad row, or an id already used.
+    pub fn with_tables(mut self, dir: &Path) -> Result<Self, CatalogueError> {
+        for table in &tables::TABLES {
+            for e in tables::load(dir, table)? {
+                if self.vehicle(&e.file.id).is_some() {
+                    return Err(CatalogueError {
+                        file: dir.join(table.file).display().to_string(),
+                        field: "id".into(),
+                        message: format!("{} is already used by another vehicle", e.file.id),
+                    });
+                }
+                self.entries.push(e);
+            }
+        }
+        Ok(self)
     }
 
     /// The vehicle with this id.
