@@ -414,11 +414,22 @@ async function init() {
   setStatus("loading", "Loading the catalogue…");
   const res = await fetch("/v1/vehicles");
   const list = await res.json();
+  // Grouped: the paper's Table 1, then today's combustion and electric cars (their own physics).
+  const groups = new Map([["paper", "The paper's Table 1 (1995–2001)"], ["ice", "Combustion cars, published specs"],
+    ["bev", "Electric cars, published specs"]]);
+  const optgroups = new Map();
+  for (const [key, label] of groups) {
+    const g = document.createElement("optgroup");
+    g.label = label;
+    optgroups.set(key, g);
+    $("vehicle").append(g);
+  }
   for (const v of list.vehicles) {
     const o = document.createElement("option");
     o.value = v.id;
-    o.textContent = `${v.name} (${v.power_kw} kW, ${v.mass_kg} kg)`;
-    $("vehicle").append(o);
+    const published = v.published_t0_100_s ? `, 0–100 ${v.published_t0_100_s} s published` : "";
+    o.textContent = `${v.name} (${v.power_kw.toFixed(0)} kW, ${v.mass_kg.toFixed(0)} kg${published})`;
+    optgroups.get(v.physics === "paper" ? "paper" : v.powertrain).append(o);
   }
   const q = new URLSearchParams(location.search);
   $("vehicle").value = q.get("vehicle") ?? "dodge-intrepid-1995";

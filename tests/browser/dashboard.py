@@ -66,7 +66,9 @@ try:
     # First load: the default scenario (the paper's Intrepid on a flat road) drawn, no click.
     d.get(BASE + "/")
     wait(d, "window.__charts.drawn >= 1 && window.__charts.view === 'trajectory'")
-    check("catalogue listed", len(d.find_elements(By.CSS_SELECTOR, "#vehicle option")) == 14)
+    check("catalogue listed: Table 1 and today's cars, grouped",
+          len(d.find_elements(By.CSS_SELECTOR, "#vehicle option")) == 14 + 76 + 114
+          and len(d.find_elements(By.CSS_SELECTOR, "#vehicle optgroup")) == 3)
     check("parameters pre-filled", d.find_element(By.ID, "power_kw").get_attribute("value") == "120.1")
     panels = d.execute_script(PANELS_JS)
     check("five panels on first load", len(panels) == 5, panels)

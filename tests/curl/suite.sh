@@ -58,7 +58,7 @@ functional() {
   # --- operations
   req health GET /healthz
   expect_status healthz 200
-  expect_jq healthz '.status == "ok" and .vehicles == 13'
+  expect_jq healthz '.status == "ok" and .vehicles == 203'
   expect_header healthz '^x-request-id: .+'
   req readyz GET /readyz
   expect_status readyz 200
@@ -79,7 +79,7 @@ functional() {
   req vehicles GET /v1/vehicles
   expect_status vehicles 200
   expect_type vehicles application/json
-  expect_jq vehicles '.count == 13 and (.vehicles | map(.id) | index("dodge-intrepid-1995")) == 8'
+  expect_jq vehicles '.count == 203 and (.vehicles | map(.id) | index("dodge-intrepid-1995")) == 8'
   # docs/model.md §9: the Intrepid's flat-road equilibrium speed is 192.8 km/h with C_h = 1.
   expect_jq vehicles '.vehicles[8].flat_road_equilibrium_speed_kmh - 192.8 | fabs < 0.05'
   req vehicle GET /v1/vehicles/chevrolet-s10-1995
