@@ -3,11 +3,11 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use accel_profiles::catalogue::tables::{DEFAULT_TABLES, TABLES};
 use accel_profiles::catalogue::Catalogue;
 use accel_profiles::config::{probe, Config, LogFormat};
 use accel_profiles::http::{app, openapi_json, AppState};
 use accel_profiles::server;
+use accel_profiles::table::catalogue::{with_tables, DEFAULT_TABLES, TABLES};
 use clap::Parser;
 use tracing_subscriber::EnvFilter;
 
@@ -63,9 +63,9 @@ async fn main() -> ExitCode {
     };
     // The development tables' cars: from the folder given, or from `vehicles/` if it is there.
     let catalogue = match &config.tables {
-        Some(dir) => catalogue.with_tables(dir),
+        Some(dir) => with_tables(catalogue, dir),
         None if Path::new(DEFAULT_TABLES).join(TABLES[0].file).is_file() => {
-            catalogue.with_tables(Path::new(DEFAULT_TABLES))
+            with_tables(catalogue, Path::new(DEFAULT_TABLES))
         }
         None => {
             tracing::warn!(

@@ -4,6 +4,7 @@
 //! derived `Serialize` through the csv writer.
 
 mod answer;
+pub mod catalogue;
 mod row;
 
 pub use answer::{header, lines, Cells, PredictionRow};

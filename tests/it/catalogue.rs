@@ -3,7 +3,8 @@
 //! table car in a scenario is the fleet table's row.
 
 use crate::support::{body_request, catalogue_with_tables, send_with_tables, Reply};
-use accel_profiles::catalogue::{tables, Catalogue};
+use accel_profiles::catalogue::Catalogue;
+use accel_profiles::table::catalogue::{with_tables, TABLES};
 use axum::body::Body;
 use axum::http::{header, Request};
 use serde_json::{json, Value};
@@ -164,10 +165,10 @@ async fn a_table_car_by_its_id_is_its_fleet_row() {
 fn a_table_without_its_licence_stops_the_start() {
     let dir = std::env::temp_dir().join(format!("accel-tables-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for t in &tables::TABLES {
+    for t in &TABLES {
         std::fs::copy(format!("vehicles/{}", t.file), dir.join(t.file)).unwrap();
     }
-    let e = Catalogue::builtin().with_tables(&dir).unwrap_err();
+    let e = with_tables(Catalogue::builtin(), &dir).unwrap_err();
     assert!(e.message.contains("licence"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(catalogue_with_tables().entries().len(), 203);

@@ -30,9 +30,11 @@ pub fn catalogue_with_tables() -> Catalogue {
     static CATALOGUE: std::sync::OnceLock<Catalogue> = std::sync::OnceLock::new();
     CATALOGUE
         .get_or_init(|| {
-            Catalogue::builtin()
-                .with_tables(std::path::Path::new("vehicles"))
-                .expect("the development tables load")
+            accel_profiles::table::catalogue::with_tables(
+                Catalogue::builtin(),
+                std::path::Path::new("vehicles"),
+            )
+            .expect("the development tables load")
         })
         .clone()
 }

@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use bytes::Bytes;
 
-use super::{CatalogueError, Entry, Listing, VehicleFile};
-use crate::table::{columns, parse_row, reader};
+use super::{columns, parse_row, reader};
+use crate::catalogue::{Catalogue, CatalogueError, Entry, Listing, VehicleFile};
 use accel_model::specs::{Physics, Powertrain};
 
 /// A table of the catalogue: its file, the SPDX id of its licence, the licence file beside it,
@@ -73,6 +73,23 @@ fn name(get: &dyn Fn(&str) -> Option<String>, power_kw: f64) -> String {
             format!("{segment}{body}{year}, {power_kw} kW")
         }
     }
+}
+
+/// `catalogue` and the cars of every development table in `dir` ([`TABLES`]), after its own.
+///
+/// # Errors
+/// A table or its licence missing, a bad row, or an id already used.
+pub fn with_tables(mut catalogue: Catalogue, dir: &Path) -> Result<Catalogue, CatalogueError> {
+    for table in &TABLES {
+        for e in load(dir, table)? {
+            catalogue.push(e).map_err(|message| CatalogueError {
+                file: dir.join(table.file).display().to_string(),
+                field: "id".into(),
+                message,
+            })?;
+        }
+    }
+    Ok(catalogue)
 }
 
 /// The vehicles of `table` in `dir`, in row order.

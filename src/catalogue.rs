@@ -1,8 +1,6 @@
 //! The catalogue: the 13 test vehicles of the paper's Table 1 (§8), the physics crate's
-//! [`accel_model::table1`], or the vehicle files of a folder, validated when loaded; and the
-//! cars of the development tables of `vehicles/` ([`tables`]), read at start.
-
-pub mod tables;
+//! [`accel_model::table1`], or the vehicle files of a folder, validated when loaded; the cars
+//! of the development tables of `vehicles/` join it at start (`crate::table::catalogue`).
 
 use std::path::Path;
 
@@ -252,25 +250,19 @@ impl Catalogue {
         Ok(Self { entries })
     }
 
-    /// This catalogue and the cars of every development table in `dir` ([`tables::TABLES`]),
-    /// after its own.
+    /// Adds `entry` after the others.
     ///
     /// # Errors
-    /// A table or its licence missing, a bad row, or an id already used.
-    pub fn with_tables(mut self, dir: &Path) -> Result<Self, CatalogueError> {
-        for table in &tables::TABLES {
-            for e in tables::load(dir, table)? {
-                if self.vehicle(&e.file.id).is_some() {
-                    return Err(CatalogueError {
-                        file: dir.join(table.file).display().to_string(),
-                        field: "id".into(),
-                        message: format!("{} is already used by another vehicle", e.file.id),
-                    });
-                }
-                self.entries.push(e);
-            }
+    /// Its id already used, as the message.
+    pub fn push(&mut self, entry: Entry) -> Result<(), String> {
+        if self.vehicle(&entry.file.id).is_some() {
+            return Err(format!(
+                "{} is already used by another vehicle",
+                entry.file.id
+            ));
         }
-        Ok(self)
+        self.entries.push(entry);
+        Ok(())
     }
 
     /// The vehicle with this id.
