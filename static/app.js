@@ -162,7 +162,8 @@ function summaryHtml(t) {
   if (t.vehicle?.physics) items.push(["Physics", t.vehicle.physics]);
   // Every value the service estimated (published specs, extended-physics defaults), with its rule.
   for (const [k, e] of Object.entries(t.vehicle?.estimated ?? {})) items.push([`${k} (estimated)`, `${fmt(e.value, 4)} — ${e.rule}`]);
-  return `<dl>${items.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join("")}</dl>`;
+  // Each label with its value in one group: a value never wraps away from its label.
+  return `<dl>${items.map(([k, v]) => `<div><dt>${k}</dt><dd>${v}</dd></div>`).join("")}</dl>`;
 }
 
 // Series for the dynamics model, split by active limit so that friction- and power-limited
@@ -199,7 +200,7 @@ function draw(series) {
       height: 260,
       scales: { x: { time: false }, y: yMax ? { range: [Math.min(0, ...series.flatMap((s) => s.t[panel.y].filter((v) => v !== null && Number.isFinite(v)))), yMax * 1.05] } : {} },
       axes: [{ label: panel.xl }, { label: panel.yl }],
-      legend: { show: true },
+      legend: { show: true, live: false },
       series: [{ label: panel.xl }, ...series.map((s) => ({ label: s.name, stroke: s.color, width: s.width ?? 2, dash: s.dash ?? undefined, spanGaps: true }))],
     };
     window.__charts.panels.push(new uPlot(opts, data, el));
@@ -280,7 +281,7 @@ function lineChart(id, xLabel, yLabel, xs, series) {
     height: 260,
     scales: { x: { time: false } },
     axes: [{ label: xLabel }, { label: yLabel }],
-    legend: { show: true },
+    legend: { show: true, live: false },
     series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.name, stroke: COLORS[i % COLORS.length], width: 2, points: s.points ? { show: true } : { show: false } }))],
   };
   return new uPlot(opts, [xs, ...series.map((s) => s.y)], el);
@@ -296,7 +297,11 @@ function showFollowing(kind, data, lbl) {
     const xs = data.t_s;
     window.__charts.following.push(lineChart("chart-time-space", "Time (s)", "Position (m)", xs, data.vehicles.map((v, i) => ({ name: name(v, i), y: v.x_m }))));
     window.__charts.following.push(lineChart("chart-platoon-speed", "Time (s)", "Speed (km/h)", xs, data.vehicles.map((v, i) => ({ name: name(v, i), y: v.speed_kmh }))));
-    $("chart-headways").innerHTML = "<p>Run the queue discharge for headways.</p>";
+    // Only the panels this view fills: the queue's headways are hidden until a queue runs.
+    for (const [id, shown] of [["chart-time-space", true], ["chart-platoon-speed", true], ["chart-headways", false]]) {
+      $(id).closest("figure").hidden = !shown;
+    }
+    $("chart-headways").innerHTML = "";
     const rows = data.vehicles.slice(1).map((v, i) => [name(v, i + 1), fmt(v.min_spacing_m, 2), fmt(v.peak_decel_mps2, 2),
       `${v.steps_by_constraint.car_following} / ${v.steps_by_constraint.dynamics} / ${v.steps_by_constraint.collision}`]);
     $("tables").innerHTML = `<h3>Followers</h3>${table(["vehicle", "least spacing (m)", "peak deceleration (m/s²)", "steps: car following / dynamics / collision"], rows)}`;
@@ -304,7 +309,11 @@ function showFollowing(kind, data, lbl) {
     $("view-title").textContent = `Queue discharge: twelve × ${lbl}`;
     const xs = data.results[0].headways_s.map((_, i) => i + 1);
     window.__charts.following.push(lineChart("chart-headways", "Queue position", "Headway (s)", xs, data.results.map((r) => ({ name: `${r.grade_percent} %`, y: r.headways_s, points: true }))));
-    for (const id of ["chart-time-space", "chart-platoon-speed"]) $(id).innerHTML = "<p>Run a platoon for these.</p>";
+    // No empty panel: the platoon's two are hidden in this view.
+    for (const [id, shown] of [["chart-time-space", false], ["chart-platoon-speed", false], ["chart-headways", true]]) {
+      $(id).closest("figure").hidden = !shown;
+      if (!shown) $(id).innerHTML = "";
+    }
     const rows = data.results.map((r) => [`${r.grade_percent} %`, fmt(r.saturation_headway_s, 3), fmt(r.saturation_flow_veh_per_h, 0),
       fmt(r.start_up_lost_time_s, 2), fmt(r.flow_ratio, 3), fmt(r.hcm_grade_factor, 3)]);
     $("tables").innerHTML = `<h3>Saturation flow by grade, next to the HCM's 1 − G/200</h3>${table(["grade", "saturation headway (s)", "saturation flow (veh/h)", "start-up lost time (s)", "flow / level", "HCM factor"], rows)}`;

@@ -55,7 +55,9 @@ assert doc["openapi"].startswith("3.")
 
 # Vehicles
 vehicles = call(list_).parsed.vehicles
-assert len(vehicles) == 13 and any(v.id == "honda-accord-1998" for v in vehicles)
+# Table 1 and the development tables' cars (vehicles/README.md), electric ones among them.
+assert len(vehicles) == 203 and any(v.id == "honda-accord-1998" for v in vehicles)
+assert sum(1 for v in vehicles if str(v.powertrain) in ("bev", "Powertrain.BEV")) == 114
 accord = call(detail, "honda-accord-1998").parsed
 assert accord.mass_kg > 0 and accord.power_kw > 0
 

@@ -75,13 +75,22 @@ try:
     check("two series per panel (active limit)", all(p["series"] == 2 for p in panels), panels)
     check("canvases drew on first load", all(p["painted"] > 2000 and p["points"] > 100 for p in panels), panels)
     legends = d.execute_script(LEGENDS_JS)
-    check("a legend on every panel", all(f["legend"] >= 3 for f in legends), legends)
+    # One entry per series drawn (the friction- and power-limited parts), none for the x axis.
+    check("a legend on every panel", all(f["legend"] == 2 for f in legends), legends)
+    shown_legend = d.execute_script("return [...document.querySelectorAll('#charts .u-legend')].map(l => l.innerText)")
+    check("legends name the series only (no empty entry, no ': --')",
+          all("--" not in t and t.strip() for t in shown_legend), shown_legend)
     check("units on every panel", all("(" in f["caption"] and all("(" in a for a in f["axes"]) and len(f["axes"]) == 2
                                       for f in legends), legends)
     check("status says up to date", "up to date" in d.find_element(By.ID, "status").text)
     summary = d.find_element(By.ID, "summary").text
     # docs/model.md §9: the Intrepid's flat-road equilibrium speed at C_h = 1 is 192.8 km/h.
     check("summary shows the equilibrium speed", "192.76" in summary, summary)
+    pairs = d.execute_script("""return [...document.querySelectorAll('#summary dl > div')].map(g => {
+      const t = g.querySelector('dt').getBoundingClientRect(), v = g.querySelector('dd').getBoundingClientRect();
+      return {label: g.querySelector('dt').textContent, under: v.top >= t.bottom - 1 && Math.abs(v.left - t.left) < 1};
+    })""")
+    check("summary: every value under its own label", len(pairs) >= 10 and all(p["under"] for p in pairs), pairs)
     check("summary shows 0-100 km/h", "0–100 km/h (s)" in summary, summary)
     d.save_screenshot(os.path.join(OUT, "first-load.png"))
 
@@ -146,12 +155,18 @@ try:
     check("platoon: six vehicles in the time-space diagram and the speeds", all(p["series"] == 6 for p in following), following)
     check("platoon charts drew", all(p["painted"] > 2000 for p in following), following)
     check("platoon table", len(d.find_elements(By.CSS_SELECTOR, "#tables tbody tr")) == 5)
+    shown = d.execute_script("return [...document.querySelectorAll('#following figure')].filter(f => !f.hidden && f.offsetParent)"
+                             ".map(f => f.querySelector('.chart').id)")
+    check("platoon view: no empty panel", shown == ["chart-time-space", "chart-platoon-speed"], shown)
     d.save_screenshot(os.path.join(OUT, "platoon.png"))
     d.find_element(By.ID, "queue").click()
     wait(d, "window.__charts.view === 'queue' && (window.__charts.following ?? []).length === 1", 30)
     q = d.execute_script(PANELS_JS.replace("window.__charts.panels", "window.__charts.following"))
     check("queue: headways by position per grade", q[0]["series"] >= 2 and q[0]["points"] == 12 and q[0]["painted"] > 1000, q)
     check("queue table next to the HCM factor", "HCM factor" in d.find_element(By.ID, "tables").text)
+    shown = d.execute_script("return [...document.querySelectorAll('#following figure')].filter(f => !f.hidden && f.offsetParent)"
+                             ".map(f => f.querySelector('.chart').id)")
+    check("queue view: no empty panel, only the headways", shown == ["chart-headways"], shown)
     d.find_element(By.ID, "compare").click()
     wait(d, "window.__charts.view === 'comparison' && !document.getElementById('charts').hidden", 30)
     Select(d.find_element(By.ID, "grade_kind")).select_by_value("smart_road")
