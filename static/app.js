@@ -420,6 +420,8 @@ async function fillVehicle(id) {
 }
 
 async function init() {
+  // A phone: the answer first (style.css), the inputs folded until asked for.
+  if (window.matchMedia("(max-width: 820px)").matches) $("inputs").open = false;
   setStatus("loading", "Loading the catalogue…");
   const res = await fetch("/v1/vehicles");
   const list = await res.json();

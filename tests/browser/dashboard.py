@@ -17,6 +17,7 @@ import time
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support.ui import Select, WebDriverWait
 
 BASE = sys.argv[1].rstrip("/")
@@ -229,6 +230,21 @@ try:
     wait(d, "document.querySelectorAll('.opblock').length > 10")
     logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
     check("/docs renders under the policy, no console error", not logs, logs)
+
+    # A 390 px phone: the answer before the inputs, which fold away (and open by keyboard).
+    d.set_window_size(390, 844)
+    d.get(BASE + "/")
+    wait(d, "window.__charts.drawn >= 1 && window.__charts.view === 'trajectory'")
+    layout = d.execute_script("""const top = (id) => document.getElementById(id).getBoundingClientRect().top;
+      return {summary: top('summary'), chart: top('charts'), form: top('scenario'),
+              open: document.getElementById('inputs').open}""")
+    check("phone: the summary and charts come before the inputs, folded",
+          layout["summary"] < 400 and layout["chart"] < layout["form"] and not layout["open"], layout)
+    d.save_screenshot(os.path.join(OUT, "phone-first-load.png"))
+    toggle = d.find_element(By.CSS_SELECTOR, "#inputs > summary")
+    toggle.send_keys(Keys.ENTER)
+    check("phone: the inputs open by keyboard", d.execute_script("return document.getElementById('inputs').open"))
+    d.save_screenshot(os.path.join(OUT, "phone-inputs.png"))
 finally:
     d.quit()
 
