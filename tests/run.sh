@@ -87,10 +87,15 @@ target/venv-python/bin/python tests/contract/clients.py "$BASE"
 python3 tests/contract/memory.py target/release/accel-profiles 8183
 
 # The dashboard in headless Chromium (Debian's chromium and chromium-driver; selenium in a
-# venv of its own). Screenshots are kept in target/browser/.
+# venv of its own), at 1 400 and 390 px. A screenshot of every view is kept in target/browser/.
 if [ ! -x target/venv-browser/bin/python ]; then
   python3 -m venv target/venv-browser
   target/venv-browser/bin/pip install --quiet --disable-pip-version-check selenium
+fi
+# axe-core (npm) checks every view for serious or critical accessibility violations.
+if [ ! -f target/npm-axe/node_modules/axe-core/axe.min.js ]; then
+  mkdir -p target/npm-axe
+  (cd target/npm-axe && npm install --silent --no-audit --no-fund --no-save axe-core@4 > /dev/null)
 fi
 SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE" target/browser
 

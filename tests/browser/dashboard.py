@@ -4,7 +4,10 @@ load without a click, that a changed field is re-run and drawn without a click, 
 answer never overwrites a newer one, that every panel has a legend and units, that the
 comparison draws the dynamics model on top, that the SUMO vType downloads, that an invalid
 field shows the API's error next to it, that a shared URL reloads the same view, and that the
-page logged no console error. Keeps screenshots under target/browser/.
+page logged no console error; that the summary pairs each value with its label, legends name
+series only and no view shows an empty panel; at 390 px, that the answer comes before the
+folded inputs. After every view, a screenshot (target/browser/) and axe-core: no serious or
+critical violation.
 
     python tests/browser/dashboard.py BASE_URL [SCREENSHOT_DIR]
 """
@@ -26,6 +29,24 @@ os.makedirs(OUT, exist_ok=True)
 passed = failed = 0
 
 
+# axe-core (npm, installed by the test command into target/npm-axe), run in the page.
+AXE = os.environ.get("AXE_JS", os.path.join("target", "npm-axe", "node_modules", "axe-core", "axe.min.js"))
+AXE_RUN = """const done = arguments[arguments.length - 1];
+axe.run(document, {resultTypes: ['violations']})
+  .then(r => done(r.violations.filter(v => v.impact === 'serious' || v.impact === 'critical')
+    .map(v => ({id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.map(n => n.target.join(' ')).slice(0, 3)}))))
+  .catch(e => done([{id: 'axe-error', help: String(e)}]));"""
+
+
+def shot(d, name):
+    """A view done: its screenshot saved, and axe-core finding no serious or critical violation."""
+    d.save_screenshot(os.path.join(OUT, f"{name}.png"))
+    with open(AXE) as f:
+        d.execute_script(f.read())
+    violations = d.execute_async_script(AXE_RUN)
+    check(f"axe: no serious or critical violation ({name})", not violations, violations)
+
+
 def check(name, ok, detail=""):
     global passed, failed
     if ok:
@@ -43,7 +64,9 @@ def browser():
         opts.add_argument(a)
     opts.binary_location = os.environ.get("CHROMIUM", "/usr/bin/chromium")
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    return webdriver.Chrome(service=Service(os.environ.get("CHROMEDRIVER", "/usr/bin/chromedriver")), options=opts)
+    d = webdriver.Chrome(service=Service(os.environ.get("CHROMEDRIVER", "/usr/bin/chromedriver")), options=opts)
+    d.set_script_timeout(60)  # axe-core's run
+    return d
 
 
 def wait(d, js, timeout=20):
@@ -93,7 +116,7 @@ try:
     })""")
     check("summary: every value under its own label", len(pairs) >= 10 and all(p["under"] for p in pairs), pairs)
     check("summary shows 0-100 km/h", "0–100 km/h (s)" in summary, summary)
-    d.save_screenshot(os.path.join(OUT, "first-load.png"))
+    shot(d, "first-load")
 
     # A changed mass is re-run and drawn without a click: the drawn answer is for 1500 kg, and
     # a lighter car reaches 100 km/h sooner than the 2040 kg one.
@@ -146,7 +169,7 @@ try:
     rows = d.find_elements(By.CSS_SELECTOR, "#tables tbody tr")
     check("parameter and fit tables", len(rows) == 10, len(rows))
     check("the polynomial's domain is reported", "not above −0.5" in d.find_element(By.ID, "tables").text)
-    d.save_screenshot(os.path.join(OUT, "comparison.png"))
+    shot(d, "comparison")
 
     # Car following: the platoon's time-space diagram and speeds, the queue's headways.
     Select(d.find_element(By.ID, "grade_kind")).select_by_value("constant")
@@ -159,12 +182,13 @@ try:
     shown = d.execute_script("return [...document.querySelectorAll('#following figure')].filter(f => !f.hidden && f.offsetParent)"
                              ".map(f => f.querySelector('.chart').id)")
     check("platoon view: no empty panel", shown == ["chart-time-space", "chart-platoon-speed"], shown)
-    d.save_screenshot(os.path.join(OUT, "platoon.png"))
+    shot(d, "platoon")
     d.find_element(By.ID, "queue").click()
     wait(d, "window.__charts.view === 'queue' && (window.__charts.following ?? []).length === 1", 30)
     q = d.execute_script(PANELS_JS.replace("window.__charts.panels", "window.__charts.following"))
     check("queue: headways by position per grade", q[0]["series"] >= 2 and q[0]["points"] == 12 and q[0]["painted"] > 1000, q)
     check("queue table next to the HCM factor", "HCM factor" in d.find_element(By.ID, "tables").text)
+    shot(d, "queue")
     shown = d.execute_script("return [...document.querySelectorAll('#following figure')].filter(f => !f.hidden && f.offsetParent)"
                              ".map(f => f.querySelector('.chart').id)")
     check("queue view: no empty panel, only the headways", shown == ["chart-headways"], shown)
@@ -204,7 +228,7 @@ try:
     summary = d.execute_script("return document.getElementById('summary').textContent")
     check("published specs: estimated values shown", "empty mass + 75 kg" in summary and "Physicsextended" in summary, summary[:300])
     check("extended physics drawn", d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent") != paper_t100)
-    d.save_screenshot(os.path.join(OUT, "extended-specs.png"))
+    shot(d, "extended-specs")
     Select(d.find_element(By.ID, "source")).select_by_value("model")
     Select(d.find_element(By.ID, "physics")).select_by_value("paper")
     Select(d.find_element(By.ID, "surface")).select_by_value("")
@@ -217,7 +241,7 @@ try:
     wait(d, "document.getElementById('mass_kg').getAttribute('aria-invalid') === 'true'")
     err = d.execute_script("return document.getElementById('mass_kg').parentElement.querySelector('.error').textContent")
     check("API error next to the field", "must be a finite number in [10, 100000]" in err, err)
-    d.save_screenshot(os.path.join(OUT, "invalid-field.png"))
+    shot(d, "invalid-field")
 
     # No console error: the one network error allowed is the deliberate 422 above.
     logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
@@ -240,11 +264,11 @@ try:
               open: document.getElementById('inputs').open}""")
     check("phone: the summary and charts come before the inputs, folded",
           layout["summary"] < 400 and layout["chart"] < layout["form"] and not layout["open"], layout)
-    d.save_screenshot(os.path.join(OUT, "phone-first-load.png"))
+    shot(d, "phone-first-load")
     toggle = d.find_element(By.CSS_SELECTOR, "#inputs > summary")
     toggle.send_keys(Keys.ENTER)
     check("phone: the inputs open by keyboard", d.execute_script("return document.getElementById('inputs').open"))
-    d.save_screenshot(os.path.join(OUT, "phone-inputs.png"))
+    shot(d, "phone-inputs")
 finally:
     d.quit()
 
