@@ -97,7 +97,7 @@ if [ ! -f target/npm-axe/node_modules/axe-core/axe.min.js ]; then
   mkdir -p target/npm-axe
   (cd target/npm-axe && npm install --silent --no-audit --no-fund --no-save axe-core@4 > /dev/null)
 fi
-SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE" target/browser
+SE_OFFLINE=true target/venv-browser/bin/python tests/browser/dashboard.py "$BASE" target/browser target/release/accel-profiles
 
 # The SUMO export in a real SUMO run (eclipse-sumo from PyPI, in a venv of its own).
 bash tests/sumo/check.sh "$BASE"

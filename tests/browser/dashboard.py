@@ -9,10 +9,21 @@ series only and no view shows an empty panel; at 390 px, that the answer comes b
 folded inputs. After every view, a screenshot (target/browser/) and axe-core: no serious or
 critical violation.
 
-    python tests/browser/dashboard.py BASE_URL [SCREENSHOT_DIR]
+Last, a page on another origin (tests/browser/second-origin/, served on a port of its own)
+uses a second service started with `--cors-origins` naming it: it lists the electric cars and
+runs a scenario (a CORS preflight); the same page against BASE_URL, which allows no origin,
+is refused by the browser.
+
+    python tests/browser/dashboard.py BASE_URL [SCREENSHOT_DIR [BINARY]]
 """
 
+import functools
+import http.server
 import os
+import subprocess
+import threading
+import time
+import urllib.request
 import sys
 import tempfile
 import time
@@ -36,6 +47,13 @@ axe.run(document, {resultTypes: ['violations']})
   .then(r => done(r.violations.filter(v => v.impact === 'serious' || v.impact === 'critical')
     .map(v => ({id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.map(n => n.target.join(' ')).slice(0, 3)}))))
   .catch(e => done([{id: 'axe-error', help: String(e)}]));"""
+
+
+class QuietHandler(http.server.SimpleHTTPRequestHandler):
+    """Serves the second origin's page without a log line per request."""
+
+    def log_message(self, *args):
+        pass
 
 
 def shot(d, name):
@@ -269,6 +287,34 @@ try:
     toggle.send_keys(Keys.ENTER)
     check("phone: the inputs open by keyboard", d.execute_script("return document.getElementById('inputs').open"))
     shot(d, "phone-inputs")
+
+    # A dashboard elsewhere: a page on a second origin calls a service that allows it.
+    if len(sys.argv) > 3:
+        api_port, page_port = 8291, 8292
+        origin = f"http://127.0.0.1:{page_port}"
+        page_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "second-origin")
+        handler = functools.partial(QuietHandler, directory=page_dir)
+        httpd = http.server.ThreadingHTTPServer(("127.0.0.1", page_port), handler)
+        threading.Thread(target=httpd.serve_forever, daemon=True).start()
+        api = subprocess.Popen([sys.argv[3], "--bind", f"127.0.0.1:{api_port}", "--cors-origins", origin],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            for _ in range(100):
+                try:
+                    urllib.request.urlopen(f"http://127.0.0.1:{api_port}/readyz", timeout=1)
+                    break
+                except OSError:
+                    time.sleep(0.1)
+            for target, want in ((f"http://127.0.0.1:{api_port}", "ok 114 "), (BASE, "error ")):
+                d.get(f"{origin}/index.html?api={target}")
+                wait(d, "document.getElementById('state').textContent !== 'loading'", 30)
+                state = d.find_element(By.ID, "state").text
+                check(f"a page on another origin against {target}: {want.strip()}", state.startswith(want), state)
+            shot(d, "second-origin")
+        finally:
+            api.terminate()
+            api.wait()
+            httpd.shutdown()
 finally:
     d.quit()
 
