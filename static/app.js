@@ -475,6 +475,8 @@ async function init() {
     for (const [i, u] of window.__charts.panels.entries()) u.setSize({ width: Math.max(280, $(PANELS[i].id).clientWidth), height: 260 });
   }).observe($("charts"));
   window.__charts.ready = true;
+  // The fleet view is fleet.js's.
+  if (q.get("view") === "fleet") return;
   // First load: the URL's view, or the default scenario's trajectory, drawn without a click.
   await run(ENDPOINTS[q.get("view")] ? q.get("view") : "trajectory");
 }

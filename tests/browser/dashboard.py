@@ -273,6 +273,39 @@ try:
     logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
     check("/docs renders under the policy, no console error", not logs, logs)
 
+    # The fleet view: eight electric cars of the development table pasted (their limit given),
+    # each a dot on its whisker beside the published diamond, the scatter, both downloads;
+    # then three catalogue cars picked.
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "vehicles", "ev-dev.csv")) as f:
+        lines = f.read().splitlines()[:9]
+    vmax = lines[0].split(",").index("vmax_kmh")
+    fleet_csv = "\n".join([lines[0] + ",top_speed_limit_kmh"] + [l + "," + l.split(",")[vmax] for l in lines[1:]])
+    d.get(BASE + "/?view=fleet")
+    wait(d, "document.querySelectorAll('#fleet-pick option').length > 100")
+    d.execute_script("document.getElementById('fleet-csv').value = arguments[0]", fleet_csv)
+    d.find_element(By.ID, "fleet-run").click()
+    wait(d, "(window.__fleet?.drawn ?? 0) >= 1 && !document.getElementById('fleet-sumo-out').hidden", 30)
+    count = d.execute_script("""const n = (s) => document.querySelectorAll(s).length;
+      return {dots: n('#fleet-dots .predicted'), whiskers: n('#fleet-dots .whisker'), published: n('#fleet-dots .published'),
+              points: n('#fleet-scatter .point'), rows: n('#fleet-table tbody tr'),
+              csv: document.getElementById('fleet-csv-out').href.startsWith('blob:'),
+              sumo: document.getElementById('fleet-sumo-out').href.startsWith('blob:'),
+              sorted: window.__fleet.cars.every((c, i, a) => i === 0 || a[i - 1].t <= c.t),
+              inside: window.__fleet.cars.every((c) => c.low < c.t && c.t < c.high)}""")
+    check("fleet view: eight cars, each with its interval and published time, sorted, both downloads",
+          count == {"dots": 8, "whiskers": 8, "published": 8, "points": 8, "rows": 8, "csv": True, "sumo": True,
+                    "sorted": True, "inside": True}, count)
+    shot(d, "fleet")
+    d.execute_script("document.getElementById('fleet-csv').value = ''")
+    picks = d.find_elements(By.CSS_SELECTOR, "#fleet-pick option")
+    for o in (picks[0], picks[80], picks[150]):
+        d.execute_script("arguments[0].selected = true", o)
+    d.find_element(By.ID, "fleet-run").click()
+    wait(d, "window.__fleet.drawn >= 2", 30)
+    picked = d.execute_script("return window.__fleet.cars.map(c => c.low !== null && c.published !== null)")
+    check("fleet view: three catalogue cars, each with its interval and published time", picked == [True] * 3, picked)
+    shot(d, "fleet-catalogue")
+
     # A 390 px phone: the answer before the inputs, which fold away (and open by keyboard).
     d.set_window_size(390, 844)
     d.get(BASE + "/")
@@ -283,6 +316,14 @@ try:
     check("phone: the summary and charts come before the inputs, folded",
           layout["summary"] < 400 and layout["chart"] < layout["form"] and not layout["open"], layout)
     shot(d, "phone-first-load")
+    d.get(BASE + "/?view=fleet")
+    wait(d, "document.querySelectorAll('#fleet-pick option').length > 100")
+    d.execute_script("document.getElementById('fleet-csv').value = arguments[0]", fleet_csv)
+    d.find_element(By.ID, "fleet-run").click()
+    wait(d, "(window.__fleet?.drawn ?? 0) >= 1", 30)
+    shot(d, "phone-fleet")
+    d.get(BASE + "/")
+    wait(d, "window.__charts.drawn >= 1 && window.__charts.view === 'trajectory'")
     toggle = d.find_element(By.CSS_SELECTOR, "#inputs > summary")
     toggle.send_keys(Keys.ENTER)
     check("phone: the inputs open by keyboard", d.execute_script("return document.getElementById('inputs').open"))

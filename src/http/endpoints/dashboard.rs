@@ -11,11 +11,16 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 use crate::http::error::ApiError;
 use crate::http::state::AppState;
 
-const ASSETS: [(&str, &str, &[u8]); 5] = [
+const ASSETS: [(&str, &str, &[u8]); 6] = [
     (
         "app.js",
         "text/javascript; charset=utf-8",
         include_bytes!("../../../static/app.js"),
+    ),
+    (
+        "fleet.js",
+        "text/javascript; charset=utf-8",
+        include_bytes!("../../../static/fleet.js"),
     ),
     (
         "style.css",
