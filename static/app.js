@@ -442,6 +442,13 @@ async function init() {
     o.textContent = `${v.name} (${v.power_kw.toFixed(0)} kW, ${v.mass_kg.toFixed(0)} kg${published})`;
     optgroups.get(v.physics === "paper" ? "paper" : v.powertrain).append(o);
   }
+  // The search box narrows the picker to the cars whose every word it holds.
+  $("vehicle-search").addEventListener("input", () => {
+    const words = $("vehicle-search").value.toLowerCase().split(/\s+/).filter(Boolean);
+    for (const o of $("vehicle").querySelectorAll("optgroup option")) {
+      o.hidden = !words.every((w) => `${o.textContent} ${o.value}`.toLowerCase().includes(w));
+    }
+  });
   const q = new URLSearchParams(location.search);
   $("vehicle").value = q.get("vehicle") ?? "dodge-intrepid-1995";
   await fillVehicle($("vehicle").value);

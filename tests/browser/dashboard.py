@@ -112,6 +112,12 @@ try:
           len(d.find_elements(By.CSS_SELECTOR, "#vehicle option")) == 14 + 76 + 114
           and len(d.find_elements(By.CSS_SELECTOR, "#vehicle optgroup")) == 3)
     check("parameters pre-filled", d.find_element(By.ID, "power_kw").get_attribute("value") == "120.1")
+    d.find_element(By.ID, "vehicle-search").send_keys("hyundai IONIQ")
+    found = d.execute_script("return [...document.querySelectorAll('#vehicle optgroup option')].filter(o => !o.hidden).map(o => o.value)")
+    check("the search narrows the picker to the four Hyundai IONIQs (any case, every word)",
+          len(found) == 4 and all(v.startswith("hyundai-ioniq-") for v in found), found)
+    d.find_element(By.ID, "vehicle-search").clear()
+    d.execute_script("document.getElementById('vehicle-search').dispatchEvent(new Event('input'))")
     panels = d.execute_script(PANELS_JS)
     check("five panels on first load", len(panels) == 5, panels)
     check("two series per panel (active limit)", all(p["series"] == 2 for p in panels), panels)
