@@ -173,3 +173,29 @@ fn a_table_without_its_licence_stops_the_start() {
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(catalogue_with_tables().entries().len(), 203);
 }
+
+#[tokio::test]
+async fn a_table_car_takes_overrides_of_its_six_inputs_only() {
+    let run = |vehicle: Value| {
+        send_with_tables(body_request(
+            "/v1/trajectories?view=summary",
+            "application/json",
+            json!({"vehicle": vehicle}).to_string(),
+        ))
+    };
+    let id = "audi-q4-e-tron-2025-40-rear";
+    let base = run(json!({"id": id})).await.json();
+    // 10 % more mass: slower, still its electric drive (held at its 160 km/h limit).
+    let heavy = run(json!({"id": id, "mass_kg": 2266})).await.json();
+    let t = |v: &Value| v["summary"]["time_to_100_kmh_s"].as_f64().unwrap();
+    assert!(t(&heavy) > t(&base));
+    assert_eq!(heavy["summary"]["equilibrium_speed_kmh"], 160.0);
+    // Its drive is its specs': a gearbox is refused, named, and the message says why.
+    let r = run(json!({"id": id, "transmission": "manual"})).await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(p["errors"][0]["pointer"], "/vehicle/transmission");
+    assert!(p["errors"][0]["detail"]
+        .as_str()
+        .unwrap()
+        .contains("development table"));
+}

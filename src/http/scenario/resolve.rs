@@ -258,7 +258,20 @@ impl VehicleRequest {
                 physics: None,
                 ..self.inputs()
             };
-            six.check().map_err(refused)?;
+            // Its drive is its specs': the extended physics' own inputs are not for it.
+            six.check().map_err(|errors| {
+                refused(
+                    errors
+                        .iter()
+                        .map(|e| {
+                            ModelError::invalid(
+                                e.field(),
+                                "a development table's car has its drive from its published specs: override only power_kw, efficiency, mass_kg, tractive_axle_fraction, frontal_area_m2 or drag_coefficient",
+                            )
+                        })
+                        .collect(),
+                )
+            })?;
             let built = six.build(Some(entry.vehicle.spec())).map_err(refused)?;
             return Ok(ResolvedVehicle {
                 vehicle: built.vehicle.with_extension(ext.clone()),
