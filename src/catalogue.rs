@@ -6,10 +6,14 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use accel_model::dynamics::equilibrium_speed_mps;
 use accel_model::dynamics::extended::DrivenAxle;
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-use accel_model::specs::Powertrain;
+use accel_model::specs::{default_surface, Physics, Powertrain};
 use accel_model::table1::{self, Row, TABLE_1};
+use accel_model::units::mps_to_kmh;
 
 /// Most vehicle files read from a folder.
 pub const MAX_FILES: usize = 10_000;
@@ -80,12 +84,12 @@ impl From<&Row> for VehicleFile {
     }
 }
 
-/// What the list shows and filters a vehicle by.
+/// What the list shows and filters a vehicle by, derived once when the vehicle is loaded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Listing {
-    /// What drives it.
+    /// What drives it: electric if its model vehicle has an electric drive.
     pub powertrain: Powertrain,
-    /// The driven wheels, where known (a table's cars).
+    /// The driven wheels, where known (a table's cars: their extended physics').
     pub wheel_drive: Option<DrivenAxle>,
     /// The body as the table gives it, where known.
     pub body: Option<String>,
@@ -95,21 +99,59 @@ pub struct Listing {
     pub published_t0_100_s: Option<f64>,
     /// The published top speed, km/h, where the table gives it.
     pub published_vmax_kmh: Option<f64>,
+    /// The physics it runs: extended if its model vehicle carries an extension.
+    pub physics: Physics,
+    /// Its equilibrium speed on a flat road at sea level, km/h, on the default surface of its
+    /// physics (the paper's μ = 0.6, or dry asphalt for the extended physics).
+    pub flat_road_equilibrium_speed_kmh: f64,
 }
 
 /// The licence of the paper's Table 1 as this project transcribed it (the repository's own).
 pub const TABLE_1_LICENSE: &str = "MIT OR Apache-2.0";
 
+/// What a source says of a vehicle beside its model inputs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Published {
+    /// The body, as written.
+    pub body: Option<String>,
+    /// The 0–100 km/h time, s.
+    pub t0_100_s: Option<f64>,
+    /// The top speed, km/h.
+    pub vmax_kmh: Option<f64>,
+}
+
 impl Listing {
-    /// A vehicle of Table 1 or of a folder of files: a combustion car of the paper's model.
-    fn paper() -> Self {
+    /// The listing of `vehicle`, its data under `license`: powertrain, drive, physics and flat
+    /// road equilibrium speed from the model vehicle, the rest as published.
+    pub fn of(vehicle: &Vehicle, license: &'static str, published: Published) -> Self {
+        let ext = vehicle.extension();
+        let physics = if ext.is_some() {
+            Physics::Extended
+        } else {
+            Physics::Paper
+        };
+        let road = Road::new(RoadSpec {
+            friction_coefficient: default_surface(physics).friction_coefficient(),
+            ..RoadSpec::with_grade(GradeProfile::Constant(0.0))
+        });
+        // Every catalogue vehicle moves on a flat road (validated ranges guarantee F > R at rest).
+        let flat_road_equilibrium_speed_kmh = road
+            .ok()
+            .and_then(|road| equilibrium_speed_mps(vehicle, &road, 0.0).ok())
+            .map_or(0.0, mps_to_kmh);
         Self {
-            powertrain: Powertrain::Ice,
-            wheel_drive: None,
-            body: None,
-            license: TABLE_1_LICENSE,
-            published_t0_100_s: None,
-            published_vmax_kmh: None,
+            powertrain: if ext.and_then(|e| e.motor()).is_some() {
+                Powertrain::Bev
+            } else {
+                Powertrain::Ice
+            },
+            wheel_drive: ext.map(|e| e.axle()),
+            body: published.body,
+            license,
+            published_t0_100_s: published.t0_100_s,
+            published_vmax_kmh: published.vmax_kmh,
+            physics,
+            flat_road_equilibrium_speed_kmh,
         }
     }
 }
@@ -150,10 +192,13 @@ impl Catalogue {
         Self {
             entries: TABLE_1
                 .iter()
-                .map(|row| Entry {
-                    file: VehicleFile::from(row),
-                    vehicle: row.vehicle(),
-                    listing: Listing::paper(),
+                .map(|row| {
+                    let vehicle = row.vehicle();
+                    Entry {
+                        file: VehicleFile::from(row),
+                        listing: Listing::of(&vehicle, TABLE_1_LICENSE, Published::default()),
+                        vehicle,
+                    }
                 })
                 .collect(),
         }
@@ -243,8 +288,8 @@ impl Catalogue {
             .map_err(|e| bad(e.field(), e.to_string()))?;
             entries.push(Entry {
                 file,
+                listing: Listing::of(&vehicle, TABLE_1_LICENSE, Published::default()),
                 vehicle,
-                listing: Listing::paper(),
             });
         }
         Ok(Self { entries })

@@ -21,7 +21,19 @@ pub fn etag_of(key: &str, body_len: usize) -> HeaderValue {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     env!("CARGO_PKG_VERSION").hash(&mut h);
     key.hash(&mut h);
-    HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), body_len))
+    tag(h.finish(), body_len)
+}
+
+/// Entity tag of a body that is no pure function of a request (it depends on the catalogue
+/// loaded): the hash of the body itself.
+pub fn etag_of_body(body: &[u8]) -> HeaderValue {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    body.hash(&mut h);
+    tag(h.finish(), body.len())
+}
+
+fn tag(hash: u64, len: usize) -> HeaderValue {
+    HeaderValue::from_str(&format!("\"{hash:016x}{len:08x}\""))
         .expect("hex is a valid header value")
 }
 

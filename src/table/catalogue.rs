@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use bytes::Bytes;
 
-use super::{columns, parse_row, reader};
-use crate::catalogue::{Catalogue, CatalogueError, Entry, Listing, VehicleFile};
+use super::{columns, parse_row, reader, BadCell};
+use crate::catalogue::{Catalogue, CatalogueError, Entry, Listing, Published, VehicleFile};
 use accel_model::specs::{Physics, Powertrain};
 
 /// A table of the catalogue: its file, the SPDX id of its licence, the licence file beside it,
@@ -92,6 +92,15 @@ pub fn with_tables(mut catalogue: Catalogue, dir: &Path) -> Result<Catalogue, Ca
     Ok(catalogue)
 }
 
+/// Bad cells as one line: `column: rule; …`.
+fn text(cells: &[BadCell]) -> String {
+    cells
+        .iter()
+        .map(|c| format!("{}: {}", c.column, c.rule))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// The vehicles of `table` in `dir`, in row order.
 ///
 /// # Errors
@@ -121,7 +130,7 @@ pub fn load(dir: &Path, table: &Table) -> Result<Vec<Entry>, CatalogueError> {
     if electric {
         header_read.push_field("top_speed_limit_kmh");
     }
-    let (cols, _) = columns(&header_read, &[]).map_err(|e| err(".", format!("{e:?}")))?;
+    let (cols, _) = columns(&header_read, &[]).map_err(|cells| err(".", text(&cells)))?;
     let cols = Arc::new(cols);
     let mut out = Vec::new();
     for (n, record) in rdr.records().enumerate() {
@@ -140,16 +149,8 @@ pub fn load(dir: &Path, table: &Table) -> Result<Vec<Entry>, CatalogueError> {
         if electric {
             read.push_field(&get("vmax_kmh").unwrap_or_default());
         }
-        let row = parse_row(&read, &cols, line, Physics::Extended).map_err(|cells| {
-            err(
-                &format!("line {line}"),
-                cells
-                    .iter()
-                    .map(|c| format!("{}: {}", c.column, c.rule))
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            )
-        })?;
+        let row = parse_row(&read, &cols, line, Physics::Extended)
+            .map_err(|cells| err(&format!("line {line}"), text(&cells)))?;
         let raw_id = row.id().to_owned();
         let id = if raw_id.bytes().all(|b| b.is_ascii_digit()) {
             format!("{}{raw_id}", table.id_prefix)
@@ -159,10 +160,15 @@ pub fn load(dir: &Path, table: &Table) -> Result<Vec<Entry>, CatalogueError> {
         let number = |name: &str| get(name).and_then(|s| s.parse::<f64>().ok());
         let vehicle = row.vehicle().clone();
         let s = vehicle.spec();
-        let powertrain = match get("powertrain").as_deref() {
-            Some("bev") => Powertrain::Bev,
-            _ => Powertrain::Ice,
-        };
+        let listing = Listing::of(
+            &vehicle,
+            table.license,
+            Published {
+                body: get("carbody"),
+                t0_100_s: number("t0_100_s"),
+                vmax_kmh: number("vmax_kmh"),
+            },
+        );
         let file = VehicleFile {
             id: id.clone(),
             name: name(&get, s.power_kw),
@@ -186,18 +192,11 @@ pub fn load(dir: &Path, table: &Table) -> Result<Vec<Entry>, CatalogueError> {
                 "Row {} of vehicles/{}: the model's inputs estimated from its published specifications under the extended physics (docs/model.md §11{}).",
                 raw_id,
                 table.file,
-                if powertrain == Powertrain::Bev { ", docs/electric.md" } else { "" }
+                if listing.powertrain == Powertrain::Bev { ", docs/electric.md" } else { "" }
             )],
         };
         out.push(Entry {
-            listing: Listing {
-                powertrain,
-                wheel_drive: vehicle.extension().map(|e| e.axle()),
-                body: get("carbody"),
-                license: table.license,
-                published_t0_100_s: number("t0_100_s"),
-                published_vmax_kmh: number("vmax_kmh"),
-            },
+            listing,
             file,
             vehicle,
         });

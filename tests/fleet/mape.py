@@ -89,12 +89,12 @@ def main():
             print(f"| {ph} | {name} | {cells} |")
     if "--check" in flags:
         ok = True
-        if ("paper", "all") in results:
+        # The data's baseline of combustion cars; for electric cars the paper's mapping is a
+        # baseline, not a target.
+        if ("paper", "all") in results and not posted.electric(path):
             want = [16.7, 8.7, 63.2, 9.4, 6.3]
             got = results[("paper", "all")]
             ok &= all(abs(a - b) < 0.05 for a, b in zip(got, want))
-        if ("paper", "all") in results and posted.electric(path):
-            ok = True  # the paper's mapping of electric cars is a baseline, not a target
         if ("extended", "all") in results:
             # The figures of docs/model.md §11.4 (docs/electric.md), to the rounding there.
             bound = [8.3, 7.95, 5.65, 9.9, 0.05] if posted.electric(path) else [5.75, 5.5, 8.1, 4.85, 3.65]

@@ -8,7 +8,7 @@
 //! `maximumTorque = T` and `maximumPower = P` those caps are Eq 13.1's, and the resistances
 //! below are Eq 29's, so a demand within the model's acceleration is within the motor.
 
-use crate::dynamics::extended::{steady_traction, Extension};
+use crate::dynamics::extended::steady_traction;
 use crate::dynamics::road::Road;
 use crate::dynamics::vehicle::Vehicle;
 use crate::profile::{AccelProfile, SIM_STEP_S};
@@ -194,15 +194,18 @@ impl EnergyModel {
 /// up to the next sample, `v_i + h_i + a_i·Δt/2` (at most the equilibrium speed), times
 /// `1 −` [`PROFILE_MARGIN`], the top-speed limit aside (SUMO holds `maxSpeed` itself). The
 /// model's acceleration of an electric drive falls with speed, so no step asks more of the
-/// motor than Eq 13.1 gives at its mean speed; the speeds and the equilibrium stay.
+/// motor than Eq 13.1 gives at its mean speed; the speeds and the equilibrium stay. A
+/// vehicle without an extension keeps its profile.
 pub fn stepped_profile(
     vehicle: &Vehicle,
     road: &Road,
-    ext: &Extension,
     grade: f64,
     profile: &AccelProfile,
     dt_s: f64,
 ) -> AccelProfile {
+    let Some(ext) = vehicle.extension() else {
+        return profile.clone();
+    };
     let uf = profile.equilibrium_speed_mps;
     let s = &profile.speed_mps;
     // The drive's own force at the shifted speed, the limit aside: SUMO holds `maxSpeed`
@@ -240,10 +243,9 @@ pub fn electric_vtype(
     grade: f64,
     profile: &AccelProfile,
 ) -> Option<(AccelProfile, EnergyModel)> {
-    let ext = vehicle.extension()?;
     let model = EnergyModel::of(vehicle, road, profile.equilibrium_speed_mps)?;
     Some((
-        stepped_profile(vehicle, road, ext, grade, profile, SIM_STEP_S),
+        stepped_profile(vehicle, road, grade, profile, SIM_STEP_S),
         model,
     ))
 }

@@ -207,8 +207,6 @@ fn distribution(
         Vec::with_capacity(rows.len());
     for r in &rows {
         let vehicle = r.row.vehicle();
-        let prediction =
-            predict(vehicle, &flat, max_steps).map_err(|e| unreachable(r.line, e.to_string()))?;
         let on_flat = accel_profile(vehicle, &flat, 0.0, SPEED_STEP_MPS)
             .map_err(|e| unreachable(r.line, e.to_string()))?;
         let profile = if grade_percent == 0.0 {
@@ -229,6 +227,8 @@ fn distribution(
             continue;
         }
         // The shifts on average: the factor that gives the predicted 0–100 km/h time.
+        let prediction =
+            predict(vehicle, &flat, max_steps).map_err(|e| unreachable(r.line, e.to_string()))?;
         let factor = on_flat.shift_factor(prediction.t0_100_s);
         let note = match (factor, prediction.t0_100_s) {
             (Some(k), Some(t)) => format!(

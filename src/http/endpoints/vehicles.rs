@@ -1,7 +1,5 @@
 //! `GET /v1/vehicles` and `GET /v1/vehicles/{id}`: the catalogue.
 
-use std::hash::{Hash, Hasher};
-
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
@@ -11,13 +9,11 @@ use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use crate::catalogue::Entry;
-use crate::http::cache::not_modified;
+use crate::http::cache::{etag_of_body, not_modified};
 use crate::http::error::{invalid, ApiError, Problem};
 use crate::http::extract::{ApiPath, ApiQuery, NoQuery};
 use crate::http::state::AppState;
-use accel_model::dynamics::equilibrium_speed_mps;
 use accel_model::dynamics::extended::DrivenAxle;
-use accel_model::dynamics::road::Road;
 use accel_model::specs::Powertrain;
 use accel_model::units::mps_to_kmh;
 
@@ -158,20 +154,6 @@ pub struct VehicleDetail {
     pub listed: Listed,
 }
 
-fn flat_uf_kmh(e: &Entry) -> f64 {
-    // Every catalogue vehicle moves on a flat road (validated ranges guarantee F > R at rest).
-    let road = if e.vehicle.extension().is_some() {
-        Road::new(accel_model::dynamics::road::RoadSpec {
-            friction_coefficient: accel_model::dynamics::road::Surface::Dry.friction_coefficient(),
-            ..Road::flat().spec().clone()
-        })
-        .unwrap_or_else(|_| Road::flat())
-    } else {
-        Road::flat()
-    };
-    equilibrium_speed_mps(&e.vehicle, &road, 0.0).map_or(0.0, mps_to_kmh)
-}
-
 fn summary(e: &Entry) -> VehicleSummary {
     VehicleSummary {
         id: e.file.id.clone(),
@@ -180,7 +162,7 @@ fn summary(e: &Entry) -> VehicleSummary {
         power_kw: e.file.power_kw,
         mass_kg: e.file.mass_kg,
         power_to_mass_kw_per_t: e.file.power_kw / e.file.mass_kg * 1000.0,
-        flat_road_equilibrium_speed_kmh: flat_uf_kmh(e),
+        flat_road_equilibrium_speed_kmh: e.listing.flat_road_equilibrium_speed_kmh,
         listed: listed(e),
     }
 }
@@ -190,11 +172,7 @@ fn listed(e: &Entry) -> Listed {
         powertrain: e.listing.powertrain,
         wheel_drive: e.listing.wheel_drive,
         body: e.listing.body.clone(),
-        physics: if e.vehicle.extension().is_some() {
-            accel_model::specs::Physics::Extended
-        } else {
-            accel_model::specs::Physics::Paper
-        },
+        physics: e.listing.physics,
         published_t0_100_s: e.listing.published_t0_100_s,
         published_vmax_kmh: e.listing.published_vmax_kmh,
         source: e.file.source.clone(),
@@ -258,10 +236,7 @@ async fn list(
         next_cursor: (end < matching.len()).then(|| end.to_string()),
     };
     let bytes = serde_json::to_vec(&body).map_err(|e| ApiError::Internal(e.to_string()))?;
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    bytes.hash(&mut h);
-    let etag = HeaderValue::from_str(&format!("\"{:016x}{:08x}\"", h.finish(), bytes.len()))
-        .map_err(|e| ApiError::Internal(e.to_string()))?;
+    let etag = etag_of_body(&bytes);
     let mut res = if not_modified(&headers, &etag) {
         StatusCode::NOT_MODIFIED.into_response()
     } else {
@@ -312,7 +287,7 @@ async fn detail(
         frontal_area_m2: f.frontal_area_m2,
         drag_coefficient: f.drag_coefficient,
         crossover_speed_kmh: e.vehicle.crossover_speed_mps(0.6).map(mps_to_kmh),
-        flat_road_equilibrium_speed_kmh: flat_uf_kmh(e),
+        flat_road_equilibrium_speed_kmh: e.listing.flat_road_equilibrium_speed_kmh,
         notes: f.notes.clone(),
         listed: listed(e),
     }))

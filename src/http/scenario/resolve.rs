@@ -246,7 +246,12 @@ impl VehicleRequest {
             .as_ref()
             .and_then(|id| catalogue.vehicle(id))
             .and_then(|e| e.vehicle.extension().map(|x| (e, x)))
-            .filter(|_| self.physics() == Physics::Extended || self.physics.is_none());
+            // Its own physics unless another is asked for.
+            .filter(|_| {
+                self.physics
+                    .as_ref()
+                    .is_none_or(|p| p.variant == Physics::Extended)
+            });
         if let Some((entry, ext)) = table_car {
             if self.specs.is_some() {
                 return Err(VehicleError::Invalid(vec![FieldError::new(

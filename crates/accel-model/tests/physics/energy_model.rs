@@ -100,7 +100,7 @@ fn the_stepped_profile_never_asks_more_than_the_motor_gives() {
         let r = road(1.1);
         let raw = accel_profile(&v, &r, 0.0, 0.5).unwrap();
         let m = EnergyModel::of(&v, &r, raw.equilibrium_speed_mps).unwrap();
-        let stepped = stepped_profile(&v, &r, v.extension().unwrap(), 0.0, &raw, SIM_STEP_S);
+        let stepped = stepped_profile(&v, &r, 0.0, &raw, SIM_STEP_S);
         // The model's own profile is refused where power limits it (the mean speed of a
         // step is above its start): the test can fail.
         assert!(refused(&m, &raw, SIM_STEP_S) > 10, "{k} {limit:?}");
