@@ -138,7 +138,7 @@
     status(`Predicting ${ids.length} catalogue cars…`);
     const list = window.__catalogue ?? new Map();
     const cars = await Promise.all(ids.map(async (id) => {
-      const res = await fetch("/v1/trajectories?view=summary", {
+      const res = await fetch("/v1/trajectories/summary", {
         method: "POST", headers: { "content-type": "application/json" }, body: JSON.stringify({ vehicle: { id } }),
       });
       const s = (await res.json()).summary ?? {};

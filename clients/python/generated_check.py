@@ -21,7 +21,7 @@ sys.path.insert(0, GENERATED)
 from accel_profiles_client import Client  # noqa: E402
 from accel_profiles_client.api.models import (  # noqa: E402
     get_trajectory, get_vtype, post_batch, post_calibration, post_comparison, post_equilibrium, post_platoon,
-    post_queue_discharge, post_run_calibration, post_trajectory, post_vtype)
+    post_queue_discharge, post_run_calibration, post_summary, post_trajectory, post_vtype)
 from accel_profiles_client.api.operations import healthz, index, metrics_text, openapi_json, readyz  # noqa: E402
 from accel_profiles_client.api.vehicles import detail, list_  # noqa: E402
 from accel_profiles_client.models import (  # noqa: E402
@@ -66,6 +66,8 @@ t = call(post_trajectory, body=ScenarioRequest.from_dict(ACCORD)).parsed
 assert len(t.t_s) == t.summary.rows and t.summary.time_to_100_kmh_s > 0
 g = call(get_trajectory, "honda-accord-1998", mass_kg=accord.mass_kg).parsed
 assert g.t_s == t.t_s and g.speed_kmh == t.speed_kmh  # GET and POST: the same run
+s = call(post_summary, body=ScenarioRequest.from_dict(ACCORD), speeds_kmh="100").parsed
+assert s.to_speeds[0].time_s == t.summary.time_to_100_kmh_s  # the summary is the run's
 e = call(post_equilibrium, body=ScenarioRequest.from_dict(
     {**ACCORD, "road": {"grade": {"kind": "constant", "grade_percent": 4}}})).parsed
 assert 0 < e.equilibrium_speed_kmh < t.summary.equilibrium_speed_kmh  # slower uphill

@@ -5,7 +5,12 @@ use utoipa::{IntoParams, ToSchema};
 
 use super::error::{ApiError, FieldError};
 
-/// Output options of the POST endpoints, given in the query string.
+/// Output options of `POST /v1/trajectories`, given in the query string.
+///
+/// `view` and `speeds_kmh` are kept for clients written before the summary had its own
+/// operation: `?view=summary` answers exactly as `POST /v1/trajectories/summary`. They are
+/// left out of the document, so that the operation has one JSON answer shape (its
+/// description says so).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
@@ -14,11 +19,24 @@ pub struct OutputQuery {
     /// the body for clients that need fewer digits.
     #[param(maximum = 12)]
     pub decimals: Option<u8>,
-    /// `full` (default: every column) or `summary` (the summary alone, as JSON: for fleets of
-    /// 0–100 times, a few hundred bytes instead of hundreds of kB).
-    #[param(inline)]
+    /// `full` (default: every column) or `summary` (the answer of
+    /// `POST /v1/trajectories/summary`).
+    #[param(ignore)]
     pub view: Option<View>,
-    /// With `view=summary`: speeds, km/h, comma-separated (at most 20), whose first time and
+    /// With `view=summary`: as [`SummaryQuery::speeds_kmh`].
+    #[param(ignore)]
+    pub speeds_kmh: Option<String>,
+}
+
+/// Output options of `POST /v1/trajectories/summary`, given in the query string.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct SummaryQuery {
+    /// Round output values to this many decimals, 0 to 12 (default: full precision).
+    #[param(maximum = 12)]
+    pub decimals: Option<u8>,
+    /// Speeds, km/h, comma-separated (at most 20, each in (0, 400]), whose first time and
     /// distance the summary lists in `to_speeds`.
     pub speeds_kmh: Option<String>,
 }

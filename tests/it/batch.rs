@@ -49,8 +49,8 @@ fn direct_items(metrics: &str) -> u64 {
         .map_or(0, |v| v.trim().parse().unwrap())
 }
 
-/// Calls of `POST /v1/trajectories` with summary views, good and bad queries, and the
-/// full view (routed).
+/// Calls of `POST /v1/trajectories` with summary views, of `POST /v1/trajectories/summary`,
+/// good and bad queries, and the full view (routed).
 fn trajectory_calls() -> Vec<(&'static str, Value)> {
     let accord = json!({"vehicle": {"id": "honda-accord-1998"}});
     vec![
@@ -69,6 +69,13 @@ fn trajectory_calls() -> Vec<(&'static str, Value)> {
         ),
         ("/v1/trajectories?view=summary&decimals=13", accord.clone()),
         ("/v1/trajectories?view=summary&colour=red", accord.clone()),
+        ("/v1/trajectories/summary", accord.clone()),
+        (
+            "/v1/trajectories/summary?speeds_kmh=50,100,300&decimals=2",
+            accord.clone(),
+        ),
+        ("/v1/trajectories/summary?view=summary", accord.clone()),
+        ("/v1/trajectories/summary?speeds_kmh=0", accord.clone()),
         (
             "/v1/trajectories?view=summary",
             json!({"vehicle": {"id": "honda-accord-1998", "mass_kg": "heavy"}}),
@@ -110,7 +117,7 @@ async fn direct_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
     }
     // Answers and refusals both (the body over the test service's 64 KiB is 413).
     let ok = statuses.iter().filter(|s| **s == StatusCode::OK).count();
-    assert_eq!(ok, 14 + 5, "{statuses:?}");
+    assert_eq!(ok, 14 + 7, "{statuses:?}");
     assert!(statuses.contains(&StatusCode::PAYLOAD_TOO_LARGE));
     assert!(statuses.contains(&StatusCode::UNPROCESSABLE_ENTITY));
     assert!(statuses.contains(&StatusCode::NOT_FOUND));
@@ -132,9 +139,10 @@ async fn direct_calls_in_a_batch_are_the_endpoints_answers_byte_for_byte() {
         .unwrap();
     assert_eq!(String::from_utf8(got.to_vec()).unwrap(), expected);
     // Answered directly: the 13 short equilibrium runs (the 14th, over 4 096 steps, on the
-    // pool) and the 3 good summary views; none of the refused calls, not the full views.
+    // pool), the 3 good summary views and the 2 good calls of the summary operation; none of
+    // the refused calls, not the full views.
     let after = direct_items(&get_from(&app, "/metrics").await);
-    assert_eq!(after - before, 13 + 3);
+    assert_eq!(after - before, 13 + 3 + 2);
 }
 
 async fn get_from(app: &axum::Router, uri: &str) -> String {

@@ -73,6 +73,32 @@ async fn platoon_behind_a_far_leader_is_the_trajectory_and_queue_discharge_per_g
 }
 
 #[tokio::test]
+async fn the_summary_operation_and_the_summary_view_answer_the_same_bytes() {
+    let body =
+        json!({"vehicle": {"id": "bmw-740i-1995"}, "road": {"grade": {"kind": "smart_road"}}});
+    for (query, status) in [
+        ("?speeds_kmh=50,100&decimals=3", StatusCode::OK),
+        ("", StatusCode::OK),
+        ("?speeds_kmh=401", StatusCode::UNPROCESSABLE_ENTITY),
+        ("?decimals=13", StatusCode::UNPROCESSABLE_ENTITY),
+    ] {
+        let own = post(&format!("/v1/trajectories/summary{query}"), &body).await;
+        let sep = if query.is_empty() { "?" } else { "&" };
+        let view = post(
+            &format!("/v1/trajectories{query}{sep}view=summary").replace("?&", "?"),
+            &body,
+        )
+        .await;
+        assert_eq!(own.status, status, "{query}");
+        assert_eq!(own.body, view.body, "{query}");
+    }
+    // `view` is not the operation's: a typo'd option is named, not ignored.
+    let r = post("/v1/trajectories/summary?view=summary", &body).await;
+    assert_eq!(r.status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(String::from_utf8_lossy(&r.body).contains("view"));
+}
+
+#[tokio::test]
 async fn a_summary_view_is_the_full_runs_summary_without_columns() {
     let body = json!({"vehicle": {"id": "honda-accord-1998"}});
     let full = post("/v1/trajectories", &body).await.json();

@@ -7,7 +7,7 @@ and one electric car as JSON to `POST /v1/sumo/vtype`. Each electric vType must 
 `emissionClass="MMPEVEM"`, its `mass`, every parameter MMPEVEM reads and `maxSpeed` at the
 limit (the combustion ones none of it). Each alone from rest (σ 0, step 0.1 s, emission output):
 the energy model must give a finite number at every step, and 100 km/h must come within 5 %
-of the prediction (`POST /v1/fleet/predictions`, `POST /v1/trajectories?view=summary`).
+of the prediction (`POST /v1/fleet/predictions`, `POST /v1/trajectories/summary`).
 SUMO's own Ioniq 5 file at accel="2.0" gives NaN at some steps: the check can fail.
 
     python tests/sumo/electric.py BASE_URL WORK_DIR      (SUMO_HOME set)
@@ -134,7 +134,7 @@ def main():
             print("FAIL: a combustion car with an electric energy model:", vid)
     single = post("/v1/sumo/vtype", json.dumps({**IONIQ, "vtype_id": "ioniq5", "attributes": {"sigma": 0}}).encode(), "application/json",
                   "application/xml")
-    summary = json.loads(post("/v1/trajectories?view=summary", json.dumps(IONIQ).encode(), "application/json"))
+    summary = json.loads(post("/v1/trajectories/summary", json.dumps(IONIQ).encode(), "application/json"))
     cases.append(("ioniq5", single, "ioniq5", summary["summary"]["time_to_100_kmh_s"],
                   check_vtype(ET.fromstring(single), 185)))
     for name, additional, vtype, predicted, bad in cases:

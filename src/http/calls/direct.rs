@@ -1,6 +1,7 @@
 //! The calls of a batch that an endpoint's own code answers without the router (the same
 //! checks, the same bytes: a test holds them equal): `POST /v1/equilibrium`, stepped side by
-//! side with the chunk's others, and a trajectory's summary view.
+//! side with the chunk's others, and a trajectory's summary (`POST /v1/trajectories/summary`,
+//! or its older form `?view=summary`).
 
 use axum::http::{Method, Uri};
 
@@ -16,7 +17,8 @@ use accel_model::cancel::Cancel;
 enum Kind {
     /// `POST /v1/equilibrium` (no query).
     Equilibrium,
-    /// `POST /v1/trajectories?view=summary…`: the speeds and decimals of its query.
+    /// `POST /v1/trajectories/summary` (or `POST /v1/trajectories?view=summary…`): the speeds
+    /// and decimals of its query.
     Summary(Vec<f64>, Option<u8>),
 }
 
@@ -25,12 +27,16 @@ type ReadQuery = fn(Option<&str>) -> Option<Kind>;
 
 /// The endpoints whose own code answers a batch's calls without the router: the path, and
 /// the reading of its query that says whether this call is one (none: through the router).
-const DIRECT: [(&str, ReadQuery); 2] = [
+const DIRECT: [(&str, ReadQuery); 3] = [
     (equilibrium::PATH, |query| {
         query.is_none().then_some(Kind::Equilibrium)
     }),
     (trajectories::PATH, |query| {
         let (speeds, decimals) = trajectories::summary_query(query?)?;
+        Some(Kind::Summary(speeds, decimals))
+    }),
+    (trajectories::SUMMARY_PATH, |query| {
+        let (speeds, decimals) = trajectories::summary_operation_query(query)?;
         Some(Kind::Summary(speeds, decimals))
     }),
 ];
@@ -39,7 +45,7 @@ const DIRECT: [(&str, ReadQuery); 2] = [
 pub(crate) enum Direct {
     /// `POST /v1/equilibrium`.
     Equilibrium(ScenarioRequest),
-    /// `POST /v1/trajectories?view=summary`: the speeds and decimals of the query.
+    /// A trajectory's summary: the speeds and decimals of the query.
     Summary(ScenarioRequest, Vec<f64>, Option<u8>),
 }
 

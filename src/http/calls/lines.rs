@@ -22,11 +22,11 @@ pub struct BatchItem {
     /// `GET` or `POST` (default `POST`).
     #[serde(default)]
     pub method: Option<String>,
-    /// The path, with its query string (`/v1/trajectories?view=summary`).
+    /// The path, with its query string (`/v1/trajectories/summary?speeds_kmh=100`).
     pub url: String,
     /// The JSON body of a POST: an object, as every endpoint takes.
     #[serde(default, deserialize_with = "object_or_null")]
-    #[schema(value_type = Option<Object>)]
+    #[schema(value_type = Option<std::collections::HashMap<String, Value>>)]
     pub body: Option<serde_json::Value>,
 }
 

@@ -85,7 +85,7 @@ async fn metrics_text(_: NoQuery, State(state): State<AppState>) -> Response {
 
 /// This OpenAPI 3.1 document.
 #[utoipa::path(get, path = "/openapi.json", tag = "operations", responses(
-    (status = 200, description = "The OpenAPI document", body = Object, content_type = "application/json"),
+    (status = 200, description = "The OpenAPI document", body = std::collections::HashMap<String, Value>, content_type = "application/json"),
     (status = 500, description = "Never: listed for completeness", body = Problem, content_type = "application/problem+json"),
     crate::http::responses::HeadErrors))]
 async fn openapi_json(

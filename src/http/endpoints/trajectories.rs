@@ -15,7 +15,7 @@ use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
 use crate::http::extract::{parse_query, ApiJson, ApiPath, ApiQuery};
 use crate::http::media::{to_json, Format, APPLICATION_JSON, ARROW_STREAM, TEXT_CSV};
-use crate::http::output::{check_decimals, round, OutputQuery, View};
+use crate::http::output::{check_decimals, round, OutputQuery, SummaryQuery, View};
 use crate::http::responses::VehicleRef;
 use crate::http::responses::{BodyErrors, QueryErrors};
 use crate::http::scenario::Resolved;
@@ -129,8 +129,19 @@ pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
     Some((speeds, check_decimals(q.decimals).ok()?))
 }
 
+/// The speeds and decimals of a `POST /v1/trajectories/summary` query (none: no query),
+/// checked as the endpoint checks them; none for a bad one.
+pub(crate) fn summary_operation_query(query: Option<&str>) -> Option<(Vec<f64>, Option<u8>)> {
+    let q: SummaryQuery = parse_query(query.unwrap_or("")).ok()?;
+    let speeds = speeds_of(q.speeds_kmh.as_deref()).ok()?;
+    Some((speeds, check_decimals(q.decimals).ok()?))
+}
+
 /// Its path (as the operation's below; a batch reaches its code through it).
 pub const PATH: &str = "/v1/trajectories";
+
+/// The summary operation's path (as below; a batch reaches its code through it).
+pub const SUMMARY_PATH: &str = "/v1/trajectories/summary";
 
 /// The maximum-acceleration trajectory of a scenario.
 ///
@@ -143,13 +154,17 @@ pub const PATH: &str = "/v1/trajectories";
 /// `v_n = v_{n−1} + a_n·Δt`, `x_n = x_{n−1} + v_n·Δt`. A run takes at most the server's step
 /// limit (default 100 000 steps); beyond it the answer is 422 `too-many-steps`. Responses
 /// carry an `ETag`; repeated scenarios are answered from a cache.
+///
+/// The summary alone is `POST /v1/trajectories/summary`. Clients written before it had its
+/// own operation may still send `?view=summary` (with `speeds_kmh`) here: the answer is that
+/// operation's, byte for byte.
 #[utoipa::path(post, path = "/v1/trajectories", tag = "models",
     params(OutputQuery),
     request_body(content = ScenarioRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The run (with `view=summary`, a `SummaryView`)",
+        (status = 200, description = "The run",
             content(
-                (TrajectoryAnswer = "application/json"),
+                (TrajectoryResponse = "application/json"),
                 (crate::http::responses::TrajectoryCsv = "text/csv", example = json!(csv::example())),
                 (crate::http::responses::TrajectoryArrow = "application/vnd.apache.arrow.stream")
             ),
@@ -174,6 +189,32 @@ async fn post_trajectory(
     answer(&state, req, q.decimals, &headers, None, summary_of).await
 }
 
+/// The summary of a scenario's maximum-acceleration run.
+///
+/// The run of `POST /v1/trajectories` without its columns: the vehicle, the summary (with its
+/// 80 % intervals for a vehicle from published specifications) and the first time and
+/// distance at each of `speeds_kmh`. A few hundred bytes instead of hundreds of kB, for
+/// fleets of 0–100 km/h times. Responses carry an `ETag`; repeated scenarios are answered
+/// from a cache.
+#[utoipa::path(post, path = "/v1/trajectories/summary", tag = "models",
+    params(SummaryQuery),
+    request_body(content = ScenarioRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The run's summary",
+            content((SummaryView = "application/json")),
+            headers(("ETag" = String, description = "Entity tag of the body"))),
+        BodyErrors,
+    ))]
+async fn post_summary(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<SummaryQuery>,
+    headers: HeaderMap,
+    ApiJson(req): ApiJson<ScenarioRequest>,
+) -> Result<Response, ApiError> {
+    let speeds = speeds_of(q.speeds_kmh.as_deref())?;
+    answer(&state, req, q.decimals, &headers, None, Some(speeds)).await
+}
+
 /// A speed's first time and distance in a run.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct SpeedReached {
@@ -195,19 +236,6 @@ pub struct SummaryView {
     pub summary: TrajectorySummary,
     /// The speeds of `speeds_kmh`, in order.
     pub to_speeds: Vec<SpeedReached>,
-}
-
-/// The JSON answer of the trajectory endpoints: the run (`view=full`, the default) or its
-/// summary alone (`view=summary`). For the document only: each view is written by its own
-/// type.
-#[derive(ToSchema)]
-#[serde(untagged)]
-#[allow(dead_code)]
-pub enum TrajectoryAnswer {
-    /// `view=full`.
-    Full(Box<TrajectoryResponse>),
-    /// `view=summary`.
-    Summary(Box<SummaryView>),
 }
 
 /// `speeds_kmh`: at most 20 finite speeds in (0, 400].
@@ -277,6 +305,7 @@ async fn get_trajectory(
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(post_trajectory))
+        .routes(routes!(post_summary))
         .routes(routes!(get_trajectory))
 }
 

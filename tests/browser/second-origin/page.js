@@ -6,7 +6,7 @@ const api = new URLSearchParams(location.search).get("api");
     const list = await (await fetch(`${api}/v1/vehicles?powertrain=bev&limit=3`)).json();
     const id = list.vehicles[0].id;
     // A JSON body: the browser sends a CORS preflight first.
-    const res = await fetch(`${api}/v1/trajectories?view=summary`, {
+    const res = await fetch(`${api}/v1/trajectories/summary`, {
       method: "POST", headers: { "content-type": "application/json" },
       body: JSON.stringify({ vehicle: { id } }),
     });
