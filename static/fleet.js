@@ -54,6 +54,13 @@
     return e;
   }
 
+  // Whole seconds from lo to hi, about eight of them.
+  function ticks(lo, hi) {
+    const step = Math.max(1, Math.round((hi - lo) / 8)), out = [];
+    for (let v = lo; v <= hi; v += step) out.push(v);
+    return out;
+  }
+
   // Sorted by prediction: the interval as a whisker, the prediction a dot, the published a diamond.
   function dots(cars) {
     const box = $("fleet-dots");
@@ -66,7 +73,7 @@
     const svg = el("svg", { width, height, role: "img", "aria-labelledby": "fleet-dots-title" }, box);
     el("title", { id: "fleet-dots-title" }, svg).textContent =
       `Predicted 0–100 km/h of ${cars.length} cars with their 80 % intervals, sorted; published times as diamonds`;
-    for (let v = lo; v <= hi; v += Math.max(1, Math.round((hi - lo) / 8))) {
+    for (const v of ticks(lo, hi)) {
       el("line", { x1: x(v), x2: x(v), y1: top - 6, y2: height - 26, stroke: "#dde2e8" }, svg);
       el("text", { x: x(v), y: height - 10, "text-anchor": "middle", "font-size": 11 }, svg).textContent = `${v} s`;
     }
@@ -95,6 +102,13 @@
     if (!known.length) return;
     const lo = Math.floor(Math.min(...values)), hi = Math.ceil(Math.max(...values));
     const s = (v) => pad + ((v - lo) / Math.max(hi - lo, 1)) * (size - 2 * pad);
+    // Both axes in whole seconds, a light grid at each.
+    for (const v of ticks(lo, hi)) {
+      el("line", { x1: s(v), x2: s(v), y1: size - s(lo), y2: size - s(hi), stroke: "#dde2e8" }, svg);
+      el("line", { x1: s(lo), x2: s(hi), y1: size - s(v), y2: size - s(v), stroke: "#dde2e8" }, svg);
+      el("text", { x: s(v), y: size - pad + 14, "text-anchor": "middle", "font-size": 10, class: "tick" }, svg).textContent = `${v}`;
+      el("text", { x: pad - 4, y: size - s(v) + 3, "text-anchor": "end", "font-size": 10, class: "tick" }, svg).textContent = `${v}`;
+    }
     el("line", { x1: s(lo), y1: size - s(lo), x2: s(hi), y2: size - s(hi), stroke: "#5a6270", "stroke-dasharray": "4 3" }, svg);
     el("text", { x: size / 2, y: size - 6, "text-anchor": "middle", "font-size": 11 }, svg).textContent = "published (s)";
     el("text", { x: 12, y: size / 2, "font-size": 11, transform: `rotate(-90 12 ${size / 2})`, "text-anchor": "middle" }, svg).textContent = "predicted (s)";

@@ -38,6 +38,14 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
         rules::REDUCTION_RATIO,
     ),
     (
+        "/components/schemas/SpecsRequest/properties/battery_power_kw",
+        rules::BATTERY_POWER_KW,
+    ),
+    (
+        "/components/schemas/SpecsRequest/properties/front_axle_share",
+        rules::FRONT_AXLE_SHARE,
+    ),
+    (
         "/components/schemas/VehicleRequest/properties/power_kw",
         rules::POWER_KW,
     ),
@@ -100,6 +108,14 @@ pub const PROPERTIES: &[(&str, Bound)] = &[
     (
         "/components/schemas/MotorRequest/properties/motors",
         rules::MOTORS,
+    ),
+    (
+        "/components/schemas/MotorRequest/properties/battery_power_kw",
+        rules::BATTERY_POWER_KW,
+    ),
+    (
+        "/components/schemas/MotorRequest/properties/front_axle_share",
+        rules::FRONT_AXLE_SHARE,
     ),
     (
         "/components/schemas/VehicleRequest/properties/top_speed_limit_kmh",

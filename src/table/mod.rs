@@ -72,11 +72,13 @@ const KNOWN: [&str; 14] = [
     "rpm_at_120kmh",
 ];
 /// Read when present (besides [`KNOWN`]).
-const EXTRA: [&str; 6] = [
+const EXTRA: [&str; 8] = [
     "max_torque_nm",
     "powertrain",
     "motors",
     "reduction_ratio",
+    "battery_power_kw",
+    "front_axle_share",
     "top_speed_limit_kmh",
     "drag_coefficient",
 ];

@@ -32,6 +32,8 @@ pub const COLUMNS: &[Bound] = &[
     rules::MAX_TORQUE_NM,
     rules::MOTORS,
     rules::REDUCTION_RATIO,
+    rules::BATTERY_POWER_KW,
+    rules::FRONT_AXLE_SHARE,
     rules::TOP_SPEED_LIMIT_KMH,
     rules::DRAG_COEFFICIENT,
 ];
@@ -88,6 +90,8 @@ pub fn parse_row(
     let max_torque_nm = number(rules::MAX_TORQUE_NM, false);
     let motors = number(rules::MOTORS, false);
     let reduction_ratio = number(rules::REDUCTION_RATIO, false);
+    let battery_power_kw = number(rules::BATTERY_POWER_KW, false);
+    let front_axle_share = number(rules::FRONT_AXLE_SHARE, false);
     let top_speed_limit_kmh = number(rules::TOP_SPEED_LIMIT_KMH, false);
     let drag_coefficient = number(rules::DRAG_COEFFICIENT, false);
     let mut word = |name: &str, required: bool| -> Option<String> {
@@ -163,6 +167,16 @@ pub fn parse_row(
             "is an electric car's: give powertrain bev",
         ),
         (
+            battery_power_kw.is_some() && !bev,
+            "battery_power_kw",
+            "is an electric car's: give powertrain bev",
+        ),
+        (
+            front_axle_share.is_some() && !bev,
+            "front_axle_share",
+            "is an electric car's: give powertrain bev",
+        ),
+        (
             ratios.is_some() && bev,
             "gear_ratios",
             "an electric car has one reduction: give reduction_ratio",
@@ -213,6 +227,8 @@ pub fn parse_row(
         },
         top_speed_limit_kmh,
         drag_coefficient,
+        battery_power_kw,
+        front_axle_share,
     };
     match vehicle_from_specs(&specs, physics) {
         Ok((vehicle, _)) => Ok(FleetRow {
@@ -237,6 +253,8 @@ pub fn parse_row(
                 ["motor", "reduction_ratio"] => "reduction_ratio",
                 ["motor", "wheel_radius_m"] => "r_dyn_mm",
                 ["motor", "motors"] => "motors",
+                ["motor", "battery_power_kw"] => "battery_power_kw",
+                ["motor", "front_axle_share"] => "front_axle_share",
                 ["top_speed_limit_kmh"] => "top_speed_limit_kmh",
                 ["drag_coefficient"] => "drag_coefficient",
                 ["power_kw"] => "power_kw",

@@ -280,7 +280,8 @@ try:
     check("/docs renders under the policy, no console error", not logs, logs)
 
     # The fleet view: eight electric cars of the development table pasted (their limit given),
-    # each a dot on its whisker beside the published diamond, the scatter, both downloads;
+    # each a dot on its whisker beside the published diamond, the scatter with its seconds on
+    # both axes, both downloads;
     # then three catalogue cars picked.
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "vehicles", "ev-dev.csv")) as f:
         lines = f.read().splitlines()[:9]
@@ -294,13 +295,15 @@ try:
     count = d.execute_script("""const n = (s) => document.querySelectorAll(s).length;
       return {dots: n('#fleet-dots .predicted'), whiskers: n('#fleet-dots .whisker'), published: n('#fleet-dots .published'),
               points: n('#fleet-scatter .point'), rows: n('#fleet-table tbody tr'),
+              ticks: n('#fleet-scatter .tick') >= 4 && [...document.querySelectorAll('#fleet-scatter .tick')]
+                .every((t) => /^\d+$/.test(t.textContent)),
               csv: document.getElementById('fleet-csv-out').href.startsWith('blob:'),
               sumo: document.getElementById('fleet-sumo-out').href.startsWith('blob:'),
               sorted: window.__fleet.cars.every((c, i, a) => i === 0 || a[i - 1].t <= c.t),
               inside: window.__fleet.cars.every((c) => c.low < c.t && c.t < c.high)}""")
     check("fleet view: eight cars, each with its interval and published time, sorted, both downloads",
-          count == {"dots": 8, "whiskers": 8, "published": 8, "points": 8, "rows": 8, "csv": True, "sumo": True,
-                    "sorted": True, "inside": True}, count)
+          count == {"dots": 8, "whiskers": 8, "published": 8, "points": 8, "rows": 8, "ticks": True, "csv": True,
+                    "sumo": True, "sorted": True, "inside": True}, count)
     shot(d, "fleet")
     d.execute_script("document.getElementById('fleet-csv').value = ''")
     picks = d.find_elements(By.CSS_SELECTOR, "#fleet-pick option")

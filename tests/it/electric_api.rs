@@ -223,3 +223,62 @@ async fn an_electric_vtypes_energy_model_is_the_services_to_set() {
     assert_eq!(r.status, 200);
     assert!(!String::from_utf8(r.body).unwrap().contains("MMPEVEM"));
 }
+
+#[tokio::test]
+async fn a_battery_limit_and_an_axle_split_get_one_answer_as_json_and_as_a_fleet_row() {
+    // A dual-motor car of 300 kW on a 220 kW battery, 40 % of its drive in front.
+    let specs = json!({"power_kw": 300, "empty_mass_kg": 2100, "body": "suv_crossover",
+        "width_m": 1.9, "height_m": 1.65, "driven_wheels": "all", "powertrain": "bev",
+        "max_torque_nm": 600, "motors": 2, "battery_power_kw": 220, "front_axle_share": 0.4});
+    let summary = |specs: Value| async move {
+        let r = post(
+            "/v1/trajectories/summary",
+            &json!({"vehicle": {"specs": specs, "physics": {"variant": "extended"},
+                "top_speed_limit_kmh": 200}, "road": {"surface": "dry"}}),
+        )
+        .await;
+        assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+        r.json()["summary"]["time_to_100_kmh_s"].as_f64().unwrap()
+    };
+    let limited = summary(specs.clone()).await;
+    let mut rated = specs.clone();
+    rated.as_object_mut().unwrap().remove("battery_power_kw");
+    // The battery's 220 kW, not the motors' 300: slower.
+    assert!(limited > summary(rated).await + 0.2, "{limited}");
+    let csv = "id,power_kw,max_torque_nm,motors,wheel_drive,carbody,width_m,height_m,empty_mass_kg,powertrain,top_speed_limit_kmh,battery_power_kw,front_axle_share\n\
+               x,300,600,2,all,suv/crossover,1.9,1.65,2100,bev,200,220,0.4\n";
+    let r = send(body_request(
+        "/v1/fleet/predictions",
+        "text/csv",
+        csv.into(),
+    ))
+    .await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let text = String::from_utf8(r.body).unwrap();
+    let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    // The table's four decimals.
+    assert!(
+        (row[1].parse::<f64>().unwrap() - limited).abs() < 5e-5,
+        "{text}"
+    );
+    // Refused, named: a split off an all-wheel drive, a battery on a combustion car's row.
+    let mut rear = specs.clone();
+    rear["driven_wheels"] = json!("rear");
+    let r = post(
+        "/v1/trajectories/summary",
+        &json!({"vehicle": {"specs": rear, "physics": {"variant": "extended"}}}),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/vehicle/specs/front_axle_share"], "{p}");
+    let csv = "id,power_kw,wheel_drive,carbody,width_m,height_m,empty_mass_kg,battery_power_kw\n\
+               x,300,all,sedan,1.9,1.45,1800,220\n";
+    let r = send(body_request(
+        "/v1/fleet/predictions",
+        "text/csv",
+        csv.into(),
+    ))
+    .await;
+    assert_eq!(r.status, 422);
+    assert!(String::from_utf8_lossy(&r.body).contains("/lines/2/battery_power_kw"));
+}

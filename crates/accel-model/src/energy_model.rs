@@ -62,7 +62,7 @@ pub struct EnergyModel {
     /// `maximumTorque`, N·m: the system's `T`; without one, the torque at which the driven
     /// wheels slip on this road, `μ·g·M·r/(G·η)` (the most ever asked).
     pub maximum_torque_nm: f64,
-    /// `maximumPower`, W: `P`.
+    /// `maximumPower`, W: `P`, at most the battery's limit.
     pub maximum_power_w: f64,
     /// `nominalBatteryVoltage`, V.
     pub nominal_battery_voltage_v: f64,
@@ -92,7 +92,8 @@ impl EnergyModel {
         let torque = motor
             .max_torque_nm()
             .unwrap_or_else(|| r.friction_coefficient * G_MPS2 * s.mass_kg * radius / (g * eta));
-        let power_w = 1000.0 * s.power_kw;
+        // The motors' power at most the battery's (Eq 13.1): what the drive can give.
+        let power_w = 1000.0 * motor.power_kw(s.power_kw);
         let rho = 2.0 * C1 * KMH_PER_MPS * KMH_PER_MPS;
         let top_rpm = 1.1 * motor.motor_rpm(top_speed_mps).max(1.0);
         let axis = |low: f64, high: f64| -> Vec<f64> {

@@ -189,6 +189,10 @@ pub const RPM_AT_120KMH: Bound = Bound::closed("rpm_at_120kmh", "rpm", 500.0, 20
 pub const REDUCTION_RATIO: Bound = Bound::closed("reduction_ratio", "", 1.0, 20.0).extended();
 /// How many motors an electric drive has.
 pub const MOTORS: Bound = Bound::closed("motors", "", 1.0, 4.0).extended();
+/// The most an electric car's battery gives its motors, kW (Eq 13.1).
+pub const BATTERY_POWER_KW: Bound = Bound::above("battery_power_kw", "kW", 0.0, 2000.0).extended();
+/// The share of an all-wheel electric drive's torque and power on the front axle (Eq 13.5).
+pub const FRONT_AXLE_SHARE: Bound = Bound::closed("front_axle_share", "", 0.0, 1.0).extended();
 /// The maker's top-speed limit, km/h: the drive holds the speed there (docs/electric.md).
 pub const TOP_SPEED_LIMIT_KMH: Bound =
     Bound::closed("top_speed_limit_kmh", "km/h", 10.0, 500.0).extended();
@@ -322,7 +326,13 @@ pub const EXTENDED_PHYSICS: [Bound; 4] = [
 
 /// The published figures of an electric drive (a vehicle's `specs`, a fleet row's columns):
 /// read for `powertrain` `bev` under the extended physics only.
-pub const ELECTRIC_SPECS: [Bound; 3] = [MAX_TORQUE_NM, MOTORS, REDUCTION_RATIO];
+pub const ELECTRIC_SPECS: [Bound; 5] = [
+    MAX_TORQUE_NM,
+    MOTORS,
+    REDUCTION_RATIO,
+    BATTERY_POWER_KW,
+    FRONT_AXLE_SHARE,
+];
 
 /// Every bound of the table, for the forms that walk it.
 pub const ALL: &[Bound] = &[
@@ -346,6 +356,8 @@ pub const ALL: &[Bound] = &[
     BOOST_TORQUE_RATIO,
     REDUCTION_RATIO,
     MOTORS,
+    BATTERY_POWER_KW,
+    FRONT_AXLE_SHARE,
     TOP_SPEED_LIMIT_KMH,
     GRADE_PERCENT,
     FRICTION_COEFFICIENT,

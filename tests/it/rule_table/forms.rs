@@ -105,6 +105,9 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
                 r["vehicle"]["specs"]["powertrain"] = json!("bev");
                 r["vehicle"]["physics"] = json!({"variant": "extended"});
             }
+            if field == "front_axle_share" {
+                r["vehicle"]["specs"]["driven_wheels"] = json!("all");
+            }
             format!("/vehicle/specs/{field}")
         }
         "VehicleRequest" => {
@@ -120,6 +123,9 @@ fn trajectory_form(place: &str, x: f64) -> (Value, String) {
             m[field] = json!(x);
             r["vehicle"]["motor"] = m;
             r["vehicle"]["physics"] = json!({"variant": "extended"});
+            if field == "front_axle_share" {
+                r["vehicle"]["driven_wheels"] = json!("all");
+            }
             format!("/vehicle/motor/{field}")
         }
         "PowerFactorRequest" => {

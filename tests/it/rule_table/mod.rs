@@ -4,7 +4,7 @@
 //! column — must be refused naming that input exactly when the bound says so; and the
 //! document must state the same bound at that place.
 
-use accel_model::rules::Bound;
+use accel_model::rules::{self, Bound};
 use accel_profiles::http::bounds::{PARAMETERS, PROPERTIES, QUERY, QUERY_PATHS};
 use accel_profiles::table::COLUMNS;
 use serde_json::{json, Value};
@@ -181,10 +181,14 @@ async fn every_bound_gets_one_verdict_in_every_form_and_the_document_states_it()
                     row.push_str(&format!(",{x}"));
                 }
             }
-            // An electric drive's own columns on an electric car's row.
-            if b.name == "motors" || b.name == "reduction_ratio" {
+            // An electric drive's own columns on an electric car's row (its split by axle on
+            // an all-wheel one).
+            if rules::ELECTRIC_SPECS.iter().any(|e| e.name == b.name) && b.name != "max_torque_nm" {
                 header.push_str(",powertrain");
                 row.push_str(",bev");
+            }
+            if b.name == "front_axle_share" {
+                row = row.replace(",front,", ",all,");
             }
             let csv = format!("{header}\n{row}\n");
             let r = send(body_request(

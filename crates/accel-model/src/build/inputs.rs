@@ -52,6 +52,20 @@ pub struct SpecsInput {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub reduction_ratio: Option<f64>,
+    /// The most an electric car's battery gives its motors, kW, in (0, 2000] (extended physics
+    /// only; default: their rated power, Eq 13.1).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub battery_power_kw: Option<f64>,
+    /// An all-wheel electric car's share of its drive's torque and power on the front axle,
+    /// in [0, 1] (extended physics only; default: one force for the whole car, Eq 13.5).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub front_axle_share: Option<f64>,
 }
 
 /// An electric drive (extended physics only, docs/electric.md): the motors through one fixed
@@ -76,6 +90,20 @@ pub struct MotorInput {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub motors: Option<f64>,
+    /// The most the battery gives the motors, kW, in (0, 2000] (default: their rated power,
+    /// Eq 13.1).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub battery_power_kw: Option<f64>,
+    /// All-wheel drive: the share of the torque and power on the front axle, in [0, 1], each
+    /// axle's force capped by its own tyres (default: one force for the whole car, Eq 13.5).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub front_axle_share: Option<f64>,
 }
 
 /// Gearing (extended physics only).

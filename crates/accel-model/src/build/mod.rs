@@ -130,11 +130,13 @@ impl VehicleInputs<'_> {
         ];
         // Names put together only for an input given: this runs for every vehicle built.
         let physics = rules::EXTENDED_PHYSICS.iter().map(|b| ("physics/", b.name));
-        let electric = self.specs.map_or([false; 3], |s| {
+        let electric = self.specs.map_or([false; 5], |s| {
             [
                 s.max_torque_nm.is_some(),
                 s.motors.is_some(),
                 s.reduction_ratio.is_some(),
+                s.battery_power_kw.is_some(),
+                s.front_axle_share.is_some(),
             ]
         });
         let specs = rules::ELECTRIC_SPECS.iter().map(|b| ("specs/", b.name));
@@ -182,6 +184,8 @@ impl VehicleInputs<'_> {
                     wheel_radius_m: None,
                     top_speed_limit_kmh: None,
                     drag_coefficient: None,
+                    battery_power_kw: None,
+                    front_axle_share: None,
                 };
                 let (spec, e) =
                     base_from_specs(&published, physics).map_err(|e| vec![e.within("specs")])?;
@@ -371,6 +375,8 @@ impl VehicleInputs<'_> {
                 wheel_radius_m: m.wheel_radius_m,
                 motors,
             })
+            .and_then(|d| d.with_battery_power_kw(m.battery_power_kw))
+            .and_then(|d| d.with_front_axle_share(m.front_axle_share))
             .map_err(|e| e.within("motor"))?;
             spec.mass_factor_per_ratio2 =
                 electric::rotor_mass_factor_per_ratio2(&motor, base.mass_kg);
@@ -393,11 +399,19 @@ impl VehicleInputs<'_> {
             if let Some(g) = s.reduction_ratio {
                 rules::REDUCTION_RATIO.check_as("specs/reduction_ratio", g)?;
             }
+            if let Some(p) = s.battery_power_kw {
+                rules::BATTERY_POWER_KW.check_as("specs/battery_power_kw", p)?;
+            }
+            if let Some(f) = s.front_axle_share {
+                rules::FRONT_AXLE_SHARE.check_as("specs/front_axle_share", f)?;
+            }
             let (motor, e) = electric::motor(&electric::DriveFigures {
                 max_torque_nm: s.max_torque_nm,
                 motors,
                 reduction_ratio: s.reduction_ratio,
                 top_speed_limit_kmh: self.top_speed_limit_kmh,
+                battery_power_kw: s.battery_power_kw,
+                front_axle_share: s.front_axle_share,
                 ..Default::default()
             })?;
             estimates.extend(e);
@@ -437,6 +451,18 @@ impl VehicleInputs<'_> {
                 .into_iter()
                 .filter(|e| !given(e.field)),
         );
+        if spec.splits_off_all_wheels() {
+            // Named where it was given: the motor, or the specs it was estimated from.
+            let owner = if self.motor.is_some() {
+                "motor"
+            } else {
+                "specs"
+            };
+            return Err(ModelError::invalid(
+                format!("{owner}/front_axle_share"),
+                crate::dynamics::extended::SPLIT_RULE,
+            ));
+        }
         let ext = Extension::new(spec).map_err(|e| e.within("physics"))?;
         Ok((ext, estimates))
     }

@@ -44,6 +44,8 @@ fn a_vehicle_from_specs_reports_each_estimate_and_an_inline_one_needs_all_six() 
             max_torque_nm: None,
             motors: None,
             reduction_ratio: None,
+            battery_power_kw: None,
+            front_axle_share: None,
         }),
         efficiency: Some(0.75),
         ..VehicleInputs::default()

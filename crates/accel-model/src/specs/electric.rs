@@ -67,6 +67,10 @@ pub struct DriveFigures {
     pub wheel_radius_m: Option<f64>,
     /// The maker's top-speed limit, km/h.
     pub top_speed_limit_kmh: Option<f64>,
+    /// The most the battery gives the motors, kW (Eq 13.1); none: their rated power.
+    pub battery_power_kw: Option<f64>,
+    /// An all-wheel drive's front-axle share (Eq 13.5); none: one force for the car.
+    pub front_axle_share: Option<f64>,
 }
 
 /// A count of motors as a form gives it: in the rule table's range, and whole.
@@ -142,6 +146,8 @@ pub fn motor(specs: &DriveFigures) -> Result<(Motor, Vec<Estimate>), ModelError>
         wheel_radius_m: r,
         motors: specs.motors.unwrap_or(1),
     })
+    .and_then(|m| m.with_battery_power_kw(specs.battery_power_kw))
+    .and_then(|m| m.with_front_axle_share(specs.front_axle_share))
     .map_err(|e| e.within("motor"))?;
     Ok((motor, estimates))
 }

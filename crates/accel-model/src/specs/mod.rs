@@ -159,6 +159,10 @@ pub struct PublishedSpecs {
     pub top_speed_limit_kmh: Option<f64>,
     /// The published drag coefficient (wins over the estimate by body).
     pub drag_coefficient: Option<f64>,
+    /// An electric car's battery power limit, kW.
+    pub battery_power_kw: Option<f64>,
+    /// An all-wheel electric car's front-axle share of its drive.
+    pub front_axle_share: Option<f64>,
 }
 
 impl PublishedSpecs {
@@ -170,6 +174,8 @@ impl PublishedSpecs {
             reduction_ratio: self.reduction_ratio,
             wheel_radius_m: self.wheel_radius_m,
             top_speed_limit_kmh: self.top_speed_limit_kmh,
+            battery_power_kw: self.battery_power_kw,
+            front_axle_share: self.front_axle_share,
         }
     }
 }

@@ -5,6 +5,7 @@
 mod support;
 
 mod electric;
+mod electric_split;
 mod energy_model;
 mod extended;
 mod following;

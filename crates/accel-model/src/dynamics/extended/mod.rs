@@ -26,7 +26,7 @@ pub mod motor;
 pub mod traction;
 
 pub use gearing::{EngineCurve, Gearing, GearingSpec};
-pub use motor::{Motor, MotorSpec};
+pub use motor::{Motor, MotorSpec, FRONT_AXLE_LOAD};
 pub use traction::{extended_equilibrium_speed_mps, steady_traction, ShiftState, Traction};
 
 use crate::error::ModelError;
@@ -92,7 +92,19 @@ pub struct ExtensionSpec {
     pub top_speed_limit_mps: Option<f64>,
 }
 
+/// The rule of an axle split (Eq 13.5) given to a drive that is not all-wheel.
+pub const SPLIT_RULE: &str = "splits an all-wheel drive between its axles: give driven_wheels all";
+
 impl ExtensionSpec {
+    /// Whether its motor is split by axle (Eq 13.5) while not all its wheels are driven.
+    pub fn splits_off_all_wheels(&self) -> bool {
+        self.axle != DrivenAxle::All
+            && self
+                .motor
+                .as_ref()
+                .is_some_and(|m| m.front_axle_share().is_some())
+    }
+
     /// No effect at all: a vehicle with this extension runs as the paper's (to rounding).
     pub fn neutral(axle: DrivenAxle) -> Self {
         Self {
@@ -126,6 +138,9 @@ impl Extension {
         }
         if let Some(v) = spec.top_speed_limit_mps {
             rules::TOP_SPEED_LIMIT_KMH.check(crate::units::mps_to_kmh(v))?;
+        }
+        if spec.splits_off_all_wheels() {
+            return Err(ModelError::invalid("motor/front_axle_share", SPLIT_RULE));
         }
         Ok(Self {
             axle: spec.axle,
@@ -191,6 +206,13 @@ impl Extension {
     /// The electric drive.
     pub fn motor(&self) -> Option<&Motor> {
         self.motor.as_ref()
+    }
+
+    /// The front axle's share of an all-wheel electric drive split by axle (Eq 13.5); none:
+    /// one force for the whole car.
+    #[inline]
+    pub fn axle_split(&self) -> Option<f64> {
+        self.motor.as_ref().and_then(Motor::front_axle_share)
     }
 
     /// The maker's top-speed limit, m/s.

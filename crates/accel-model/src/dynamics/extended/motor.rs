@@ -5,6 +5,11 @@
 use crate::error::ModelError;
 use crate::rules;
 
+/// The static share of an electric car's weight on its front axle when its drive is split by
+/// axle (Eq 13.5): the battery lies between the axles, so the 2020s electric platforms carry
+/// 48–52 % on the front.
+pub const FRONT_AXLE_LOAD: f64 = 0.5;
+
 /// The motors and their reduction, checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motor {
@@ -12,6 +17,8 @@ pub struct Motor {
     reduction_ratio: f64,
     wheel_radius_m: f64,
     motors: u8,
+    battery_power_kw: Option<f64>,
+    front_axle_share: Option<f64>,
 }
 
 /// The unchecked parts of a [`Motor`].
@@ -45,7 +52,57 @@ impl Motor {
             reduction_ratio: spec.reduction_ratio,
             wheel_radius_m: spec.wheel_radius_m,
             motors: spec.motors,
+            battery_power_kw: None,
+            front_axle_share: None,
         })
+    }
+
+    /// The same drive with the battery's power limit (Eq 13.1), kW, in (0, 2000]: the most
+    /// the battery gives the motors, so that their power is `min(P, P_bat)`; none: the
+    /// motors' rated power alone.
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming `battery_power_kw` out of range.
+    pub fn with_battery_power_kw(self, kw: Option<f64>) -> Result<Self, ModelError> {
+        if let Some(kw) = kw {
+            rules::BATTERY_POWER_KW.check(kw)?;
+        }
+        Ok(Self {
+            battery_power_kw: kw,
+            ..self
+        })
+    }
+
+    /// The same drive split by axle (Eq 13.5): the share of its torque and power on the front
+    /// axle, in [0, 1], each axle's force capped by its own tyres; none: one force for the
+    /// whole car, shared between the axles as their loads allow (all-wheel drive only).
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] naming `front_axle_share` out of range.
+    pub fn with_front_axle_share(self, share: Option<f64>) -> Result<Self, ModelError> {
+        if let Some(s) = share {
+            rules::FRONT_AXLE_SHARE.check(s)?;
+        }
+        Ok(Self {
+            front_axle_share: share,
+            ..self
+        })
+    }
+
+    /// The battery's power limit, kW, if given.
+    pub fn battery_power_kw(&self) -> Option<f64> {
+        self.battery_power_kw
+    }
+
+    /// The front axle's share of the drive, if split by axle.
+    pub fn front_axle_share(&self) -> Option<f64> {
+        self.front_axle_share
+    }
+
+    /// The motors' power, kW: the rated `power_kw`, at most the battery's limit.
+    #[inline]
+    pub fn power_kw(&self, power_kw: f64) -> f64 {
+        self.battery_power_kw.map_or(power_kw, |b| power_kw.min(b))
     }
 
     /// The system torque, N·m, if known.
@@ -69,8 +126,8 @@ impl Motor {
     }
 
     /// Eq 13.1, before the drive's efficiency η: the force at the wheels at `speed_mps` with
-    /// `power_kw` at the motors, `min(T·G/r, P/v)` (the torque's `T·G/r` at rest; `P/v`, and
-    /// infinite at rest, without a torque).
+    /// `power_kw` rated at the motors, `min(T·G/r, P/v)` (the torque's `T·G/r` at rest; `P/v`,
+    /// and infinite at rest, without a torque), `P` at most the battery's limit.
     ///
     /// ```
     /// use accel_model::dynamics::extended::{Motor, MotorSpec};
@@ -88,17 +145,18 @@ impl Motor {
             t * self.reduction_ratio / self.wheel_radius_m
         });
         if speed_mps > 0.0 {
-            torque.min(1000.0 * power_kw / speed_mps)
+            torque.min(1000.0 * self.power_kw(power_kw) / speed_mps)
         } else {
             torque
         }
     }
 
     /// Eq 13.2: the base speed, m/s, where the torque's force meets the power's,
-    /// `v_b = P·r/(T·G)` (none without a torque).
+    /// `v_b = P·r/(T·G)` (none without a torque), `P` at most the battery's limit.
     pub fn base_speed_mps(&self, power_kw: f64) -> Option<f64> {
+        let p = self.power_kw(power_kw);
         self.max_torque_nm
-            .map(|t| 1000.0 * power_kw * self.wheel_radius_m / (t * self.reduction_ratio))
+            .map(|t| 1000.0 * p * self.wheel_radius_m / (t * self.reduction_ratio))
     }
 
     /// The motor speed at `speed_mps`, rpm: `v·G/r` in rad/s.

@@ -1,6 +1,7 @@
 //! One step of the extended model (docs/model.md §10.2–10.6): the traction the tyres and the
 //! engine allow together, solved exactly, and the equilibrium speed it gives.
 
+use super::motor::FRONT_AXLE_LOAD;
 use super::Extension;
 use crate::dynamics::forces::{resistances, CannotClimb, Forces, Limit};
 use crate::dynamics::propulsion::Propulsion;
@@ -157,6 +158,59 @@ fn friction_accel(
     }
 }
 
+/// Eq 13.5, an all-wheel electric drive split by axle: the front axle's motors give the share
+/// `s` of the drive's force `F_e`, the rear's `1 − s`, and each axle's force is capped by its
+/// own tyres, `μ·g·M·φ_f(a)` with `φ_f(a) = φ_0 − (h/L)·(a/g + G)` in front (`φ_0` =
+/// [`FRONT_AXLE_LOAD`]) and `1 − φ_f(a)` at the rear. With
+/// `F(a) = min(s·F_e, μ·g·M·φ_f(a)) + min((1 − s)·F_e, μ·g·M·(1 − φ_f(a)))` the step solves
+/// `δ·M·a = F(a) − R`. `δ·M·a − F(a) + R` is the greatest of four lines in `a`, each rising
+/// (`δ ≥ 1 > μ·h/L`), so its root is the least of their four roots: both axles at their
+/// motors' force, either at its tyres, both at their tyres. If that `a` puts `φ_f` outside
+/// [0, 1], the load is clamped and `a = (F − R)/(δ·M)` at the clamped loads. Takes the two
+/// axles' motor forces `(s·F_e, (1 − s)·F_e)`; returns the acceleration, the force, and
+/// whether an axle is at its tyres' limit.
+///
+/// With `h/L = 0` and `s = φ_0` this is the whole car's `min(F_e, μ·g·M)` (a test holds it).
+#[inline]
+fn split_accel(
+    vehicle: &Vehicle,
+    road: &Road,
+    ext: &Extension,
+    (front, rear): (f64, f64),
+    delta: f64,
+    grade: f64,
+    r_n: f64,
+) -> (f64, f64, bool) {
+    let m = vehicle.spec().mass_kg;
+    let mu_w = road.spec().friction_coefficient * G_MPS2 * m;
+    let hl = ext.cg_height_to_wheelbase();
+    let phi0 = FRONT_AXLE_LOAD - hl * grade;
+    // The four roots: (front, rear) at (motor, motor), (tyres, motor), (motor, tyres), (tyres, tyres).
+    let dm = delta * m;
+    let k = mu_w * hl / G_MPS2; // the tyres' force moved per m/s² of acceleration
+    let roots = [
+        ((front + rear - r_n) / dm, false),
+        ((mu_w * phi0 + rear - r_n) / (dm + k), true),
+        ((front + mu_w * (1.0 - phi0) - r_n) / (dm - k), true),
+        ((mu_w - r_n) / dm, true),
+    ];
+    let (mut a, mut tyres) = roots[0];
+    for &(root, at_tyres) in &roots[1..] {
+        if root < a {
+            (a, tyres) = (root, at_tyres);
+        }
+    }
+    let force_at = |phi_f: f64| front.min(mu_w * phi_f) + rear.min(mu_w * (1.0 - phi_f));
+    let phi_f = phi0 - hl * a / G_MPS2;
+    if (0.0..=1.0).contains(&phi_f) {
+        (a, dm * a + r_n, tyres)
+    } else {
+        let phi_f = phi_f.clamp(0.0, 1.0);
+        let f = force_at(phi_f);
+        ((f - r_n) / dm, f, f < front + rear)
+    }
+}
+
 /// The traction of a vehicle with an extension at `speed_mps` on `grade`, in the state's
 /// gear; `shifting` cuts the engine off (§10.5). The acceleration is the least of the
 /// engine's `(F_e − R)/(δ·M)` and the friction limit's (both are the roots of a decreasing
@@ -182,6 +236,17 @@ pub fn traction(
     let (tractive_n, limit, accel) =
         match engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n) {
             None => (0.0, Limit::Shift, -r_n / (delta * m)),
+            Some(fe) if ext.axle_split().is_some() => {
+                let share = ext.axle_split().unwrap_or_default();
+                let axles = (share * fe, (1.0 - share) * fe);
+                let (a, f, tyres) = split_accel(vehicle, road, ext, axles, delta, grade, r_n);
+                let limit = match (tyres, ext.holds_limit(speed_mps)) {
+                    (true, _) => Limit::Friction,
+                    (false, true) => Limit::SpeedLimit,
+                    (false, false) => Limit::Power,
+                };
+                (f, limit, a)
+            }
             Some(fe) => {
                 let ae = (fe - r_n) / (delta * m);
                 if ae < af {
@@ -242,6 +307,14 @@ fn steady_net_n(
         .clamp(0.0, 1.0);
     let friction = road.spec().friction_coefficient * G_MPS2 * spec.mass_kg * phi;
     let engine = engine_force_n(vehicle, ext, &state, false, speed_mps, r_n).unwrap_or(0.0);
+    if let Some(share) = ext.axle_split() {
+        // Eq 13.5 at no acceleration: each axle's share at most its own tyres'.
+        let mu_w = road.spec().friction_coefficient * G_MPS2 * spec.mass_kg;
+        let phi_f = (FRONT_AXLE_LOAD - ext.cg_height_to_wheelbase() * grade).clamp(0.0, 1.0);
+        return (share * engine).min(mu_w * phi_f)
+            + ((1.0 - share) * engine).min(mu_w * (1.0 - phi_f))
+            - r_n;
+    }
     engine.min(friction) - r_n
 }
 
