@@ -128,6 +128,11 @@ try:
     shown_legend = d.execute_script("return [...document.querySelectorAll('#charts .u-legend')].map(l => l.innerText)")
     check("legends name the series only (no empty entry, no ': --')",
           all("--" not in t and t.strip() for t in shown_legend), shown_legend)
+    markers = d.execute_script("""return [...document.querySelectorAll('#charts .u-legend .u-marker')].map((m) => {
+      const s = getComputedStyle(m), r = m.getBoundingClientRect();
+      return r.height <= 4 && r.width >= 10 && parseFloat(s.borderBottomWidth) >= 2 && s.borderBottomColor !== 'rgba(0, 0, 0, 0)'; })""")
+    check("each legend marker is its series' stroke (a short line, not an empty box)",
+          markers and all(markers), markers)
     check("units on every panel", all("(" in f["caption"] and all("(" in a for a in f["axes"]) and len(f["axes"]) == 2
                                       for f in legends), legends)
     check("status says up to date", "up to date" in d.find_element(By.ID, "status").text)
