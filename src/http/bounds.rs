@@ -333,6 +333,7 @@ pub const QUERY: &[(&str, Bound)] = &[
     ("tractive_axle_fraction", rules::TRACTIVE_AXLE_FRACTION),
     ("frontal_area_m2", rules::FRONTAL_AREA_M2),
     ("drag_coefficient", rules::DRAG_COEFFICIENT),
+    ("top_speed_limit_kmh", rules::TOP_SPEED_LIMIT_KMH),
     ("acceleration_factor", rules::ACCELERATION_FACTOR),
     ("smoothing_alpha", rules::SMOOTHING_ALPHA),
     ("dt_s", rules::DT_S),

@@ -282,3 +282,27 @@ async fn a_battery_limit_and_an_axle_split_get_one_answer_as_json_and_as_a_fleet
     assert_eq!(r.status, 422);
     assert!(String::from_utf8_lossy(&r.body).contains("/lines/2/battery_power_kw"));
 }
+
+#[tokio::test]
+async fn the_get_forms_take_the_makers_limit() {
+    // The BMW 740i under the extended physics tops out above 180 km/h; limited there, its
+    // equilibrium speed is the limit, as a run and as the SUMO vType's maxSpeed (50 m/s).
+    let own = get("/v1/vehicles/bmw-740i-1995/trajectory?physics=extended&until_time_s=1")
+        .await
+        .json();
+    assert!(own["summary"]["equilibrium_speed_kmh"].as_f64().unwrap() > 200.0);
+    let r =
+        get("/v1/vehicles/bmw-740i-1995/trajectory?physics=extended&top_speed_limit_kmh=180").await;
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let v = r.json();
+    assert_eq!(v["summary"]["equilibrium_speed_kmh"], 180.0);
+    assert!(v["summary"]["top_speed_kmh"].as_f64().unwrap() <= 180.0 + 1e-9);
+    let r =
+        get("/v1/vehicles/bmw-740i-1995/sumo-vtype?physics=extended&top_speed_limit_kmh=180").await;
+    let xml = String::from_utf8(r.body).unwrap();
+    assert!(xml.contains("maxSpeed=\"50"), "{xml}");
+    // Under the paper's physics it is refused, named as the parameter.
+    let r = get("/v1/vehicles/bmw-740i-1995/trajectory?top_speed_limit_kmh=180").await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/top_speed_limit_kmh"], "{p}");
+}

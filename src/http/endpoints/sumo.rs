@@ -105,6 +105,8 @@ pub struct SumoQuery {
     pub mass_kg: Option<f64>,
     /// Override: engine power, kW.
     pub power_kw: Option<f64>,
+    /// The maker's top-speed limit, km/h, in [10, 500], held by the drive (extended physics).
+    pub top_speed_limit_kmh: Option<f64>,
     /// The vType id.
     pub vtype_id: Option<String>,
     /// `carFollowModel` (default Krauss).
@@ -128,6 +130,7 @@ impl SumoQuery {
     pub const POINTERS: QueryPointers = QueryPointers(&[
         ("/vehicle/mass_kg", "/mass_kg"),
         ("/vehicle/power_kw", "/power_kw"),
+        ("/vehicle/top_speed_limit_kmh", "/top_speed_limit_kmh"),
         ("/vehicle/physics", "/physics"),
         ("/vehicle/driven_wheels", "/driven_wheels"),
         ("/road/surface", "/surface"),
@@ -405,6 +408,7 @@ async fn get_vtype(
             power_kw: q.power_kw,
             physics: q.physics.map(PhysicsRequest::of),
             driven_wheels: q.driven_wheels,
+            top_speed_limit_kmh: q.top_speed_limit_kmh,
             ..VehicleRequest::default()
         },
         road: RoadRequest {

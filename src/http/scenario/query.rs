@@ -39,6 +39,8 @@ pub struct ScenarioQuery {
     pub frontal_area_m2: Option<f64>,
     /// Override: drag coefficient.
     pub drag_coefficient: Option<f64>,
+    /// The maker's top-speed limit, km/h, in [10, 500], held by the drive (extended physics).
+    pub top_speed_limit_kmh: Option<f64>,
     /// γ, in (0, 1] (default 1).
     pub acceleration_factor: Option<f64>,
     /// α per 0.1 s, in (0, 1] (default off).
@@ -100,6 +102,7 @@ impl ScenarioQuery {
                 drag_coefficient: self.drag_coefficient,
                 physics: self.physics.map(PhysicsRequest::of),
                 driven_wheels: self.driven_wheels,
+                top_speed_limit_kmh: self.top_speed_limit_kmh,
                 ..VehicleRequest::default()
             },
             road: RoadRequest {
@@ -163,6 +166,7 @@ impl ScenarioQuery {
         ("/vehicle/tractive_axle_fraction", "/tractive_axle_fraction"),
         ("/vehicle/frontal_area_m2", "/frontal_area_m2"),
         ("/vehicle/drag_coefficient", "/drag_coefficient"),
+        ("/vehicle/top_speed_limit_kmh", "/top_speed_limit_kmh"),
         ("/vehicle/physics", "/physics"),
         ("/vehicle/driven_wheels", "/driven_wheels"),
         ("/road/surface", "/surface"),

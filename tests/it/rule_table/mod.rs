@@ -131,6 +131,12 @@ async fn every_bound_gets_one_verdict_in_every_form_and_the_document_states_it()
             for (x, holds) in probes(b) {
                 let short = path.ends_with("/trajectory") && !name.starts_with("until_");
                 let until = if short { "until_time_s=1&" } else { "" };
+                // The extended physics' own parameter is taken with it.
+                let until = if *name == "top_speed_limit_kmh" {
+                    format!("{until}physics=extended&")
+                } else {
+                    until.to_owned()
+                };
                 let uri = format!(
                     "{}?{until}{name}={x}",
                     path.replace("{id}", "geo-metro-1996")
