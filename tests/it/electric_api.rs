@@ -4,6 +4,16 @@
 use crate::support::*;
 use serde_json::{json, Value};
 
+/// A fleet table's answer.
+async fn fleet(csv: &str) -> Reply {
+    send(body_request(
+        "/v1/fleet/predictions",
+        "text/csv",
+        csv.into(),
+    ))
+    .await
+}
+
 /// A 2 t car of 150 kW and 310 N·m through 11.5 on 0.35 m wheels (η 0.9, rear drive, μ 1.1),
 /// limited to 160 km/h.
 fn electric() -> Value {
@@ -115,12 +125,7 @@ async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_r
     let t100 = v["summary"]["time_to_100_kmh_s"].as_f64().unwrap();
     let csv = "id,power_kw,max_torque_nm,motors,wheel_drive,carbody,width_m,height_m,empty_mass_kg,powertrain,top_speed_limit_kmh\n\
                q4,125,310,1,rear,suv/crossover,1.865,1.632,1985,bev,160\n";
-    let r = send(body_request(
-        "/v1/fleet/predictions",
-        "text/csv",
-        csv.into(),
-    ))
-    .await;
+    let r = fleet(csv).await;
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
     let text = String::from_utf8(r.body).unwrap();
     let mut rows = csv::Reader::from_reader(text.as_bytes());
@@ -140,12 +145,7 @@ async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_r
     // An electric drive's columns on a combustion car's row are refused, named.
     let csv = "id,power_kw,wheel_drive,carbody,width_m,height_m,empty_mass_kg,reduction_ratio\n\
                a,74,front,hatchback,1.76,1.51,1225,9\n";
-    let r = send(body_request(
-        "/v1/fleet/predictions",
-        "text/csv",
-        csv.into(),
-    ))
-    .await;
+    let r = fleet(csv).await;
     let p = r.problem(422, "invalid-input");
     assert_eq!(pointers(&p), ["/lines/2/reduction_ratio"]);
 }
@@ -247,12 +247,7 @@ async fn a_battery_limit_and_an_axle_split_get_one_answer_as_json_and_as_a_fleet
     assert!(limited > summary(rated).await + 0.2, "{limited}");
     let csv = "id,power_kw,max_torque_nm,motors,wheel_drive,carbody,width_m,height_m,empty_mass_kg,powertrain,top_speed_limit_kmh,battery_power_kw,front_axle_share\n\
                x,300,600,2,all,suv/crossover,1.9,1.65,2100,bev,200,220,0.4\n";
-    let r = send(body_request(
-        "/v1/fleet/predictions",
-        "text/csv",
-        csv.into(),
-    ))
-    .await;
+    let r = fleet(csv).await;
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
     let text = String::from_utf8(r.body).unwrap();
     let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
@@ -273,12 +268,7 @@ async fn a_battery_limit_and_an_axle_split_get_one_answer_as_json_and_as_a_fleet
     assert_eq!(pointers(&p), ["/vehicle/specs/front_axle_share"], "{p}");
     let csv = "id,power_kw,wheel_drive,carbody,width_m,height_m,empty_mass_kg,battery_power_kw\n\
                x,300,all,sedan,1.9,1.45,1800,220\n";
-    let r = send(body_request(
-        "/v1/fleet/predictions",
-        "text/csv",
-        csv.into(),
-    ))
-    .await;
+    let r = fleet(csv).await;
     assert_eq!(r.status, 422);
     assert!(String::from_utf8_lossy(&r.body).contains("/lines/2/battery_power_kw"));
 }

@@ -52,15 +52,13 @@ pub struct SpecsInput {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub reduction_ratio: Option<f64>,
-    /// The most an electric car's battery gives its motors, kW, in (0, 2000] (extended physics
-    /// only; default: their rated power, Eq 13.1).
+    /// An electric car's `motor.battery_power_kw` (extended physics only).
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub battery_power_kw: Option<f64>,
-    /// An all-wheel electric car's share of its drive's torque and power on the front axle,
-    /// in [0, 1] (extended physics only; default: one force for the whole car, Eq 13.5).
+    /// An all-wheel electric car's `motor.front_axle_share` (extended physics only).
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
