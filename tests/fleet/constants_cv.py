@@ -3,7 +3,7 @@
 
     python3 tests/fleet/constants_cv.py [BASE_URL] [CSV] [--check]
 
-Each car of the table is run through `POST /v1/trajectories?view=summary` as the fleet
+Each car of the table is run through `POST /v1/trajectories/summary` as the fleet
 endpoint runs it (published specs, gearing, the extended physics, a dry road, 0.1 s steps to
 100 km/h), with the constants of a grid given as the request's own fields: μ (road
 `friction_coefficient`), `h/L` (`physics.cg_height_to_wheelbase`), the shift time of manual
@@ -69,14 +69,22 @@ GRIDS = {
 
 
 # Electric cars (an electric table: vehicles/ev-dev.csv, posted with the published top
-# speed as the limit): (μ, h/L, η, the motors' top speed in rpm that sizes the reduction);
-# the service's defaults first (docs/electric.md).
-EV_DEFAULT = (1.1, 0.25, 0.85, 21000)
+# speed as the limit): (μ, h/L, η, the motors' top speed in rpm that sizes the reduction, the
+# battery's share of the rated power: 1, no battery limit; an all-wheel car's front-axle
+# share: none, one force for the car); the service's defaults first (docs/electric.md).
+EV_DEFAULT = (1.1, 0.25, 0.85, 21000, 1.0, None)
 EV_ETAS = [0.80, 0.825, 0.85, 0.875, 0.90, 0.925, 0.95]
 EV_RPMS = [15000, 16500, 18000, 19500, 21000]
 EV_GRIDS = {
-    "η and the motors' top speed (kept)": [(1.1, 0.25, e, n) for e in EV_ETAS for n in EV_RPMS],
-    "μ, h/L, η": list(itertools.product([1.0, 1.1, 1.2], [0.2, 0.25, 0.3], EV_ETAS, [21000])),
+    "η and the motors' top speed (kept)": [(1.1, 0.25, e, n, 1.0, None) for e in EV_ETAS for n in EV_RPMS],
+    "μ, h/L, η": list(itertools.product([1.0, 1.1, 1.2], [0.2, 0.25, 0.3], EV_ETAS, [21000], [1.0], [None])),
+    # Whether the torque's and the power's regimes want different efficiencies: the reduction's
+    # η high, the battery giving the motors a share of their rated power (Eq 13.1).
+    "the reduction's η and a battery share": list(itertools.product(
+        [1.1], [0.25], [0.90, 0.95], [18000, 21000], [0.85, 0.9, 0.95, 1.0], [None])),
+    # Every all-wheel car split by axle (Eq 13.5) at one front share, with η.
+    "an all-wheel car's axle split, η": list(itertools.product(
+        [1.1], [0.25], [0.825, 0.85, 0.875], [21000], [1.0], [None, 0.3, 0.35, 0.4, 0.5])),
 }
 # The electric goal is not reached: --check holds the out-of-fold 0–100 MAPE under this bound
 # (its figure when the constants were chosen) rather than under 6 %.
@@ -86,8 +94,9 @@ WHEEL_RADIUS_M = 0.34  # docs/electric.md: the dynamic radius when none is publi
 
 def request_electric(r, constants):
     """An electric car as `POST /v1/fleet/predictions` runs it, the reduction by the rule
-    G = (2π·n_max/60)·r/v_max of docs/electric.md with n_max of the grid."""
-    mu, hl, eta, rpm = constants
+    G = (2π·n_max/60)·r/v_max of docs/electric.md with n_max of the grid, a battery limit
+    at a share of the rated power below 1, an all-wheel car's axle split if given."""
+    mu, hl, eta, rpm, battery, split = constants
     limit = float(r["vmax_kmh"])
     g = min(20.0, max(1.0, rpm * 2 * math.pi / 60 * WHEEL_RADIUS_M / (limit / 3.6)))
     specs = {"power_kw": float(r["power_kw"]), "empty_mass_kg": float(r["empty_mass_kg"]),
@@ -96,6 +105,10 @@ def request_electric(r, constants):
              "powertrain": "bev", "motors": int(r["motors"]), "reduction_ratio": g}
     if r["max_torque_nm"]:
         specs["max_torque_nm"] = float(r["max_torque_nm"])
+    if battery < 1:
+        specs["battery_power_kw"] = battery * float(r["power_kw"])
+    if split is not None and r["wheel_drive"] == "front+rear":
+        specs["front_axle_share"] = split
     v = {"specs": specs, "efficiency": eta, "top_speed_limit_kmh": limit,
          "physics": {"variant": "extended", "cg_height_to_wheelbase": hl}}
     if r["drag_coefficient"]:
@@ -147,7 +160,7 @@ def main():
     def run(job):
         r, constants = job
         body = json.dumps(build(r, constants)).encode()
-        req = urllib.request.Request(base + "/v1/trajectories?view=summary", data=body,
+        req = urllib.request.Request(base + "/v1/trajectories/summary", data=body,
                                      headers={"content-type": "application/json"})
         try:
             with urllib.request.urlopen(req, timeout=60) as res:
