@@ -79,7 +79,10 @@
     }
     cars.forEach((c, i) => {
       const y = top + row * i + row / 2;
-      el("text", { x: left - 6, y: y + 4, "text-anchor": "end", "font-size": 11 }, svg).textContent = c.id.slice(0, 26);
+      // A long id cut to fit, the whole of it in the label's title.
+      const label = el("text", { x: left - 6, y: y + 4, "text-anchor": "end", "font-size": 11 }, svg);
+      label.textContent = c.id.length > 26 ? `${c.id.slice(0, 25)}…` : c.id;
+      el("title", {}, label).textContent = c.id;
       if (c.low !== null) el("line", { x1: x(c.low), x2: x(c.high), y1: y, y2: y, stroke: "#1f5fbf", "stroke-width": 2, class: "whisker" }, svg);
       el("circle", { cx: x(c.t), cy: y, r: 4, fill: "#1f5fbf", class: "predicted" }, svg);
       if (c.published !== null) {
