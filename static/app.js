@@ -20,6 +20,15 @@ const PANELS = [
 ];
 
 const $ = (id) => document.getElementById(id);
+
+// A search box narrows a picker to the cars whose name or id holds its every word (any case);
+// the fleet view's picker (fleet.js) too.
+function narrow(box, options) {
+  box.addEventListener("input", () => {
+    const words = box.value.toLowerCase().split(/\s+/).filter(Boolean);
+    for (const o of options()) o.hidden = !words.every((w) => `${o.textContent} ${o.value}`.toLowerCase().includes(w));
+  });
+}
 const catalogue = new Map(); // id -> vehicle detail
 const pinned = []; // { label, traj }
 let shown = null; // { kind: "trajectory"|"comparison", label, data, scenario }
@@ -442,13 +451,7 @@ async function init() {
     o.textContent = `${v.name} (${v.power_kw.toFixed(0)} kW, ${v.mass_kg.toFixed(0)} kg${published})`;
     optgroups.get(v.physics === "paper" ? "paper" : v.powertrain).append(o);
   }
-  // The search box narrows the picker to the cars whose every word it holds.
-  $("vehicle-search").addEventListener("input", () => {
-    const words = $("vehicle-search").value.toLowerCase().split(/\s+/).filter(Boolean);
-    for (const o of $("vehicle").querySelectorAll("optgroup option")) {
-      o.hidden = !words.every((w) => `${o.textContent} ${o.value}`.toLowerCase().includes(w));
-    }
-  });
+  narrow($("vehicle-search"), () => $("vehicle").querySelectorAll("optgroup option"));
   const q = new URLSearchParams(location.search);
   $("vehicle").value = q.get("vehicle") ?? "dodge-intrepid-1995";
   await fillVehicle($("vehicle").value);

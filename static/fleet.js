@@ -187,6 +187,7 @@
     if (f) $("fleet-csv").value = await f.text();
   });
   $("fleet-run").addEventListener("click", run);
+  narrow($("fleet-search"), () => $("fleet-pick").options);
   fetch("/v1/vehicles").then((r) => r.json()).then((list) => {
     window.__catalogue = new Map(list.vehicles.map((v) => [v.id, v]));
     for (const v of list.vehicles.filter((v) => v.physics === "extended")) {

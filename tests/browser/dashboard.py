@@ -318,6 +318,10 @@ try:
     wait(d, "window.__fleet.drawn >= 2", 30)
     picked = d.execute_script("return window.__fleet.cars.map(c => c.low !== null && c.published !== null)")
     check("fleet view: three catalogue cars, each with its interval and published time", picked == [True] * 3, picked)
+    d.find_element(By.ID, "fleet-search").send_keys("IONIQ hyundai")
+    found = d.execute_script("return [...document.querySelectorAll('#fleet-pick option')].filter(o => !o.hidden).map(o => o.value)")
+    check("the fleet view's search narrows its picker to the four Hyundai IONIQs",
+          len(found) == 4 and all(v.startswith("hyundai-ioniq-") for v in found), found)
     shot(d, "fleet-catalogue")
 
     # A 390 px phone: the answer before the inputs, which fold away (and open by keyboard).
@@ -329,12 +333,17 @@ try:
               open: document.getElementById('inputs').open}""")
     check("phone: the summary and charts come before the inputs, folded",
           layout["summary"] < 400 and layout["chart"] < layout["form"] and not layout["open"], layout)
+    wide = "return [document.documentElement.scrollWidth, window.innerWidth]"
+    check("phone: the page fits the screen's width (no sideways scroll)",
+          d.execute_script(wide)[0] <= d.execute_script(wide)[1], d.execute_script(wide))
     shot(d, "phone-first-load")
     d.get(BASE + "/?view=fleet")
     wait(d, "document.querySelectorAll('#fleet-pick option').length > 100")
     d.execute_script("document.getElementById('fleet-csv').value = arguments[0]", fleet_csv)
     d.find_element(By.ID, "fleet-run").click()
     wait(d, "(window.__fleet?.drawn ?? 0) >= 1", 30)
+    check("phone: the fleet view fits the screen's width (its charts and table scroll in their own box)",
+          d.execute_script(wide)[0] <= d.execute_script(wide)[1], d.execute_script(wide))
     shot(d, "phone-fleet")
     d.get(BASE + "/")
     wait(d, "window.__charts.drawn >= 1 && window.__charts.view === 'trajectory'")
