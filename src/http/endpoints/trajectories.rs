@@ -125,16 +125,19 @@ pub(crate) fn summary_query(query: &str) -> Option<(Vec<f64>, Option<u8>)> {
     if q.view != Some(View::Summary) {
         return None;
     }
-    let speeds = speeds_of(q.speeds_kmh.as_deref()).ok()?;
-    Some((speeds, check_decimals(q.decimals).ok()?))
+    checked(q.speeds_kmh.as_deref(), q.decimals)
 }
 
 /// The speeds and decimals of a `POST /v1/trajectories/summary` query (none: no query),
 /// checked as the endpoint checks them; none for a bad one.
 pub(crate) fn summary_operation_query(query: Option<&str>) -> Option<(Vec<f64>, Option<u8>)> {
     let q: SummaryQuery = parse_query(query.unwrap_or("")).ok()?;
-    let speeds = speeds_of(q.speeds_kmh.as_deref()).ok()?;
-    Some((speeds, check_decimals(q.decimals).ok()?))
+    checked(q.speeds_kmh.as_deref(), q.decimals)
+}
+
+/// A summary's speeds and decimals as its endpoint checks them; none if either is refused.
+fn checked(speeds_kmh: Option<&str>, decimals: Option<u8>) -> Option<(Vec<f64>, Option<u8>)> {
+    Some((speeds_of(speeds_kmh).ok()?, check_decimals(decimals).ok()?))
 }
 
 /// Its path (as the operation's below; a batch reaches its code through it).

@@ -200,15 +200,26 @@ fn split_accel(
             (a, tyres) = (root, at_tyres);
         }
     }
-    let force_at = |phi_f: f64| front.min(mu_w * phi_f) + rear.min(mu_w * (1.0 - phi_f));
     let phi_f = phi0 - hl * a / G_MPS2;
     if (0.0..=1.0).contains(&phi_f) {
         (a, dm * a + r_n, tyres)
     } else {
-        let phi_f = phi_f.clamp(0.0, 1.0);
-        let f = force_at(phi_f);
+        let f = axle_forces_n((front, rear), mu_w, phi_f.clamp(0.0, 1.0));
         ((f - r_n) / dm, f, f < front + rear)
     }
+}
+
+/// Eq 13.5's force at given loads, N: each axle's motor force at most its tyres',
+/// `min(front, μ·g·M·φ_f) + min(rear, μ·g·M·(1 − φ_f))` (`mu_w` = μ·g·M).
+#[inline]
+fn axle_forces_n((front, rear): (f64, f64), mu_w: f64, phi_f: f64) -> f64 {
+    front.min(mu_w * phi_f) + rear.min(mu_w * (1.0 - phi_f))
+}
+
+/// The two axles' shares of the drive's force `fe` (Eq 13.5), front first.
+#[inline]
+fn axles(share: f64, fe: f64) -> (f64, f64) {
+    (share * fe, (1.0 - share) * fe)
 }
 
 /// The traction of a vehicle with an extension at `speed_mps` on `grade`, in the state's
@@ -233,34 +244,35 @@ pub fn traction(
     let m = vehicle.spec().mass_kg;
     let delta = ext.mass_factor(state.gear());
     let (af, ff) = friction_accel(vehicle, road, ext, delta, grade, r_n);
-    let (tractive_n, limit, accel) =
-        match engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n) {
-            None => (0.0, Limit::Shift, -r_n / (delta * m)),
-            Some(fe) if ext.axle_split().is_some() => {
-                let share = ext.axle_split().unwrap_or_default();
-                let axles = (share * fe, (1.0 - share) * fe);
-                let (a, f, tyres) = split_accel(vehicle, road, ext, axles, delta, grade, r_n);
-                let limit = match (tyres, ext.holds_limit(speed_mps)) {
-                    (true, _) => Limit::Friction,
-                    (false, true) => Limit::SpeedLimit,
-                    (false, false) => Limit::Power,
-                };
-                (f, limit, a)
-            }
-            Some(fe) => {
-                let ae = (fe - r_n) / (delta * m);
-                if ae < af {
-                    let limit = if ext.holds_limit(speed_mps) {
-                        Limit::SpeedLimit
-                    } else {
-                        Limit::Power
-                    };
-                    (fe, limit, ae)
+    let (tractive_n, limit, accel) = match (
+        engine_force_n(vehicle, ext, state, shifting, speed_mps, r_n),
+        ext.axle_split(),
+    ) {
+        (None, _) => (0.0, Limit::Shift, -r_n / (delta * m)),
+        (Some(fe), Some(share)) => {
+            let split = axles(share, fe);
+            let (a, f, tyres) = split_accel(vehicle, road, ext, split, delta, grade, r_n);
+            let limit = match (tyres, ext.holds_limit(speed_mps)) {
+                (true, _) => Limit::Friction,
+                (false, true) => Limit::SpeedLimit,
+                (false, false) => Limit::Power,
+            };
+            (f, limit, a)
+        }
+        (Some(fe), None) => {
+            let ae = (fe - r_n) / (delta * m);
+            if ae < af {
+                let limit = if ext.holds_limit(speed_mps) {
+                    Limit::SpeedLimit
                 } else {
-                    (ff, Limit::Friction, af)
-                }
+                    Limit::Power
+                };
+                (fe, limit, ae)
+            } else {
+                (ff, Limit::Friction, af)
             }
-        };
+        }
+    };
     Traction {
         forces: Forces {
             tractive_n,
@@ -311,9 +323,7 @@ fn steady_net_n(
         // Eq 13.5 at no acceleration: each axle's share at most its own tyres'.
         let mu_w = road.spec().friction_coefficient * G_MPS2 * spec.mass_kg;
         let phi_f = (FRONT_AXLE_LOAD - ext.cg_height_to_wheelbase() * grade).clamp(0.0, 1.0);
-        return (share * engine).min(mu_w * phi_f)
-            + ((1.0 - share) * engine).min(mu_w * (1.0 - phi_f))
-            - r_n;
+        return axle_forces_n(axles(share, engine), mu_w, phi_f) - r_n;
     }
     engine.min(friction) - r_n
 }
