@@ -154,37 +154,28 @@ pub fn parse_row(
             None
         }
     });
-    // What only an electric drive has, and what it has not.
-    for (given, column, rule) in [
-        (
-            motors.is_some() && !bev,
-            "motors",
-            "is an electric car's: give powertrain bev",
-        ),
-        (
-            reduction_ratio.is_some() && !bev,
-            "reduction_ratio",
-            "is an electric car's: give powertrain bev",
-        ),
-        (
-            battery_power_kw.is_some() && !bev,
-            "battery_power_kw",
-            "is an electric car's: give powertrain bev",
-        ),
-        (
-            front_axle_share.is_some() && !bev,
-            "front_axle_share",
-            "is an electric car's: give powertrain bev",
-        ),
-        (
-            ratios.is_some() && bev,
+    // What only an electric drive has (the model's list, in its order), and what it has not.
+    let electric_only = [
+        motors.is_some(),
+        reduction_ratio.is_some(),
+        battery_power_kw.is_some(),
+        front_axle_share.is_some(),
+    ];
+    if !bev {
+        for (b, _) in rules::ELECTRIC_ONLY
+            .iter()
+            .zip(electric_only)
+            .filter(|&(_, g)| g)
+        {
+            e.push(BadCell::at(line, b.name, rules::ELECTRIC_ONLY_RULE));
+        }
+    }
+    if ratios.is_some() && bev {
+        e.push(BadCell::at(
+            line,
             "gear_ratios",
             "an electric car has one reduction: give reduction_ratio",
-        ),
-    ] {
-        if given {
-            e.push(BadCell::at(line, column, rule));
-        }
+        ));
     }
     let gear_ratios = ratios.and_then(|s| cell(e, line, "gear_ratios", vocabulary::gear_ratios(s)));
     if !errors.is_empty() {

@@ -296,3 +296,47 @@ async fn the_get_forms_take_the_makers_limit() {
     let p = r.problem(422, "invalid-input");
     assert_eq!(pointers(&p), ["/top_speed_limit_kmh"], "{p}");
 }
+
+#[tokio::test]
+async fn a_combustion_cars_specs_refuse_an_electric_drives_figures_as_its_fleet_row_does() {
+    // Once read as JSON and not at all (the fleet row refused them): now one verdict, named.
+    for (field, x) in [
+        ("motors", 2.0),
+        ("reduction_ratio", 9.0),
+        ("battery_power_kw", 200.0),
+        ("front_axle_share", 0.4),
+    ] {
+        let mut specs = json!({"power_kw": 150, "empty_mass_kg": 1500, "body": "sedan",
+            "width_m": 1.8, "height_m": 1.45, "driven_wheels": "all"});
+        specs[field] = json!(x);
+        let r = post(
+            "/v1/trajectories/summary",
+            &json!({"vehicle": {"specs": specs, "physics": {"variant": "extended"}}}),
+        )
+        .await;
+        let p = r.problem(422, "invalid-input");
+        assert_eq!(pointers(&p), [format!("/vehicle/specs/{field}")], "{p}");
+        let csv = format!(
+            "id,power_kw,empty_mass_kg,carbody,width_m,height_m,wheel_drive,{field}\na,150,1500,sedan,1.8,1.45,all,{x}\n"
+        );
+        let q = fleet(&csv).await.problem(422, "invalid-input");
+        assert_eq!(pointers(&q), [format!("/lines/2/{field}")], "{q}");
+        // The same rule (a table's detail leads with its line and column).
+        let rule = p["errors"][0]["detail"].as_str().unwrap();
+        assert_eq!(rule, "is an electric car's: give powertrain bev");
+        assert!(
+            q["errors"][0]["detail"].as_str().unwrap().ends_with(rule),
+            "{q}"
+        );
+    }
+    // A combustion engine's torque belongs to its gearing in JSON: not left unread in specs.
+    let r = post(
+        "/v1/trajectories/summary",
+        &json!({"vehicle": {"specs": {"power_kw": 150, "empty_mass_kg": 1500, "body": "sedan",
+            "width_m": 1.8, "height_m": 1.45, "driven_wheels": "all", "max_torque_nm": 300},
+            "physics": {"variant": "extended"}}}),
+    )
+    .await;
+    let p = r.problem(422, "invalid-input");
+    assert_eq!(pointers(&p), ["/vehicle/specs/max_torque_nm"], "{p}");
+}

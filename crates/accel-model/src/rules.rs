@@ -334,6 +334,12 @@ pub const ELECTRIC_SPECS: [Bound; 5] = [
     FRONT_AXLE_SHARE,
 ];
 
+/// Those of [`ELECTRIC_SPECS`] that only an electric drive has (a combustion car's published
+/// torque is its engine's): refused beside any other powertrain, with [`ELECTRIC_ONLY_RULE`].
+pub const ELECTRIC_ONLY: [Bound; 4] = [MOTORS, REDUCTION_RATIO, BATTERY_POWER_KW, FRONT_AXLE_SHARE];
+/// Why an electric drive's own figure is refused on a combustion car.
+pub const ELECTRIC_ONLY_RULE: &str = "is an electric car's: give powertrain bev";
+
 /// Every bound of the table, for the forms that walk it.
 pub const ALL: &[Bound] = &[
     POWER_KW,

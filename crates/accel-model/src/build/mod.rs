@@ -96,7 +96,8 @@ impl VehicleInputs<'_> {
     }
 
     /// What can be refused before the vehicle's base is known: the driven wheels given twice,
-    /// and under the paper's physics every input only the extended physics reads.
+    /// under the paper's physics every input only the extended physics reads, and under the
+    /// extended physics an electric drive's figures in the specs of a car that is not electric.
     ///
     /// # Errors
     /// Each refused input.
@@ -109,7 +110,7 @@ impl VehicleInputs<'_> {
             )]);
         }
         if self.physics() == Physics::Extended {
-            return Ok(());
+            return self.check_powertrain();
         }
         let rule =
             "is only read by the extended physics: add \"physics\": {\"variant\": \"extended\"}";
@@ -149,6 +150,40 @@ impl VehicleInputs<'_> {
             .filter(|&(_, given)| given)
             .map(|((owner, name), _)| ModelError::invalid(format!("{owner}{name}"), rule))
             .collect();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
+    }
+
+    /// The specs of a car that is not electric refuse what only an electric drive has, as a
+    /// fleet row does, and a torque (a combustion engine's is `gearing.max_torque_nm`):
+    /// nothing given is left unread.
+    fn check_powertrain(&self) -> Result<(), Vec<ModelError>> {
+        let Some(s) = self.specs.filter(|s| s.powertrain != Some(Powertrain::Bev)) else {
+            return Ok(());
+        };
+        let given = [
+            s.motors.is_some(),
+            s.reduction_ratio.is_some(),
+            s.battery_power_kw.is_some(),
+            s.front_axle_share.is_some(),
+        ];
+        let mut errors: Vec<ModelError> = rules::ELECTRIC_ONLY
+            .iter()
+            .zip(given)
+            .filter(|&(_, given)| given)
+            .map(|(b, _)| {
+                ModelError::invalid(format!("specs/{}", b.name), rules::ELECTRIC_ONLY_RULE)
+            })
+            .collect();
+        if s.max_torque_nm.is_some() {
+            errors.push(ModelError::invalid(
+                "specs/max_torque_nm",
+                "is an electric car's system torque: give powertrain bev (a combustion engine's is gearing.max_torque_nm)",
+            ));
+        }
         if errors.is_empty() {
             Ok(())
         } else {
