@@ -9,6 +9,10 @@ use clap::{Parser, ValueEnum};
 use crate::http::Settings;
 use crate::server::ConnectionLimits;
 
+/// Most integration steps of one run by default: the service's `--max-steps`, and the Python
+/// package's for every prediction.
+pub const DEFAULT_MAX_STEPS: usize = 100_000;
+
 /// Log line format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LogFormat {
@@ -46,7 +50,7 @@ pub struct Config {
     #[arg(long, env = "ACCEL_CONCURRENCY_LIMIT", default_value_t = 512)]
     pub concurrency_limit: usize,
     /// Most integration steps of one run (more: 422 `too-many-steps`).
-    #[arg(long, env = "ACCEL_MAX_STEPS", default_value_t = 100_000)]
+    #[arg(long, env = "ACCEL_MAX_STEPS", default_value_t = DEFAULT_MAX_STEPS)]
     pub max_steps: usize,
     /// Origins allowed by CORS, comma-separated (`*` for any; default none).
     #[arg(long, env = "ACCEL_CORS_ORIGINS", value_delimiter = ',')]

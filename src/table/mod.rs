@@ -10,7 +10,24 @@ mod row;
 pub use answer::{header, lines, Cells, PredictionRow};
 pub use row::{parse_row, FleetRow, COLUMNS, RPM_AT_PMAX, R_DYN_MM};
 
+use accel_model::dynamics::grade::GradeProfile;
+use accel_model::dynamics::road::{Road, RoadSpec, Surface};
+use accel_model::specs::{default_surface, Physics};
 use bytes::{Buf, Bytes};
+
+/// The road a fleet table is predicted on: flat, with the friction of `surface` (by default
+/// the physics' own, [`default_surface`]). `POST /v1/fleet/predictions` and the Python
+/// package's `predict` both take it from here.
+///
+/// # Errors
+/// None for a surface's friction (each is in range); the model's error otherwise.
+pub fn road(physics: Physics, surface: Option<Surface>) -> Result<Road, accel_model::ModelError> {
+    let surface = surface.unwrap_or(default_surface(physics));
+    Road::new(RoadSpec {
+        friction_coefficient: surface.friction_coefficient(),
+        ..RoadSpec::with_grade(GradeProfile::flat())
+    })
+}
 
 /// A cell, a row or the table refused: where, and the rule, for people.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -9,7 +9,7 @@ use std::sync::{Arc, LazyLock};
 
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array};
 use arrow_ipc::writer::StreamWriter;
-use arrow_schema::{DataType, Field, Fields, Schema};
+use arrow_schema::{DataType, Field, Fields, Schema, SchemaRef};
 
 use super::ipc::{schema_message, BatchWriter, Shape};
 use super::trajectory::summary;
@@ -221,9 +221,12 @@ impl TableStream {
     /// # Errors
     /// 500 if Arrow refuses the batch (columns of other kinds or lengths: a bug).
     pub fn batch(&mut self, columns: Vec<Column<'_>>) -> Result<Vec<u8>, ApiError> {
-        let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::into_array).collect();
-        let bytes: usize = arrays.iter().map(|a| a.get_array_memory_size()).sum();
-        let batch = RecordBatch::try_new(self.schema.clone(), arrays).map_err(internal)?;
+        let batch = record_batch(&self.schema, columns)?;
+        let bytes: usize = batch
+            .columns()
+            .iter()
+            .map(|a| a.get_array_memory_size())
+            .sum();
         // Room for the batch at once (no regrowth while it is written).
         self.writer.get_mut().reserve(bytes + 512);
         self.writer.write(&batch).map_err(internal)?;
@@ -238,6 +241,26 @@ impl TableStream {
         self.writer.finish().map_err(internal)?;
         Ok(std::mem::take(self.writer.get_mut()))
     }
+}
+
+/// The record batch of `columns` (of one length) on `schema`, as [`TableStream`] writes it.
+///
+/// # Errors
+/// 500 if Arrow refuses the batch (columns of other kinds or lengths than the schema's: a
+/// bug).
+pub fn record_batch(schema: &SchemaRef, columns: Vec<Column<'_>>) -> Result<RecordBatch, ApiError> {
+    let arrays: Vec<ArrayRef> = columns.into_iter().map(Column::into_array).collect();
+    RecordBatch::try_new(schema.clone(), arrays).map_err(internal)
+}
+
+/// The schema of a fleet table's answer ([`fleet_columns`]), as the Arrow stream of
+/// `POST /v1/fleet/predictions` has it.
+pub fn fleet_schema() -> SchemaRef {
+    static SCHEMA: LazyLock<SchemaRef> = LazyLock::new(|| {
+        let (fields, units) = fields_of(&fleet_columns(&[]));
+        Arc::new(schema_of(fields, units, Vec::new()))
+    });
+    SCHEMA.clone()
 }
 
 /// The IPC stream of one record batch of `columns` (of one length), as [`TableStream`] writes

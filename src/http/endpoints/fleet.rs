@@ -23,9 +23,8 @@ use crate::http::extract::{read_body, BodyPolicy};
 use crate::http::media::{Format, ARROW_STREAM};
 use crate::http::state::AppState;
 use crate::table::{self, not_csv, parse_row, read_header, BadCells, PredictionRow};
-use accel_model::dynamics::grade::GradeProfile;
-use accel_model::dynamics::road::{Road, RoadSpec, Surface};
-use accel_model::specs::{default_surface, Physics};
+use accel_model::dynamics::road::Surface;
+use accel_model::specs::Physics;
 
 /// Rows computed per chunk of the answer.
 const CHUNK_ROWS: usize = 256;
@@ -79,12 +78,8 @@ async fn post_fleet_predictions(
     // The table's bytes stay held against the memory budget until its answer has gone.
     let (body, held) = read_body(req, policy).await?;
     let physics = query.physics.unwrap_or(Physics::Extended);
-    let surface = query.surface.unwrap_or(default_surface(physics));
-    let road = Road::new(RoadSpec {
-        friction_coefficient: surface.friction_coefficient(),
-        ..RoadSpec::with_grade(GradeProfile::flat())
-    })
-    .map_err(|e| ApiError::Internal(e.to_string()))?;
+    let road =
+        table::road(physics, query.surface).map_err(|e| ApiError::Internal(e.to_string()))?;
     // Pass 1, off the async workers: check every row, keep nothing but the verdict.
     let max_rows = settings.fleet_max_rows;
     let checked = {

@@ -10,6 +10,7 @@ use crate::http::cache::{cached_request, Hand};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::catalogue::Catalogue;
 use crate::http::encode::trajectory::{summary_from, TrajectoryResponse, TrajectorySummary};
 use crate::http::encode::{arrow, csv, json};
 use crate::http::error::{invalid, ApiError};
@@ -18,10 +19,10 @@ use crate::http::media::{to_json, Format, APPLICATION_JSON, ARROW_STREAM, TEXT_C
 use crate::http::output::{check_decimals, round, OutputQuery, SummaryQuery, View};
 use crate::http::responses::VehicleRef;
 use crate::http::responses::{BodyErrors, QueryErrors};
-use crate::http::scenario::Resolved;
+use crate::http::scenario::{Limits, Resolved};
 use crate::http::scenario::{QueryPointers, ScenarioQuery, ScenarioRequest};
 use crate::http::state::AppState;
-use accel_model::dynamics::{simulate, simulate_summary, Summary};
+use accel_model::dynamics::{simulate, simulate_summary, Run, Summary};
 use accel_model::intervals::{self, Intervals};
 use accel_model::units::{kmh_to_mps, mps_to_kmh};
 
@@ -50,9 +51,7 @@ async fn answer(
             if let Some(speeds) = &summary_of {
                 return summary_answer(state, req, speeds, decimals);
             }
-            let resolved = req.resolve(&state.catalogue, state.limits(), "")?;
-            let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
-            let within = intervals_of(&resolved, &run.summary);
+            let (resolved, run, within) = resolved_run(&state.catalogue, state.limits(), req)?;
             Ok(match format {
                 Format::Json => (
                     json::json_body(&VehicleRef::from(&resolved), &run, decimals, within)?,
@@ -71,6 +70,34 @@ async fn answer(
         })
     })
     .await
+}
+
+/// A scenario resolved against `catalogue`, its run and the run's 80 % intervals.
+fn resolved_run(
+    catalogue: &Catalogue,
+    limits: Limits,
+    req: &ScenarioRequest,
+) -> Result<(Resolved, Run, Option<Intervals>), ApiError> {
+    let resolved = req.resolve(catalogue, limits, "")?;
+    let run = simulate(&resolved.scenario).map_err(|e| ApiError::from_model_at("", e))?;
+    let within = intervals_of(&resolved, &run.summary);
+    Ok((resolved, run, within))
+}
+
+/// The Arrow IPC stream of a scenario's run, the very bytes `POST /v1/trajectories` answers
+/// with `Accept: application/vnd.apache.arrow.stream` (the Python package reads them).
+///
+/// # Errors
+/// As the endpoint: a bad `decimals`, a scenario that does not resolve or run.
+pub fn arrow_run(
+    catalogue: &Catalogue,
+    limits: Limits,
+    req: &ScenarioRequest,
+    decimals: Option<u8>,
+) -> Result<Vec<u8>, ApiError> {
+    let decimals = check_decimals(decimals)?;
+    let (resolved, run, within) = resolved_run(catalogue, limits, req)?;
+    arrow::arrow_body(&VehicleRef::from(&resolved), &run, decimals, within)
 }
 
 /// The body of `view=summary`: the run without columns, its summary and the first time at

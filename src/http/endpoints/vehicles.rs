@@ -154,7 +154,8 @@ pub struct VehicleDetail {
     pub listed: Listed,
 }
 
-fn summary(e: &Entry) -> VehicleSummary {
+/// The list's line of a catalogue vehicle (also the Python package's `catalogue()` row).
+pub fn summary(e: &Entry) -> VehicleSummary {
     VehicleSummary {
         id: e.file.id.clone(),
         name: e.file.name.clone(),
