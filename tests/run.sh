@@ -8,8 +8,8 @@
 #   quick     the import graph, cargo test (unit, property, integration through app(), the
 #             OpenAPI drift test, doc tests, the graceful-shutdown test), the crate's docs, and
 #             against the release binary the curl suite and every example of README.md and docs/
-#   contract  the OpenAPI linters, Schemathesis, hostile clients, send-then-read clients, the
-#             memory budget
+#   contract  the OpenAPI linters, Schemathesis, hostile clients, a full disk and exhausted
+#             descriptors, send-then-read clients, the memory budget
 #   load      the curl load mode (unpaced, ramped, timed) and its checks on planted faults
 #   fleet     the development tables' error figures, intervals and constants (tests/fleet/)
 #   clients   the generated Python and TypeScript clients
@@ -110,6 +110,11 @@ tier_contract() {
   bash tests/contract/schemathesis.sh "$BASE"
   # Slow and hostile clients: header, body and idle timeouts, head and body limits, ids.
   python3 tests/reliability/hostile.py "$BASE"
+  # Below HTTP, on servers of their own: a 100 000-item batch sent before it is read with
+  # TMPDIR on a 2 MiB tmpfs (mounted as root; skipped, saying so, without the right), every
+  # answer in order, and refused before its answer starts where no memory can hold it
+  # either; 400 idle connections under ulimit -n 256.
+  python3 tests/reliability/below_http.py target/release/accel-profiles
   # Clients that send all before they read (urllib, requests): a 100 000-item batch and a
   # 150 000-row fleet table, every answer read (requests in the generated client's venv).
   [ -x target/venv-python/bin/python ] || bash tests/python.sh "$BASE"

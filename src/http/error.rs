@@ -167,6 +167,11 @@ pub enum ApiError {
         /// The whole budget.
         budget: usize,
     },
+    /// A batch's answer found no room (the spool's file full or failing, the memory budget
+    /// in use) while its client was still sending: refused before the answer starts (503,
+    /// `memory-busy`, with `Retry-After`).
+    #[error("the batch's answer has no room")]
+    SpoolFull,
     /// The client went away before the answer was ready and the computation stopped (499,
     /// nginx's "client closed request": logged, never received).
     #[error("cancelled")]
@@ -341,6 +346,13 @@ impl ApiError {
                 format!("the {bytes} bytes this request holds do not fit in the memory budget ({budget} bytes, --memory-budget-bytes) while other requests hold it; retry after the delay given"),
                 vec![],
             ),
+            Self::SpoolFull => (
+                503,
+                "memory-busy",
+                "Memory budget in use",
+                "the batch's answer found no room while its body was still coming: the spool's file (in TMPDIR) is full or at --batch-spool-bytes, and the memory budget is in use; retry after the delay given, or send the batch in parts".into(),
+                vec![],
+            ),
             Self::Cancelled => (
                 499,
                 "cancelled",
@@ -383,7 +395,7 @@ impl IntoResponse for ApiError {
             .into_response();
         if matches!(
             self,
-            Self::Overloaded | Self::Timeout | Self::MemoryBusy { .. }
+            Self::Overloaded | Self::Timeout | Self::MemoryBusy { .. } | Self::SpoolFull
         ) {
             res.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));

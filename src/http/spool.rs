@@ -4,38 +4,68 @@
 //! it reads (Python's `urllib` and `requests`, most simple clients) therefore gets every
 //! answer: while it is still sending, the pieces wait here.
 //!
-//! The pieces wait in memory up to a small bound (held against the memory budget), then in
-//! an unnamed temporary file (in `TMPDIR`) up to `file_limit` bytes; past that the task waits
-//! for the client to read (the stream's backpressure, as before). Order is kept: a piece goes
-//! to memory only while the file holds nothing unread, and the reader takes memory first.
-//! The file is written and read in pieces of at most a chunk's answer (tens of kB, to the page
-//! cache), inline: too short to hand to the blocking pool.
+//! The pieces wait in memory up to a small bound, then in an unnamed temporary file (in
+//! `TMPDIR`) up to `file_limit` bytes; where the file cannot be made or written (a full
+//! disk), in memory held against the memory budget. Order is kept: the pieces wait in one
+//! queue, each in memory or as a stretch of the file, and the reader takes them in turn.
+//!
+//! The answer's head waits too ([`Spooled::ready`]): it goes out once the request's body is
+//! all read (from then on the client reads, so the writer may wait for it), or as a refusal
+//! (503, `Retry-After`) if a piece finds no room before that: such a client would never read
+//! while it sends, and an answer begun could only be cut off. The file is written and read
+//! in pieces of at most a chunk's answer (tens of kB, to the page cache), inline: too short
+//! to hand to the blocking pool.
 
 use std::collections::VecDeque;
 use std::fs::File;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use bytes::Bytes;
 use futures_util::stream::{self, Stream, StreamExt};
-use tokio::sync::Notify;
+use tokio::sync::{watch, Notify};
 
-use crate::http::budget::Held;
+use crate::http::budget::{Budget, Held};
 
 /// Most bytes read from the file at once.
 const READ_PIECE: usize = 256 * 1024;
 
+/// A piece waiting: in memory (within the spool's bound, or with what it holds of the
+/// budget) or a stretch of the file.
+enum Waiting {
+    Memory(Bytes, Option<Held>),
+    File { at: u64, len: u64 },
+}
+
 #[derive(Default)]
 struct State {
-    memory: VecDeque<Bytes>,
+    queue: VecDeque<Waiting>,
+    /// Bytes in memory within the spool's own bound (not counting those held of the budget).
     memory_bytes: usize,
     file: Option<File>,
-    /// Bytes written to the file, and read from it.
-    written: u64,
-    read: u64,
+    /// The file's written end, and the bytes of it not yet read.
+    file_end: u64,
+    file_unread: u64,
+    /// The file could not be made or written: memory (against the budget) until it drains.
+    file_failed: bool,
     /// The writer has put its last piece.
     done: bool,
     /// The reader is gone (the client went away): the writer stops.
     gone: bool,
+}
+
+/// Where the answer's head stands.
+///
+/// `Refuse` is decided once the request's body is read to its end (its items dropped).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Head {
+    /// The request's body is still coming, and every piece so far found room.
+    Waiting,
+    /// The body is all read: the answer may start.
+    Go,
+    /// A piece found no room in memory, the file or the budget while the body was still
+    /// coming: the answer must be refused before it starts.
+    Refuse,
 }
 
 struct Shared {
@@ -44,6 +74,10 @@ struct Shared {
     put: Notify,
     /// A piece was taken (or the reader left): the writer may go on.
     taken: Notify,
+    /// The head's verdict, decided once.
+    head: watch::Sender<Head>,
+    /// No room was found before the body's end: the body is read to its end and dropped.
+    refused: AtomicBool,
 }
 
 impl Shared {
@@ -51,6 +85,17 @@ impl Shared {
         self.state
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// Decides the head (the first verdict stands).
+    fn decide(&self, head: Head) {
+        self.head.send_if_modified(|h| {
+            let first = *h == Head::Waiting;
+            if first {
+                *h = head;
+            }
+            first
+        });
     }
 }
 
@@ -64,31 +109,78 @@ impl Drop for Reader {
     }
 }
 
-/// Drives `pieces` on a task of its own and answers them, in order, as a stream: up to
-/// `memory_limit` bytes wait in memory (`held` against the budget, given back at the end),
-/// then up to `file_limit` bytes in a temporary file. Dropping the stream stops the task
-/// (and so `pieces`) at its next piece.
+/// Where the spool may keep pieces: its own memory bound, the file's bound, and the budget
+/// for memory past them when the file fails.
+#[derive(Clone)]
+pub struct Room {
+    /// Bytes kept in memory (already held against the budget by the caller).
+    pub memory: usize,
+    /// Bytes kept in the temporary file.
+    pub file: u64,
+    /// The budget the memory past those is held against, piece by piece.
+    pub budget: Option<Arc<Budget>>,
+    /// Makes the file (`tempfile::tempfile`: unnamed, in `TMPDIR`).
+    pub make_file: fn() -> std::io::Result<File>,
+}
+
+/// A spooled answer: its body, and the verdict on its head.
+pub struct Spooled<B> {
+    /// The answer's pieces, in order.
+    pub body: B,
+    /// Resolves to [`Head::Go`] or [`Head::Refuse`].
+    pub ready: watch::Receiver<Head>,
+}
+
+/// The end of a request's body, to tell the spool: the answer's head may go once the body is
+/// all read.
+#[derive(Clone)]
+pub struct BodyRead(Arc<Shared>, Arc<AtomicBool>);
+
+impl BodyRead {
+    /// The body is all read.
+    pub fn done(&self) {
+        if !self.1.swap(true, Ordering::Relaxed) && !self.refused() {
+            self.0.decide(Head::Go);
+        }
+    }
+
+    /// Whether the answer is refused: the body's items are then read and dropped, so that a
+    /// client that sends all before it reads receives the refusal.
+    pub fn refused(&self) -> bool {
+        self.0.refused.load(Ordering::Relaxed)
+    }
+}
+
+/// Drives `pieces` on a task of its own and answers them, in order, as a stream, keeping
+/// what the client has not read yet where `room` allows (`held` against the budget, given
+/// back at the end); `pieces` is made with the [`BodyRead`] it is given, which it tells
+/// when the request's body is all read. Dropping the stream stops the task (and so `pieces`)
+/// at its next piece.
 pub fn spool<S>(
-    pieces: S,
-    memory_limit: usize,
-    file_limit: u64,
+    pieces: impl FnOnce(BodyRead) -> S,
+    room: Room,
     held: Held,
-) -> impl Stream<Item = Result<Bytes, std::io::Error>> + Send + 'static
+) -> Spooled<impl Stream<Item = Result<Bytes, std::io::Error>> + Send + 'static>
 where
     S: Stream<Item = Bytes> + Send + 'static,
 {
+    let (head, ready) = watch::channel(Head::Waiting);
     let shared = Arc::new(Shared {
         state: Mutex::new(State::default()),
         put: Notify::new(),
         taken: Notify::new(),
+        head,
+        refused: AtomicBool::new(false),
     });
-    tokio::spawn(write(pieces, Arc::clone(&shared), memory_limit, file_limit));
+    let pieces = pieces(BodyRead(Arc::clone(&shared), Arc::default()));
+    tokio::spawn(write(pieces, Arc::clone(&shared), room));
     let reader = Reader(shared);
     // Fused: hyper may poll a body once more after its end.
-    stream::unfold((reader, held), |(reader, held)| async move {
+    let body = stream::unfold((reader, held), |(reader, held)| async move {
         read(&reader.0).await.map(|piece| (piece, (reader, held)))
     })
-    .fuse()
+    .fuse();
+    Spooled { body, ready }
 }
 
 /// What became of a piece.
@@ -99,43 +191,59 @@ enum Put {
     Wait,
 }
 
-/// Puts `piece` in memory (while the file holds nothing unread and it fits, or memory is
-/// empty) or at the file's end (within `file_limit`, or alone however large).
-fn put_piece(st: &mut State, piece: &Bytes, memory_limit: usize, file_limit: u64) -> Put {
+/// Puts `piece` at the queue's end: in memory (within the spool's bound, or alone however
+/// large), in the file (within its bound), or, with the file failed, in memory held against
+/// the budget.
+fn put_piece(st: &mut State, piece: &Bytes, room: &Room) -> Put {
     use std::os::unix::fs::FileExt;
-    let unread = st.written - st.read;
-    if unread == 0 && (st.memory_bytes + piece.len() <= memory_limit || st.memory.is_empty()) {
-        st.memory_bytes += piece.len();
-        st.memory.push_back(piece.clone());
+    let len = piece.len();
+    if st.memory_bytes + len <= room.memory || st.queue.is_empty() {
+        st.memory_bytes += len;
+        st.queue.push_back(Waiting::Memory(piece.clone(), None));
         return Put::Done;
     }
-    if unread + piece.len() as u64 > file_limit.max(piece.len() as u64) {
-        return Put::Wait;
-    }
-    if st.file.is_none() {
-        match tempfile::tempfile() {
-            Ok(f) => st.file = Some(f),
-            Err(e) => {
-                tracing::warn!(error = %e, "no spool file: the answer waits for its reader");
-                return Put::Wait;
+    if !st.file_failed && st.file_unread + len as u64 <= room.file.max(len as u64) {
+        if st.file.is_none() {
+            match (room.make_file)() {
+                Ok(f) => st.file = Some(f),
+                Err(e) => {
+                    tracing::warn!(error = %e, "no spool file: the answer waits in memory, against the budget");
+                    st.file_failed = true;
+                }
             }
         }
-    }
-    let at = st.written;
-    match st.file.as_ref().map(|f| f.write_all_at(piece, at)) {
-        Some(Ok(())) => {
-            st.written += piece.len() as u64;
-            metrics::counter!("spool_file_bytes_total").increment(piece.len() as u64);
-            Put::Done
+        let at = st.file_end;
+        match st.file.as_ref().map(|f| f.write_all_at(piece, at)) {
+            Some(Ok(())) => {
+                st.file_end += len as u64;
+                st.file_unread += len as u64;
+                match st.queue.back_mut() {
+                    Some(Waiting::File { at: a, len: l }) if *a + *l == at => *l += len as u64,
+                    _ => st.queue.push_back(Waiting::File {
+                        at,
+                        len: len as u64,
+                    }),
+                }
+                metrics::counter!("spool_file_bytes_total").increment(len as u64);
+                return Put::Done;
+            }
+            Some(Err(e)) => {
+                tracing::warn!(error = %e, "the spool file could not be written: the answer waits in memory, against the budget");
+                st.file_failed = true;
+            }
+            None => {}
         }
-        _ => {
-            tracing::warn!("the spool file could not be written: the answer waits for its reader");
-            Put::Wait
-        }
     }
+    if let Some(held) = room.budget.as_ref().and_then(|b| b.try_take(len)) {
+        st.queue
+            .push_back(Waiting::Memory(piece.clone(), Some(held)));
+        metrics::counter!("spool_budget_bytes_total").increment(len as u64);
+        return Put::Done;
+    }
+    Put::Wait
 }
 
-async fn write<S>(pieces: S, shared: Arc<Shared>, memory_limit: usize, file_limit: u64)
+async fn write<S>(pieces: S, shared: Arc<Shared>, room: Room)
 where
     S: Stream<Item = Bytes> + Send,
 {
@@ -148,18 +256,32 @@ where
                 if st.gone {
                     return;
                 }
-                put_piece(&mut st, &piece, memory_limit, file_limit)
+                put_piece(&mut st, &piece, &room)
             };
             match put {
                 Put::Done => {
                     shared.put.notify_one();
                     break;
                 }
-                Put::Wait => shared.taken.notified().await,
+                Put::Wait => {
+                    if *shared.head.borrow() != Head::Go {
+                        // No room while the client still sends: refused before the answer,
+                        // once the rest of the body is read (its items dropped, the pieces in
+                        // flight too), so that the client is reading when it comes.
+                        shared.refused.store(true, Ordering::Relaxed);
+                        while pieces.next().await.is_some() {}
+                        shared.decide(Head::Refuse);
+                        metrics::counter!("spool_refusals_total").increment(1);
+                        return;
+                    }
+                    shared.taken.notified().await;
+                }
             }
         }
     }
     shared.lock().done = true;
+    // Every piece is in: the answer may start, whatever the body's reader said.
+    shared.decide(Head::Go);
     shared.put.notify_one();
 }
 
@@ -169,36 +291,44 @@ async fn read(shared: &Shared) -> Option<Result<Bytes, std::io::Error>> {
     loop {
         {
             let mut st = shared.lock();
-            if let Some(piece) = st.memory.pop_front() {
-                st.memory_bytes -= piece.len();
-                drop(st);
-                shared.taken.notify_one();
-                return Some(Ok(piece));
-            }
-            if st.read < st.written {
-                let n = usize::try_from(st.written - st.read)
-                    .unwrap_or(READ_PIECE)
-                    .min(READ_PIECE);
-                let mut buf = vec![0; n];
-                let at = st.read;
-                if let Some(Err(e)) = st.file.as_ref().map(|f| f.read_exact_at(&mut buf, at)) {
-                    return Some(Err(e));
-                }
-                st.read += n as u64;
-                if st.read == st.written {
-                    // Drained: the file is used again from its start.
-                    st.read = 0;
-                    st.written = 0;
-                    if let Some(f) = &st.file {
-                        let _ = f.set_len(0);
+            match st.queue.pop_front() {
+                Some(Waiting::Memory(piece, held)) => {
+                    if held.is_none() {
+                        st.memory_bytes -= piece.len();
                     }
+                    // What it held of the budget goes back with it.
+                    drop((st, held));
+                    shared.taken.notify_one();
+                    return Some(Ok(piece));
                 }
-                drop(st);
-                shared.taken.notify_one();
-                return Some(Ok(Bytes::from(buf)));
-            }
-            if st.done {
-                return None;
+                Some(Waiting::File { at, len }) => {
+                    let n = usize::try_from(len).unwrap_or(READ_PIECE).min(READ_PIECE);
+                    let mut buf = vec![0; n];
+                    if let Some(Err(e)) = st.file.as_ref().map(|f| f.read_exact_at(&mut buf, at)) {
+                        return Some(Err(e));
+                    }
+                    if (n as u64) < len {
+                        st.queue.push_front(Waiting::File {
+                            at: at + n as u64,
+                            len: len - n as u64,
+                        });
+                    }
+                    st.file_unread -= n as u64;
+                    if st.file_unread == 0 {
+                        // Drained: the file is used again from its start (and tried again
+                        // if it had failed).
+                        st.file_end = 0;
+                        st.file_failed = false;
+                        if let Some(f) = &st.file {
+                            let _ = f.set_len(0);
+                        }
+                    }
+                    drop(st);
+                    shared.taken.notify_one();
+                    return Some(Ok(Bytes::from(buf)));
+                }
+                None if st.done => return None,
+                None => {}
             }
         }
         shared.put.notified().await;
@@ -210,6 +340,103 @@ mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::time::Duration;
+
+    fn room(memory: usize, file: u64) -> Room {
+        Room {
+            memory,
+            file,
+            budget: None,
+            make_file: tempfile::tempfile,
+        }
+    }
+
+    /// A file that cannot be written (a full disk's answer to every write).
+    fn unwritable() -> std::io::Result<File> {
+        File::open("/dev/null")
+    }
+
+    /// A room whose file fails, and a budget of `budget` bytes behind it.
+    fn full_disk(memory: usize, budget: usize) -> (Room, Arc<Budget>) {
+        let b = Arc::new(Budget::new(budget, Duration::from_millis(10)));
+        let room = Room {
+            memory,
+            file: 1 << 20,
+            budget: Some(b.clone()),
+            make_file: unwritable,
+        };
+        (room, b)
+    }
+
+    #[tokio::test]
+    async fn with_the_file_failing_the_pieces_wait_in_memory_against_the_budget_in_order() {
+        let all = pieces(2000);
+        let expected: Vec<u8> = all.iter().flat_map(|b| b.to_vec()).collect();
+        let (room, budget) = full_disk(200, 1 << 20);
+        let spooled = spool(
+            |read: BodyRead| {
+                read.done();
+                stream::iter(all)
+            },
+            room,
+            Held::none(),
+        );
+        // The writer runs ahead of a reader that has not begun: all of it in the budget.
+        tokio::time::sleep(Duration::from_millis(50)).await;
+        let held = budget.in_use();
+        assert!(held > expected.len() / 2, "{held} of {}", expected.len());
+        let got: Vec<u8> = spooled
+            .body
+            .fold(Vec::new(), |mut v, p| async move {
+                v.extend_from_slice(&p.unwrap());
+                v
+            })
+            .await;
+        assert_eq!(got, expected);
+        assert_eq!(budget.in_use(), 0, "every piece gave its share back");
+        assert_eq!(*spooled.ready.borrow(), Head::Go);
+    }
+
+    #[tokio::test]
+    async fn no_room_before_the_body_ends_refuses_the_answer_after_reading_the_rest() {
+        let made = Arc::new(AtomicUsize::new(0));
+        let m = Arc::clone(&made);
+        let src = stream::iter(0..1000).map(move |_| {
+            m.fetch_add(1, Ordering::SeqCst);
+            Bytes::from(vec![b'a'; 100])
+        });
+        // 100 bytes in memory, no file, 1 000 of budget: room for about 11 pieces.
+        let (room, _) = full_disk(100, 1000);
+        let mut spooled = spool(|_| src, room, Held::none());
+        let head = *spooled
+            .ready
+            .wait_for(|h| *h != Head::Waiting)
+            .await
+            .unwrap();
+        assert_eq!(head, Head::Refuse);
+        // The rest was read (and dropped) before the verdict.
+        assert_eq!(made.load(Ordering::SeqCst), 1000);
+    }
+
+    #[tokio::test]
+    async fn no_room_after_the_body_ends_waits_for_the_reader() {
+        let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+        let (room, _) = full_disk(100, 1000);
+        let spooled = spool(
+            |read: BodyRead| {
+                read.done();
+                src
+            },
+            room,
+            Held::none(),
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+        assert_eq!(*spooled.ready.borrow(), Head::Go);
+        let n = spooled
+            .body
+            .fold(0, |n, p| async move { n + p.unwrap().len() })
+            .await;
+        assert_eq!(n, 100_000);
+    }
 
     fn pieces(n: usize) -> Vec<Bytes> {
         (0..n)
@@ -223,7 +450,7 @@ mod tests {
         let expected: Vec<u8> = all.iter().flat_map(|b| b.to_vec()).collect();
         // A tiny memory bound: most pieces go through the file, and back to memory when the
         // file is drained.
-        let out = spool(stream::iter(all), 200, 1 << 20, Held::none());
+        let out = spool(|_| stream::iter(all), room(200, 1 << 20), Held::none()).body;
         // Read slowly at first, so that the writer runs ahead into the file.
         let mut got = Vec::new();
         let mut out = std::pin::pin!(out);
@@ -248,7 +475,15 @@ mod tests {
         });
         // 100 bytes in memory, 1 000 in the file: about 11 pieces ahead of a reader that
         // reads nothing.
-        let out = spool(src, 100, 1000, Held::none());
+        let out = spool(
+            |read: BodyRead| {
+                read.done();
+                src
+            },
+            room(100, 1000),
+            Held::none(),
+        )
+        .body;
         tokio::time::sleep(Duration::from_millis(50)).await;
         let ahead = made.load(Ordering::SeqCst);
         assert!((10..=13).contains(&ahead), "{ahead}");
@@ -267,7 +502,14 @@ mod tests {
             m.fetch_add(1, Ordering::SeqCst);
             Bytes::from_static(b"0123456789")
         });
-        let out = spool(src, 100, 1000, Held::none());
+        let out = spool(
+            |read: BodyRead| {
+                read.done();
+                src
+            },
+            room(100, 1000),
+            Held::none(),
+        );
         drop(out);
         tokio::time::sleep(Duration::from_millis(50)).await;
         let seen = made.load(Ordering::SeqCst);

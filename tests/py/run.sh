@@ -52,6 +52,15 @@ print(f"python package: the wheel installs offline in a fresh venv, version {ver
 EOF
     "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps --force-reinstall "$(wheel)"
     "$venv/bin/python" tests/py/check.py "$BASE"
+    # The type hints: the docs' uses type-check under --strict, and the planted misuses are
+    # exactly the three errors they plant.
+    (
+      cd tests/py
+      "../../$venv/bin/mypy" --config-file mypy.ini typed_use.py
+      misuse=$("../../$venv/bin/mypy" --config-file mypy.ini typed_misuse.py || true)
+      [ "$(printf '%s\n' "$misuse" | grep -c ': error:')" = 3 ] || { echo "FAIL the planted misuses: $misuse"; exit 1; }
+      echo "python package: the planted misuses fail to type-check (3 errors)"
+    )
     (cd tests/py && "../../$venv/bin/python" dask_check.py 200000)
     ;;
   spark)

@@ -379,30 +379,60 @@ async fn post_batch(
         };
     // The answer waits in a spool while the client still sends (a client that sends all
     // before it reads gets every line): in memory held against the budget or, with the budget
-    // taken, in the spool's file from the first line (never a refusal of a sending client).
+    // taken, in the spool's file from the first line; with the file full, in memory against
+    // the budget. Its head waits for the body's end: a batch whose answer finds no room
+    // before that is refused before its answer starts, never cut off in the middle.
     let held = state.budget.try_take(SPOOL_MEMORY_BYTES);
-    let spool_memory = if held.is_some() {
-        SPOOL_MEMORY_BYTES
-    } else {
-        0
+    let room = crate::http::spool::Room {
+        memory: if held.is_some() {
+            SPOOL_MEMORY_BYTES
+        } else {
+            0
+        },
+        file: state.settings.batch_spool_bytes,
+        budget: Some(state.budget.clone()),
+        make_file: tempfile::tempfile,
     };
     let held = held.unwrap_or_else(crate::http::budget::Held::none);
-    let spool_bytes = state.settings.batch_spool_bytes;
-    let lines = items
-        .enumerate()
-        .ready_chunks(CHUNK)
-        .map(move |chunk| {
-            // Each chunk on a task of its own, so that both workers share the parsing,
-            // routing and computing; its items one after the other, their lines sent as one
-            // piece. Aborted if the batch is dropped (the client went away).
-            AbortOnDrop(tokio::spawn(answer_chunk(
-                state.clone(),
-                router.clone(),
-                chunk,
-            )))
-        })
-        .buffered(IN_FLIGHT);
-    let lines = crate::http::spool::spool(lines, spool_memory, spool_bytes, held);
+    let spooled = crate::http::spool::spool(
+        move |body_read| {
+            let (read, end) = (body_read.clone(), body_read);
+            // The items (none once the answer is refused: the body is then read to its end
+            // and dropped), then the word that the body is all read.
+            let items = items
+                .filter(move |_| std::future::ready(!read.refused()))
+                .chain(stream::poll_fn(move |_| {
+                    end.done();
+                    std::task::Poll::Ready(None)
+                }));
+            items
+                .enumerate()
+                .ready_chunks(CHUNK)
+                .map(move |chunk| {
+                    // Each chunk on a task of its own, so that both workers share the
+                    // parsing, routing and computing; its items one after the other, their
+                    // lines sent as one piece. Aborted if the batch is dropped (the client
+                    // went away).
+                    AbortOnDrop(tokio::spawn(answer_chunk(
+                        state.clone(),
+                        router.clone(),
+                        chunk,
+                    )))
+                })
+                .buffered(IN_FLIGHT)
+        },
+        room,
+        held,
+    );
+    let mut ready = spooled.ready;
+    let verdict = ready
+        .wait_for(|h| *h != crate::http::spool::Head::Waiting)
+        .await
+        .map(|h| *h);
+    if !matches!(verdict, Ok(crate::http::spool::Head::Go)) {
+        return Err(ApiError::SpoolFull);
+    }
+    let lines = spooled.body;
     metrics::counter!("batch_requests_total").increment(1);
     let mut res = (StatusCode::OK, Body::from_stream(lines)).into_response();
     res.headers_mut().insert(
