@@ -12,6 +12,7 @@ mod electric_api;
 mod errors;
 mod extended_api;
 mod fleet_sumo;
+mod governed;
 mod headers;
 mod limits;
 mod outputs;

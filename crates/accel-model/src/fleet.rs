@@ -1,7 +1,7 @@
 //! What a fleet table asks of each vehicle (docs/model.md §11.3): the 0–100 km/h time, the
 //! top speed, and what explains them, from one run from rest on a flat road.
 
-use crate::dynamics::equilibrium::equilibrium_speed_mps;
+use crate::dynamics::equilibrium::{equilibrium_speed_mps, reaches};
 use crate::dynamics::integrate::simulate_summary_knowing;
 use crate::dynamics::road::Road;
 use crate::dynamics::vehicle::Vehicle;
@@ -16,7 +16,7 @@ pub const MPH60_KMH: f64 = 96.56064;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prediction {
     /// Time to 100 km/h, s (linear between the steps that bracket it); none if 100 km/h is
-    /// not below the top speed.
+    /// not below the top speed (a car governed at exactly 100 km/h reaches it).
     pub t0_100_s: Option<f64>,
     /// Time to 60 mph, s.
     pub t0_60mph_s: Option<f64>,
@@ -42,7 +42,9 @@ pub fn predict(vehicle: &Vehicle, road: &Road, max_steps: usize) -> Result<Predi
         reason: e.to_string(),
     })?;
     let vmax_kmh = mps_to_kmh(uf);
-    let target = if vmax_kmh > 100.0 {
+    // A car governed at 100 km/h reaches it (Eq 13.4); one whose own top speed is 100 km/h
+    // only tends to it.
+    let target = if reaches(vehicle, kmh_to_mps(100.0), uf) {
         100.0
     } else {
         MPH60_KMH.min(vmax_kmh * 0.999)

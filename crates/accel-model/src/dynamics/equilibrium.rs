@@ -63,6 +63,31 @@ pub fn equilibrium_speed_mps(
     Ok(illinois_root(net, (a, fa), (b, fb), 1e-12, 200))
 }
 
+/// Whether a run can reach `speed_mps` under a top speed of `ceiling_mps` (an equilibrium
+/// speed): below it, or at it where the ceiling is the maker's limit, which a governed car
+/// reaches (its step lands on the limit, Eq 13.4), while it only tends to its own equilibrium.
+///
+/// ```
+/// use accel_model::dynamics::equilibrium::reaches;
+/// use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
+/// let car = Vehicle::new(VehicleSpec { power_kw: 120.1, efficiency: 0.68, mass_kg: 2040.0,
+///     tractive_axle_fraction: 0.535, frontal_area_m2: 2.3, drag_coefficient: 0.31,
+///     power_factor: PowerFactor::FULL }).unwrap();
+/// assert!(reaches(&car, 50.0, 53.0));
+/// assert!(!reaches(&car, 53.0, 53.0)); // no limit: u_f is tended to, never reached
+/// ```
+pub fn reaches(vehicle: &Vehicle, speed_mps: f64, ceiling_mps: f64) -> bool {
+    let limit = vehicle
+        .extension()
+        .and_then(super::extended::Extension::top_speed_limit_mps);
+    reaches_under(limit, speed_mps, ceiling_mps)
+}
+
+/// [`reaches`] for a vehicle whose maker's limit is `limit_mps` (none: no limit).
+pub(crate) fn reaches_under(limit_mps: Option<f64>, speed_mps: f64, ceiling_mps: f64) -> bool {
+    speed_mps < ceiling_mps || (speed_mps == ceiling_mps && limit_mps == Some(ceiling_mps))
+}
+
 /// When a run counts as having reached the equilibrium (§3). The equilibrium is reached
 /// only asymptotically, so `t_f` and `x_f` depend on this choice.
 #[derive(Debug, Clone, Copy, PartialEq)]

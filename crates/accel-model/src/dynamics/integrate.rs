@@ -1,7 +1,7 @@
 //! The integrator (Eq 24–25, 33, 35): the paper's explicit step, from a scenario to a run.
 
 use super::driver::{alpha_for_step, Driver};
-use super::equilibrium::equilibrium_speed_mps;
+use super::equilibrium::{equilibrium_speed_mps, reaches, reaches_under};
 use super::extended::traction::Geared;
 use super::extended::ShiftState;
 use super::forces::CannotClimb;
@@ -152,7 +152,7 @@ fn run_into<R: Record>(
                 equilibrium_speed_mps(vehicle, road, least)
             }
             .map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
-            if target >= ceiling && target > sim.initial_speed_mps() {
+            if !reaches(vehicle, target, ceiling) && target > sim.initial_speed_mps() {
                 return Err(unreachable(
                     UNTIL_SPEED,
                     format!(
@@ -194,6 +194,7 @@ fn run_into<R: Record>(
         end_x,
         end_equilibrium,
         criterion_equilibrium_mps,
+        limit_mps: extension.and_then(|e| e.top_speed_limit_mps()),
     };
     // The traction chosen once, not matched at each step: a loop for each.
     let stop = match extension {
@@ -244,6 +245,8 @@ struct Until {
     end_x: f64,
     end_equilibrium: Result<f64, CannotClimb>,
     criterion_equilibrium_mps: Option<f64>,
+    /// The maker's top-speed limit, which a run reaches (Eq 13.4).
+    limit_mps: Option<f64>,
 }
 
 impl Until {
@@ -289,7 +292,7 @@ impl Until {
                         checked_end = true;
                         let uf = end_equilibrium
                             .map_err(|e| unreachable(UNTIL_SPEED, e.to_string()))?;
-                        if uf <= target {
+                        if !reaches_under(self.limit_mps, target, uf) {
                             return Err(unreachable(
                                 UNTIL_SPEED,
                                 format!(

@@ -14,6 +14,43 @@ pub fn next_speed(v_mps: f64, a_mps2: f64, dt_s: f64) -> f64 {
     (v_mps + a_mps2 * dt_s).max(0.0)
 }
 
+/// The acceleration whose step (Eq 24) lands on `target` exactly: `(target − v)/Δt`, moved by
+/// the last bits that the rounding of `v + a·Δt` may need, so that a governed car's speed is
+/// its limit to the bit (Eq 13.4) and a run to that speed stops there.
+///
+/// ```
+/// use accel_model::dynamics::step::{landing_accel, next_speed};
+/// let limit = 100.0 / 3.6;
+/// for v in [0.0, 1.0, 27.5, 27.7, limit - 1e-9] {
+///     assert_eq!(next_speed(v, landing_accel(v, limit, 0.1), 0.1), limit);
+/// }
+/// ```
+#[inline]
+pub fn landing_accel(v_mps: f64, target_mps: f64, dt_s: f64) -> f64 {
+    let mut a = (target_mps - v_mps) / dt_s;
+    // Each bit of `a` moves `v + a·Δt` by at most one bit of the target: a few suffice.
+    for _ in 0..16 {
+        let reached = v_mps + a * dt_s;
+        if reached == target_mps {
+            break;
+        }
+        a = next_float(a, reached < target_mps);
+    }
+    a
+}
+
+/// The float after `x` (towards +∞ if `up`, else towards −∞).
+fn next_float(x: f64, up: bool) -> f64 {
+    if x == 0.0 {
+        let tiny = f64::from_bits(1);
+        return if up { tiny } else { -tiny };
+    }
+    let bits = x.to_bits();
+    // Away from zero adds one to the magnitude's bits, towards it takes one.
+    let away = (x > 0.0) == up;
+    f64::from_bits(if away { bits + 1 } else { bits - 1 })
+}
+
 /// Eq 25: `x_n = x_{n−1} + v_n·Δt`, with the new speed `v_n` (the paper's order).
 ///
 /// ```

@@ -9,5 +9,6 @@ mod electric_split;
 mod energy_model;
 mod extended;
 mod following;
+mod governed;
 mod model;
 mod summary_run;

@@ -408,7 +408,7 @@ impl Propulsion for Geared<'_> {
         if let Some(limit) = ext.top_speed_limit_mps() {
             let room = (limit - v) / self.dt;
             if a > room {
-                a = room;
+                a = crate::dynamics::step::landing_accel(v, limit, self.dt);
                 let delta = ext.mass_factor(self.shift.gear());
                 forces.tractive_n =
                     forces.resistance_n() + delta * vehicle.spec().mass_kg * a / self.gamma;
