@@ -19,6 +19,8 @@
 #   deploy    the Kubernetes manifests, and three replicas behind nginx
 #   soak      60 s of mixed load with faults
 #   spark     the Python package on PySpark's mapInArrow (not in "all": run it when asked)
+#   rolling   ten minutes of mixed load through nginx across rolling restarts of two replicas
+#             (not in "all": run it when asked)
 #
 # Every server a tier starts binds a free port of its own, so two checkouts can test at once.
 # Needs curl, jq, nginx, npm, python3-venv, chromium and chromium-driver: tests/setup.sh
@@ -29,7 +31,7 @@ cd "$(dirname "$0")/.."
 source tests/setup.sh
 
 ALL=(quick contract load fleet clients python browser sumo deploy soak)
-KNOWN=" ${ALL[*]} spark "
+KNOWN=" ${ALL[*]} spark rolling "
 tiers=("$@")
 [ "${#tiers[@]}" -gt 0 ] || tiers=("${ALL[@]}")
 for t in "${tiers[@]}"; do
@@ -203,6 +205,14 @@ tier_deploy() {
   # Three replicas behind nginx (deploy/nginx/nginx.conf): failover, a shared cache and a
   # rolling restart under load, on four ports of their own.
   python3 tests/deploy/replicas.py target/release/accel-profiles "$(free_ports 4)"
+}
+
+tier_rolling() {
+  cargo build --release --locked
+  # Mixed load through nginx (deploy/nginx/) in front of two replicas, each restarted every
+  # 30 s in turn (SIGTERM, exit 0, started again), every answer checked, ten minutes
+  # (docs/operations.md has the figures).
+  python3 tests/deploy/rolling_soak.py target/release/accel-profiles "$(free_ports 3)" 600
 }
 
 tier_soak() {
