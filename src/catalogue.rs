@@ -11,9 +11,10 @@ use accel_model::dynamics::extended::DrivenAxle;
 use accel_model::dynamics::grade::GradeProfile;
 use accel_model::dynamics::road::{Road, RoadSpec};
 use accel_model::dynamics::vehicle::{PowerFactor, Vehicle, VehicleSpec};
-use accel_model::specs::{default_surface, Physics, Powertrain};
+use accel_model::specs::{default_surface, Body, Physics, Powertrain};
 use accel_model::table1::{self, Row, TABLE_1};
 use accel_model::units::mps_to_kmh;
+use accel_model::vocabulary;
 
 /// Most vehicle files read from a folder.
 pub const MAX_FILES: usize = 10_000;
@@ -93,6 +94,9 @@ pub struct Listing {
     pub wheel_drive: Option<DrivenAxle>,
     /// The body as the table gives it, where known.
     pub body: Option<String>,
+    /// That body read through the vocabulary (the fleet table's `carbody` words), for the
+    /// list's filter.
+    pub body_kind: Option<Body>,
     /// The SPDX licence of its data.
     pub license: &'static str,
     /// The published 0–100 km/h time, s, where the table gives it.
@@ -146,6 +150,10 @@ impl Listing {
                 Powertrain::Ice
             },
             wheel_drive: ext.map(|e| e.axle()),
+            body_kind: published
+                .body
+                .as_deref()
+                .and_then(|b| vocabulary::read(&b.to_ascii_lowercase()).ok()),
             body: published.body,
             license,
             published_t0_100_s: published.t0_100_s,

@@ -391,17 +391,41 @@ pub fn parse_query<T: DeserializeOwned>(q: &str) -> Result<T, ApiError> {
     serde_path_to_error::deserialize(de).map_err(|e| {
         let msg = e.inner().to_string();
         let mut pointer = pointer_of(e.path(), "");
-        if let Some(name) = msg
-            .strip_prefix("unknown field `")
-            .and_then(|r| r.split('`').next())
-        {
+        let mut detail = msg.clone();
+        let named = |prefix: &str| {
+            msg.strip_prefix(prefix)
+                .and_then(|r| r.split('`').next())
+                .map(str::to_owned)
+        };
+        if let Some(name) = named("unknown field `") {
             pointer = format!("/{name}");
+        } else if let Some(name) = named("duplicate field `") {
+            pointer = format!("/{name}");
+            detail = "is given twice: give each parameter once".into();
+        } else if let Some(rule) = number_rule(&msg) {
+            // The standard library's words for a number that does not parse, in the
+            // service's: the rule and the value given.
+            let name = pointer.trim_start_matches('/');
+            let got = form_urlencoded_parse(q)
+                .find(|(k, _)| k == name)
+                .map(|(_, v)| v.into_owned())
+                .unwrap_or_default();
+            detail = format!("{rule} (got {got:?})");
         }
-        ApiError::Invalid(vec![FieldError {
-            pointer,
-            detail: msg,
-        }])
+        ApiError::Invalid(vec![FieldError { pointer, detail }])
     })
+}
+
+/// The rule a query value broke, for the standard library's parse errors of numbers.
+fn number_rule(msg: &str) -> Option<&'static str> {
+    match msg {
+        "invalid digit found in string"
+        | "cannot parse integer from empty string"
+        | "number too large to fit in target type"
+        | "number too small to fit in target type" => Some("must be a whole number, 0 or more"),
+        "invalid float literal" => Some("must be a number"),
+        _ => None,
+    }
 }
 
 fn form_urlencoded_parse(q: &str) -> form_urlencoded::Parse<'_> {

@@ -65,6 +65,27 @@ async fn the_list_filters_by_powertrain_drive_body_and_words() {
         .unwrap()
         .iter()
         .all(|v| v["body"] == "mpv" && v["powertrain"] == "ice"));
+    // A body is read through the vocabulary, as a fleet row's `carbody` (the tables write
+    // `suv/crossover`): every spelling finds the same cars.
+    let suv = get("/v1/vehicles?body=suv_crossover").await.json();
+    assert!(suv["count"].as_u64().unwrap() > 50, "{}", suv["count"]);
+    assert!(suv["vehicles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|v| v["body"] == "suv/crossover"));
+    for word in ["suv", "crossover", "suv/crossover", "SUV"] {
+        let same = get(&format!("/v1/vehicles?body={}", word.replace('/', "%2F")))
+            .await
+            .json();
+        assert_eq!(ids(&same), ids(&suv), "{word}");
+    }
+    let estate = get("/v1/vehicles?body=estate").await.json();
+    assert_eq!(
+        ids(&estate),
+        ids(&get("/v1/vehicles?body=stationwagon").await.json())
+    );
+    assert!(estate["count"].as_u64().unwrap() > 0);
     let none = get("/v1/vehicles?q=no%20such%20car").await.json();
     assert_eq!((none["count"].as_u64(), ids(&none).len()), (Some(0), 0));
 }
@@ -97,10 +118,31 @@ async fn a_bad_page_or_filter_is_named() {
         ("powertrain=diesel", "/powertrain"),
         ("wheel_drive=left", "/wheel_drive"),
         ("colour=red", "/colour"),
+        ("body=xyz", "/body"),
+        ("limit=-1", "/limit"),
+        ("limit=2&limit=3", "/limit"),
     ] {
         let r = get(&format!("/v1/vehicles?{q}")).await;
         let p = r.problem(422, "invalid-input");
         assert_eq!(p["errors"][0]["pointer"], pointer, "{q}");
+    }
+    // Each refusal in the service's words: the rule and the value given.
+    for (q, detail) in [
+        (
+            "body=xyz",
+            "must be hatchback, sedan, stationwagon, suv_crossover, mpv, cabriolet or coupe",
+        ),
+        ("limit=-1", "must be a whole number, 0 or more (got \"-1\")"),
+        (
+            "limit=2&limit=3",
+            "is given twice: give each parameter once",
+        ),
+    ] {
+        let p = get(&format!("/v1/vehicles?{q}"))
+            .await
+            .problem(422, "invalid-input");
+        let said = p["errors"][0]["detail"].as_str().unwrap();
+        assert!(said.starts_with(detail), "{q}: {said}");
     }
     let long = "x".repeat(101);
     let r = get(&format!("/v1/vehicles?q={long}")).await;

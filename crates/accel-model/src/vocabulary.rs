@@ -176,7 +176,8 @@ pub fn read<T: Words>(word: &str) -> Result<T, String> {
 /// Reads any spelling of `T` from a string; anything else is refused with the canonical words.
 ///
 /// # Errors
-/// serde's `unknown variant` for a string that is no word of `T`; `invalid type` for the rest.
+/// For a string that is no word of `T`, the vocabulary's own rule ([`Words::rule`]: the words
+/// it takes and the one given), as a fleet table's cell is refused; `invalid type` for the rest.
 #[cfg(feature = "serde")]
 pub fn deserialize<'de, D: serde::Deserializer<'de>, T: Words>(d: D) -> Result<T, D::Error> {
     struct Visit<T>(std::marker::PhantomData<T>);
@@ -186,7 +187,7 @@ pub fn deserialize<'de, D: serde::Deserializer<'de>, T: Words>(d: D) -> Result<T
             write!(f, "one of `{}`", T::CANONICAL.join("`, `"))
         }
         fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<T, E> {
-            T::from_word(v).ok_or_else(|| E::unknown_variant(v, T::CANONICAL))
+            T::from_word(v).ok_or_else(|| E::custom(T::rule(v)))
         }
     }
     d.deserialize_str(Visit(std::marker::PhantomData))

@@ -14,7 +14,7 @@ use crate::http::error::{invalid, ApiError, Problem};
 use crate::http::extract::{ApiPath, ApiQuery, NoQuery};
 use crate::http::state::AppState;
 use accel_model::dynamics::extended::DrivenAxle;
-use accel_model::specs::Powertrain;
+use accel_model::specs::{Body, Powertrain};
 use accel_model::units::mps_to_kmh;
 
 /// The most vehicles of one page, and the default.
@@ -35,8 +35,11 @@ pub struct ListQuery {
     /// Only these driven wheels (`front`, `rear`, `all`); Table 1's cars have none listed.
     #[param(inline)]
     pub wheel_drive: Option<DrivenAxle>,
-    /// Only this body, as the tables write it (`hatchback`, `sedan`, `suv/crossover`, ...).
-    pub body: Option<String>,
+    /// Only this body, in the words of the fleet table's `carbody` (`suv`, `crossover` and
+    /// `suv/crossover` are `suv_crossover`; `estate` and `wagon` are `stationwagon`); Table 1's
+    /// cars have none listed.
+    #[param(inline)]
+    pub body: Option<Body>,
     /// Free text: every word must occur in the make, model or name (case-insensitive; at
     /// most 100 characters).
     pub q: Option<String>,
@@ -187,9 +190,7 @@ fn passes(e: &Entry, q: &ListQuery, words: &[String]) -> bool {
     q.powertrain.is_none_or(|p| p == e.listing.powertrain)
         && q.wheel_drive
             .is_none_or(|w| Some(w) == e.listing.wheel_drive)
-        && q.body
-            .as_ref()
-            .is_none_or(|b| e.listing.body.as_deref() == Some(b.as_str()))
+        && q.body.is_none_or(|b| e.listing.body_kind == Some(b))
         && words.iter().all(|w| text.contains(w.as_str()))
 }
 
