@@ -49,6 +49,8 @@ function scenario() {
   const id = $("vehicle").value;
   const vehicle = {};
   const extended = $("physics").value === "extended";
+  // The physics a catalogue car runs by its id alone (an inline vehicle: the paper's).
+  const own = $("source").value === "specs" ? "paper" : (catalogue.get(id)?.physics ?? "paper");
   if ($("source").value === "specs") {
     // Published specs: the service estimates mass, area, C_d, axle share and η (and says so).
     vehicle.specs = {
@@ -66,7 +68,7 @@ function scenario() {
     }
     if (extended && $("driven_wheels").value) vehicle.driven_wheels = $("driven_wheels").value;
   }
-  if (extended) vehicle.physics = { variant: "extended" };
+  if ($("physics").value !== own) vehicle.physics = { variant: $("physics").value };
   const grade = $("grade_kind").value === "smart_road"
     ? { kind: "smart_road" }
     : { kind: "constant", grade_percent: num("grade_percent") ?? 0 };
@@ -426,6 +428,13 @@ async function fillVehicle(id) {
   }
   const v = catalogue.get(id);
   for (const p of PARAMS) $(p).value = v[p];
+  // The car's own physics and road defaults, as the API takes {"vehicle": {"id": …}}: its
+  // physics in the form, the drive and μ left to it (scenario() sends only what differs).
+  $("physics").value = v.physics;
+  $("driven_wheels").value = "";
+  $("surface").value = "";
+  $("friction_coefficient").value = "";
+  $("friction_coefficient").placeholder = v.physics === "extended" ? "1.1 (dry: this car's default)" : "0.6 (the paper's default)";
 }
 
 async function init() {

@@ -17,6 +17,7 @@ is refused by the browser.
     python tests/browser/dashboard.py BASE_URL [SCREENSHOT_DIR [BINARY]]
 """
 
+import json
 import functools
 import http.server
 import os
@@ -271,6 +272,29 @@ try:
     err = d.execute_script("return document.getElementById('mass_kg').parentElement.querySelector('.error').textContent")
     check("API error next to the field", "must be a finite number in [10, 100000]" in err, err)
     shot(d, "invalid-field")
+
+    # A catalogue car answers as the API does by its id alone: its own physics in the form,
+    # nothing sent but its id (no physics, no μ), and the page's 0–100 km/h time the one
+    # POST /v1/trajectories gives for {"vehicle": {"id": …}} on the same road and run.
+    combustion = d.execute_script("return [...document.querySelectorAll('#vehicle optgroup')][1].querySelector('option').value")
+    for vid, kind, own in [("audi-q4-e-tron-2025-40-rear", "electric", "extended"),
+                           (combustion, "combustion", "extended"), ("geo-metro-1996", "Table 1", "paper")]:
+        drawn = d.execute_script("return window.__charts.drawn")
+        Select(d.find_element(By.ID, "vehicle")).select_by_value(vid)
+        wait(d, f"window.__charts.drawn > {drawn} && window.__charts.scenario?.vehicle?.id === {json.dumps(vid)}")
+        sent = d.execute_script("return window.__charts.scenario")
+        api = d.execute_async_script("""const [sc, done] = arguments;
+          fetch('/v1/trajectories', {method: 'POST', headers: {'content-type': 'application/json'},
+            body: JSON.stringify({vehicle: {id: sc.vehicle.id}, road: sc.road, driver: sc.driver, simulation: sc.simulation})})
+            .then(r => r.json()).then(done, e => done(String(e)));""", sent)
+        t100 = api.get("summary", {}).get("time_to_100_kmh_s") if isinstance(api, dict) else None
+        page = d.execute_script("return document.querySelectorAll('#summary dd')[4].textContent")
+        check(f"a {kind} car: its own physics in the form, only its id sent, the API's 0–100 time",
+              sent["vehicle"] == {"id": vid}
+              and not ({"friction_coefficient", "surface"} & set(sent["road"]))
+              and d.find_element(By.ID, "physics").get_attribute("value") == own
+              and t100 is not None and page == f"{t100:.2f}",
+              (sent, own, page, t100))
 
     # No console error: the one network error allowed is the deliberate 422 above.
     logs = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
