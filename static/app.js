@@ -1,8 +1,7 @@
 // The dashboard: a client of the public API only (GET /v1/vehicles, POST /v1/trajectories,
 // POST /v1/comparisons, POST /v1/sumo/vtype, POST /v1/platoons, POST /v1/queue-discharge).
-// The scenario lives in the URL, so a view can be shared and reloaded. It draws on first load and re-runs on every change (debounced); each
-// run carries a sequence number and an answer older than the newest request is dropped, so a
-// slow answer never overwrites a newer one.
+// The scenario lives in the URL (a view can be shared and reloaded); drawn on first load and on every
+// change (debounced), each run numbered, an answer older than the newest request dropped.
 "use strict";
 
 const PARAMS = ["power_kw", "efficiency", "mass_kg", "tractive_axle_fraction", "frontal_area_m2", "drag_coefficient"];
@@ -428,12 +427,9 @@ async function fillVehicle(id) {
   }
   const v = catalogue.get(id);
   for (const p of PARAMS) $(p).value = v[p];
-  // The car's own physics and road defaults, as the API takes {"vehicle": {"id": …}}: its
-  // physics in the form, the drive and μ left to it (scenario() sends only what differs).
+  // Its own physics, drive and μ, as the API takes {"vehicle": {"id": …}} (scenario() sends what differs).
   $("physics").value = v.physics;
-  $("driven_wheels").value = "";
-  $("surface").value = "";
-  $("friction_coefficient").value = "";
+  for (const f of ["driven_wheels", "surface", "friction_coefficient"]) $(f).value = "";
   $("friction_coefficient").placeholder = v.physics === "extended" ? "1.1 (dry: this car's default)" : "0.6 (the paper's default)";
 }
 
