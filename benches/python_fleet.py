@@ -58,6 +58,8 @@ else:
         for i, b in enumerate(table.to_batches(max_chunksize=-(-rows // n))):
             pq.write_table(pa.Table.from_batches([b]), Path(tmp) / f"p{i:03}.parquet")
         meta = accel_profiles.predict(table.slice(0, 0)).to_pandas()
+        # Each worker imports the package and runs it once before the clock starts.
+        client.run(part, table.slice(0, 10).to_pandas())
         ddf = dd.read_parquet(tmp).persist(); wait(ddf)
         client.run(lambda: open("/proc/self/clear_refs", "w").write("5"))
         start = time.perf_counter()

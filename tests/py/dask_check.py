@@ -43,6 +43,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp, LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, Client(cluster) as client:
+        # Each worker imports the package and runs it once before the clock starts, as the
+        # workers of a long job have.
+        warm = fleet("electric", 10).to_pandas()
+        client.run(predict_partition, warm)
         for kind in ("combustion", "electric"):
             table = fleet(kind, rows)
             start = time.perf_counter()
