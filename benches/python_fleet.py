@@ -54,7 +54,7 @@ else:
             return accel_profiles.predict(df).to_pandas()
     with tempfile.TemporaryDirectory() as tmp, LocalCluster(n_workers=2, threads_per_worker=1,
             processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
-        n = max(16, rows // 12_500)
+        n = max(8, rows // 25_000)
         for i, b in enumerate(table.to_batches(max_chunksize=-(-rows // n))):
             pq.write_table(pa.Table.from_batches([b]), Path(tmp) / f"p{i:03}.parquet")
         meta = accel_profiles.predict(table.slice(0, 0)).to_pandas()

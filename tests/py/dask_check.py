@@ -15,6 +15,7 @@ from pathlib import Path
 
 import dask
 import dask.dataframe as dd
+import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 from dask.distributed import Client, LocalCluster, wait
@@ -32,7 +33,8 @@ def predict_partition(part):
     """One partition (a pandas frame) in, its predictions out: what every worker runs."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
-        return accel_profiles.predict(part, threads=1).to_pandas()
+        # Arrow-backed columns both ways: no conversion of each cell to a Python object.
+        return accel_profiles.predict(part, threads=1).to_pandas(types_mapper=pd.ArrowDtype)
 
 
 def main() -> int:
@@ -45,7 +47,7 @@ def main() -> int:
     ) as cluster, Client(cluster) as client:
         # Each worker imports the package and runs it once before the clock starts, as the
         # workers of a long job have.
-        warm = fleet("electric", 10).to_pandas()
+        warm = fleet("electric", 10).to_pandas(types_mapper=pd.ArrowDtype)
         client.run(predict_partition, warm)
         for kind in ("combustion", "electric"):
             table = fleet(kind, rows)
@@ -57,11 +59,11 @@ def main() -> int:
             # has it; then the predictions, timed, kept on the workers; then gathered.
             folder = Path(tmp) / kind
             folder.mkdir()
-            for i, part in enumerate(table.to_batches(max_chunksize=-(-rows // 16))):
+            for i, part in enumerate(table.to_batches(max_chunksize=-(-rows // 8))):
                 pq.write_table(pa.Table.from_batches([part]), folder / f"part-{i:02}.parquet")
-            ddf = dd.read_parquet(folder).persist()
+            ddf = dd.read_parquet(folder, dtype_backend="pyarrow").persist()
             wait(ddf)
-            meta = one.slice(0, 0).to_pandas()
+            meta = one.slice(0, 0).to_pandas(types_mapper=pd.ArrowDtype)
             start = time.perf_counter()
             answer = ddf.map_partitions(predict_partition, meta=meta).persist()
             wait(answer)

@@ -394,6 +394,7 @@ async fn post_batch(
         make_file: tempfile::tempfile,
     };
     let held = held.unwrap_or_else(crate::http::budget::Held::none);
+    let wait = state.settings.request_timeout / 2;
     let spooled = crate::http::spool::spool(
         move |body_read| {
             let (read, end) = (body_read.clone(), body_read);
@@ -424,12 +425,17 @@ async fn post_batch(
         room,
         held,
     );
-    let mut ready = spooled.ready;
-    let verdict = ready
-        .wait_for(|h| *h != crate::http::spool::Head::Waiting)
-        .await
-        .map(|h| *h);
-    if !matches!(verdict, Ok(crate::http::spool::Head::Go)) {
+    // The head waits for the body's end, but not past half the request timeout: a batch whose
+    // body takes longer to be read (its items computed) starts its answer then, and from there
+    // waits for its client to read.
+    use crate::http::spool::Head;
+    let mut ready = spooled.ready.clone();
+    let verdict = match tokio::time::timeout(wait, ready.wait_for(|h| *h != Head::Waiting)).await {
+        Ok(Ok(h)) => *h,
+        Ok(Err(_)) => Head::Refuse,
+        Err(_) => spooled.start(),
+    };
+    if verdict != Head::Go {
         return Err(ApiError::SpoolFull);
     }
     let lines = spooled.body;

@@ -12,7 +12,8 @@
 //! The answer's head waits too ([`Spooled::ready`]): it goes out once the request's body is
 //! all read (from then on the client reads, so the writer may wait for it), or as a refusal
 //! (503, `Retry-After`) if a piece finds no room before that: such a client would never read
-//! while it sends, and an answer begun could only be cut off. The file is written and read
+//! while it sends, and an answer begun could only be cut off. A caller that cannot wait for
+//! the body's end starts the answer earlier ([`Spooled::start`]). The file is written and read
 //! in pieces of at most a chunk's answer (tens of kB, to the page cache), inline: too short
 //! to hand to the blocking pool.
 
@@ -129,6 +130,17 @@ pub struct Spooled<B> {
     pub body: B,
     /// Resolves to [`Head::Go`] or [`Head::Refuse`].
     pub ready: watch::Receiver<Head>,
+    shared: Arc<Shared>,
+}
+
+impl<B> Spooled<B> {
+    /// Starts the answer before the body's end (a body still coming when the caller can wait
+    /// no longer): from here a piece without room waits for the reader. The verdict then, in
+    /// case a refusal came first.
+    pub fn start(&self) -> Head {
+        self.shared.decide(Head::Go);
+        *self.ready.borrow()
+    }
 }
 
 /// The end of a request's body, to tell the spool: the answer's head may go once the body is
@@ -174,13 +186,17 @@ where
     });
     let pieces = pieces(BodyRead(Arc::clone(&shared), Arc::default()));
     tokio::spawn(write(pieces, Arc::clone(&shared), room));
-    let reader = Reader(shared);
+    let reader = Reader(Arc::clone(&shared));
     // Fused: hyper may poll a body once more after its end.
     let body = stream::unfold((reader, held), |(reader, held)| async move {
         read(&reader.0).await.map(|piece| (piece, (reader, held)))
     })
     .fuse();
-    Spooled { body, ready }
+    Spooled {
+        body,
+        ready,
+        shared,
+    }
 }
 
 /// What became of a piece.

@@ -181,3 +181,30 @@ async fn a_reader_that_goes_away_stops_the_writer() {
     assert_eq!(made.load(Ordering::SeqCst), seen);
     assert!(seen < 1000, "{seen}");
 }
+
+#[tokio::test]
+async fn an_answer_started_before_the_body_ends_waits_for_its_reader() {
+    // The body never ends here; the caller starts the answer, then nothing is refused.
+    let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+    let (room, _) = full_disk(100, 1000);
+    let spooled = spool(|_| src, room, Held::none());
+    assert_eq!(spooled.start(), Head::Go);
+    let n = spooled
+        .body
+        .fold(0, |n, p| async move { n + p.unwrap().len() })
+        .await;
+    assert_eq!(n, 100_000);
+}
+
+#[tokio::test]
+async fn a_refusal_stands_against_a_late_start() {
+    let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+    let (room, _) = full_disk(100, 1000);
+    let mut spooled = spool(|_| src, room, Held::none());
+    spooled
+        .ready
+        .wait_for(|h| *h != Head::Waiting)
+        .await
+        .unwrap();
+    assert_eq!(spooled.start(), Head::Refuse);
+}
