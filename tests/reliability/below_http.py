@@ -8,7 +8,8 @@
    which sends its whole body before it reads, gets every answer line, in order (the spool's
    file fails, the answer waits in memory against the budget); a server whose memory budget
    cannot hold the answer either refuses the batch before its answer starts (503
-   problem+json with Retry-After), and answers a small batch right after.
+   problem+json with Retry-After), and answers a small batch right after. A batch longer than
+   half the request timeout starts its answer then and gets every line.
 2. Descriptors: a server under `ulimit -n 256` with 400 idle connections open answers
    `/healthz` at once with a problem+json 503, and 200 requests after they close all succeed.
 Each server on a free port of its own. Prints a line a check and `N passed, N failed`.
@@ -162,6 +163,23 @@ def full_disk():
         os.rmdir(mnt)
 
 
+def long_batch():
+    # A batch whose items take longer than half the request timeout to compute: its answer
+    # starts then (never a 503 timeout), and every line still arrives, in order.
+    n = 100_000
+    proc, base, _, log = start({"ACCEL_REQUEST_TIMEOUT_MS": "500"})
+    try:
+        status, _, answer = send(base, batch_body(n))
+        ids = [json.loads(l)["id"] for l in answer.decode().splitlines()]
+        check(
+            "a batch longer than half the request timeout: 200, every answer in order",
+            status == 200 and ids == [str(i) for i in range(n)],
+            (status, len(ids)),
+        )
+    finally:
+        stop(proc)
+
+
 def descriptors():
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
@@ -210,6 +228,7 @@ def descriptors():
 
 
 full_disk()
+long_batch()
 descriptors()
 print(f"below HTTP: {passed} passed, {failed} failed" + (f", {skipped} skipped" if skipped else ""))
 sys.exit(1 if failed else 0)
