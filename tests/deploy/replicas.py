@@ -12,17 +12,17 @@ shared cache, a rolling restart, under load. Holds:
 
 import hashlib
 import json
-import os
 import pathlib
 import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 import urllib.error
 import urllib.request
+
+import front
 
 BIN, FRONT = sys.argv[1], int(sys.argv[2])
 PORTS = [FRONT + 1, FRONT + 2, FRONT + 3]
@@ -31,46 +31,18 @@ CLIENTS, SECONDS = 16, 24
 GETS = [f"/v1/vehicles/{v}/trajectory?grade_percent={g}" for v in
         ("geo-metro-1996", "honda-accord-1998", "ford-taurus-1998") for g in (0, 2, 4, 6)]
 
-work = pathlib.Path(tempfile.mkdtemp(prefix="accel-nginx-"))
-for d in ("logs", "cache", "tmp"):
-    (work / d).mkdir()
-# Started as root (as CI is), nginx runs its workers as an unprivileged user: they must reach
-# the cache and the temporary files.
-work.chmod(0o755)
-for d in ("cache", "tmp"):
-    (work / d).chmod(0o777)
-conf = (ROOT / "deploy/nginx/nginx.conf").read_text()
-for old, new in [("127.0.0.1:8080", FRONT)] + [(f"127.0.0.1:{8081 + i}", p) for i, p in enumerate(PORTS)]:
-    assert old in conf, old
-    conf = conf.replace(old, f"127.0.0.1:{new}")
-(work / "nginx.conf").write_text(conf)
-
+work = front.workdir("accel-nginx-", FRONT, PORTS)
 replicas = {}
 
 
 def start(port):
-    log = open(work / f"logs/replica-{port}.log", "a")
-    env = dict(os.environ, ACCEL_BIND=f"127.0.0.1:{port}")
-    replicas[port] = subprocess.Popen([BIN], env=env, stdout=log, stderr=subprocess.STDOUT)
-    for _ in range(200):
-        try:
-            urllib.request.urlopen(f"http://127.0.0.1:{port}/readyz", timeout=1)
-            return
-        except Exception:
-            time.sleep(0.05)
-    raise RuntimeError(f"replica {port} did not start")
+    front.start_replica(BIN, port, work, replicas)
 
 
 for p in PORTS:
     start(p)
-nginx = subprocess.Popen(["nginx", "-p", str(work), "-c", str(work / "nginx.conf"), "-g", "daemon off;"])
+nginx = front.start_nginx(work, FRONT)
 BASE = f"http://127.0.0.1:{FRONT}"
-for _ in range(100):
-    try:
-        urllib.request.urlopen(BASE + "/healthz", timeout=1)
-        break
-    except Exception:
-        time.sleep(0.05)
 
 counts = {"requests": 0, "errors": [], "gets": 0, "hits": 0, "statuses": {}}
 lock = threading.Lock()

@@ -13,17 +13,17 @@ started again, the two in turn. Prints a line a round, the restarts, the totals,
 `N passed, N failed`; exits 1 on any failed answer or unclean stop.
 """
 
-import os
 import pathlib
 import re
 import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 import urllib.request
+
+import front
 
 BIN, FRONT = sys.argv[1], int(sys.argv[2])
 SECONDS = float(sys.argv[3]) if len(sys.argv) > 3 else 600.0
@@ -32,46 +32,18 @@ PORTS = [FRONT + 1, FRONT + 2]
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 ROUND_S, EVERY_S = 30, 15
 
-work = pathlib.Path(tempfile.mkdtemp(prefix="accel-rolling-"))
-for d in ("logs", "cache", "tmp"):
-    (work / d).mkdir()
-# Started as root (as CI is), nginx runs its workers as an unprivileged user.
-work.chmod(0o755)
-for d in ("cache", "tmp"):
-    (work / d).chmod(0o777)
-conf = (ROOT / "deploy/nginx/nginx.conf").read_text()
-conf = re.sub(r"\n\s*server 127\.0\.0\.1:8083[^\n]*;", "", conf)
-for old, new in [("127.0.0.1:8080", FRONT)] + [(f"127.0.0.1:{8081 + i}", p) for i, p in enumerate(PORTS)]:
-    assert old in conf, old
-    conf = conf.replace(old, f"127.0.0.1:{new}")
-(work / "nginx.conf").write_text(conf)
-
+work = front.workdir("accel-rolling-", FRONT, PORTS)
 replicas = {}
 
 
 def start(port):
-    log = open(work / f"logs/replica-{port}.log", "a")
-    env = dict(os.environ, ACCEL_BIND=f"127.0.0.1:{port}")
-    replicas[port] = subprocess.Popen([BIN], env=env, stdout=log, stderr=subprocess.STDOUT)
-    for _ in range(400):
-        try:
-            urllib.request.urlopen(f"http://127.0.0.1:{port}/readyz", timeout=1)
-            return
-        except Exception:
-            time.sleep(0.05)
-    raise RuntimeError(f"replica {port} did not start")
+    front.start_replica(BIN, port, work, replicas)
 
 
 for p in PORTS:
     start(p)
-nginx = subprocess.Popen(["nginx", "-p", str(work), "-c", str(work / "nginx.conf"), "-g", "daemon off;"])
+nginx = front.start_nginx(work, FRONT)
 BASE = f"http://127.0.0.1:{FRONT}"
-for _ in range(100):
-    try:
-        urllib.request.urlopen(BASE + "/healthz", timeout=1)
-        break
-    except Exception:
-        time.sleep(0.05)
 
 stop = threading.Event()
 restarts = []  # (port, exit code, seconds stopped)

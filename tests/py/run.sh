@@ -65,6 +65,12 @@ EOF
     ;;
   spark)
     [ -n "$(ls "$wheels"/accel_profiles-*.whl 2> /dev/null)" ] || build
+    # Spark runs on a Java 17 runtime (Debian's), installed here when it is missing.
+    if ! command -v java > /dev/null; then
+      if [ "$(id -u)" = 0 ]; then sudo=(); else sudo=(sudo -n); fi
+      "${sudo[@]}" apt-get update -qq
+      "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openjdk-17-jre-headless > /dev/null
+    fi
     spark=target/venv-spark
     if [ ! -x "$spark/bin/python" ] || ! cmp -s crates/accel-py/requirements-spark.txt "$spark/requirements.txt"; then
       python3 -m venv "$spark"

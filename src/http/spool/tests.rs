@@ -14,6 +14,23 @@ fn room(memory: usize, file: u64) -> Room {
     }
 }
 
+/// 1 000 pieces of 100 bytes, and how many the writer has taken so far.
+fn counted_pieces() -> (impl Stream<Item = Bytes> + Send + 'static, Arc<AtomicUsize>) {
+    let made = Arc::new(AtomicUsize::new(0));
+    let m = Arc::clone(&made);
+    let src = stream::iter(0..1000).map(move |_| {
+        m.fetch_add(1, Ordering::SeqCst);
+        Bytes::from(vec![b'a'; 100])
+    });
+    (src, made)
+}
+
+/// The bytes of an answer read to its end.
+async fn read_all(body: impl Stream<Item = Result<Bytes, std::io::Error>>) -> usize {
+    body.fold(0, |n, p| async move { n + p.unwrap().len() })
+        .await
+}
+
 /// A file that cannot be written (a full disk's answer to every write).
 fn unwritable() -> std::io::Result<File> {
     File::open("/dev/null")
@@ -62,12 +79,7 @@ async fn with_the_file_failing_the_pieces_wait_in_memory_against_the_budget_in_o
 
 #[tokio::test]
 async fn no_room_before_the_body_ends_refuses_the_answer_after_reading_the_rest() {
-    let made = Arc::new(AtomicUsize::new(0));
-    let m = Arc::clone(&made);
-    let src = stream::iter(0..1000).map(move |_| {
-        m.fetch_add(1, Ordering::SeqCst);
-        Bytes::from(vec![b'a'; 100])
-    });
+    let (src, made) = counted_pieces();
     // 100 bytes in memory, no file, 1 000 of budget: room for about 11 pieces.
     let (room, _) = full_disk(100, 1000);
     let mut spooled = spool(|_| src, room, Held::none());
@@ -83,7 +95,7 @@ async fn no_room_before_the_body_ends_refuses_the_answer_after_reading_the_rest(
 
 #[tokio::test]
 async fn no_room_after_the_body_ends_waits_for_the_reader() {
-    let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+    let (src, _) = counted_pieces();
     let (room, _) = full_disk(100, 1000);
     let spooled = spool(
         |read: BodyRead| {
@@ -95,10 +107,7 @@ async fn no_room_after_the_body_ends_waits_for_the_reader() {
     );
     tokio::time::sleep(Duration::from_millis(20)).await;
     assert_eq!(*spooled.ready.borrow(), Head::Go);
-    let n = spooled
-        .body
-        .fold(0, |n, p| async move { n + p.unwrap().len() })
-        .await;
+    let n = read_all(spooled.body).await;
     assert_eq!(n, 100_000);
 }
 
@@ -131,12 +140,7 @@ async fn every_piece_comes_out_in_order_through_memory_and_file() {
 
 #[tokio::test]
 async fn past_the_file_limit_the_writer_waits_for_the_reader() {
-    let made = Arc::new(AtomicUsize::new(0));
-    let m = Arc::clone(&made);
-    let src = stream::iter(0..1000).map(move |_| {
-        m.fetch_add(1, Ordering::SeqCst);
-        Bytes::from(vec![b'a'; 100])
-    });
+    let (src, made) = counted_pieces();
     // 100 bytes in memory, 1 000 in the file: about 11 pieces ahead of a reader that
     // reads nothing.
     let out = spool(
@@ -152,9 +156,7 @@ async fn past_the_file_limit_the_writer_waits_for_the_reader() {
     let ahead = made.load(Ordering::SeqCst);
     assert!((10..=13).contains(&ahead), "{ahead}");
     // Reading lets it go on to the end.
-    let n = out
-        .fold(0, |n, p| async move { n + p.unwrap().len() })
-        .await;
+    let n = read_all(out).await;
     assert_eq!(n, 100_000);
 }
 
@@ -185,20 +187,17 @@ async fn a_reader_that_goes_away_stops_the_writer() {
 #[tokio::test]
 async fn an_answer_started_before_the_body_ends_waits_for_its_reader() {
     // The body never ends here; the caller starts the answer, then nothing is refused.
-    let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+    let (src, _) = counted_pieces();
     let (room, _) = full_disk(100, 1000);
     let spooled = spool(|_| src, room, Held::none());
     assert_eq!(spooled.start(), Head::Go);
-    let n = spooled
-        .body
-        .fold(0, |n, p| async move { n + p.unwrap().len() })
-        .await;
+    let n = read_all(spooled.body).await;
     assert_eq!(n, 100_000);
 }
 
 #[tokio::test]
 async fn a_refusal_stands_against_a_late_start() {
-    let src = stream::iter(0..1000).map(|_| Bytes::from(vec![b'a'; 100]));
+    let (src, _) = counted_pieces();
     let (room, _) = full_disk(100, 1000);
     let mut spooled = spool(|_| src, room, Held::none());
     spooled
