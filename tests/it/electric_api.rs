@@ -127,21 +127,14 @@ async fn an_electric_car_from_its_specs_gets_one_answer_as_json_and_as_a_fleet_r
                q4,125,310,1,rear,suv/crossover,1.865,1.632,1985,bev,160\n";
     let r = fleet(csv).await;
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-    let text = String::from_utf8(r.body).unwrap();
-    let mut rows = csv::Reader::from_reader(text.as_bytes());
-    let header = rows.headers().unwrap().clone();
-    let row = rows.records().next().unwrap().unwrap();
-    let cell = |name: &str| {
-        row.get(header.iter().position(|h| h == name).unwrap())
-            .unwrap()
-    };
+    let row = r.first_row();
     // The table rounds to four decimals.
     assert!(
-        (cell("t0_100_s").parse::<f64>().unwrap() - t100).abs() < 1e-4,
-        "{text}"
+        (row["t0_100_s"].parse::<f64>().unwrap() - t100).abs() < 1e-4,
+        "{row:?}"
     );
-    assert_eq!(cell("vmax_kmh"), "160");
-    assert_eq!(cell("gearing"), "one reduction, from top_speed_limit_kmh");
+    assert_eq!(row["vmax_kmh"], "160");
+    assert_eq!(row["gearing"], "one reduction, from top_speed_limit_kmh");
     // An electric drive's columns on a combustion car's row are refused, named.
     let csv = "id,power_kw,wheel_drive,carbody,width_m,height_m,empty_mass_kg,reduction_ratio\n\
                a,74,front,hatchback,1.76,1.51,1225,9\n";

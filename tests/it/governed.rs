@@ -67,20 +67,11 @@ async fn a_car_governed_at_100_kmh_gets_its_time_in_every_form() {
     ))
     .await;
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
-    let text = String::from_utf8(r.body).unwrap();
-    let mut rows = csv::Reader::from_reader(text.as_bytes());
-    let header = rows.headers().unwrap().clone();
-    let row = rows.records().next().unwrap().unwrap();
-    let cell = |name: &str| {
-        row.get(header.iter().position(|h| h == name).unwrap())
-            .unwrap()
-    };
-    assert!(
-        (cell("t0_100_s").parse::<f64>().unwrap() - t100).abs() < 1e-4,
-        "{text}"
-    );
-    assert_eq!(cell("vmax_kmh"), "100");
-    assert_eq!(cell("note"), "");
+    let row = r.first_row();
+    let t = row["t0_100_s"].parse::<f64>().unwrap();
+    assert!((t - t100).abs() < 1e-4, "{row:?}");
+    assert_eq!(row["vmax_kmh"], "100");
+    assert_eq!(row["note"], "");
 }
 
 #[tokio::test]

@@ -45,16 +45,16 @@ pub struct Job {
 /// A table refused: every bad cell (the first [`MAX_LISTED`]), then how many more.
 #[derive(Debug, Default)]
 pub struct Refusal {
-    /// `row i, column c: rule`, for people.
-    pub cells: Vec<String>,
+    /// Each bad cell's row, and `row i, column c: rule` for people.
+    pub cells: Vec<(u64, String)>,
     /// Bad cells past those listed.
     pub more: usize,
 }
 
 impl Refusal {
-    fn push(&mut self, text: String) {
+    fn push(&mut self, row: u64, text: String) {
         if self.cells.len() < MAX_LISTED {
-            self.cells.push(text);
+            self.cells.push((row, text));
         } else {
             self.more += 1;
         }
@@ -62,7 +62,12 @@ impl Refusal {
 
     /// The whole refusal as one text.
     pub fn text(&self) -> String {
-        let mut t = self.cells.join("\n");
+        let mut t = self
+            .cells
+            .iter()
+            .map(|(_, text)| text.as_str())
+            .collect::<Vec<_>>()
+            .join("\n");
         if self.more > 0 {
             t.push_str(&format!("\nand {} more bad cells, not listed", self.more));
         }
@@ -110,10 +115,13 @@ pub fn header(schema: &Schema) -> Result<(Arc<Columns>, Vec<String>), Refusal> {
         .map_err(|cells| {
             let mut r = Refusal::default();
             for c in &cells {
-                r.push(match c.column.as_str() {
-                    "" => format!("header: {}", c.rule),
-                    col => format!("header, column {col}: {}", c.rule),
-                });
+                r.push(
+                    1,
+                    match c.column.as_str() {
+                        "" => format!("header: {}", c.rule),
+                        col => format!("header, column {col}: {}", c.rule),
+                    },
+                );
             }
             r
         })
@@ -169,7 +177,7 @@ pub fn predict(
             Err(bad) => {
                 refused.store(true, Ordering::Relaxed);
                 let mut r = refusal.lock().unwrap_or_else(|p| p.into_inner());
-                bad.into_iter().for_each(|t| r.push(t));
+                bad.into_iter().for_each(|(row, t)| r.push(row, t));
             }
         }
     };
@@ -182,21 +190,13 @@ pub fn predict(
     let mut refusal = refusal.into_inner().unwrap_or_else(|p| p.into_inner());
     if !refusal.cells.is_empty() {
         // Chunks finish out of order: the listing in the table's order.
-        refusal.cells.sort_by_key(|t| row_of(t));
+        refusal.cells.sort_by_key(|(row, _)| *row);
         return Err(refusal);
     }
     Ok(out
         .into_iter()
         .filter_map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()))
         .collect())
-}
-
-/// The row a refusal's text names, for ordering.
-fn row_of(text: &str) -> u64 {
-    text.strip_prefix("row ")
-        .and_then(|t| t.split([',', ':']).next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(0)
 }
 
 /// One chunk's answer: its record batch, none once the table is refused (the rows are still
@@ -206,8 +206,8 @@ fn answer(
     cols: &Arc<Columns>,
     job: &Job,
     refused: &AtomicBool,
-) -> Result<Option<RecordBatch>, Vec<String>> {
-    let text = text_columns(&chunk.batch).map_err(|e| vec![e])?;
+) -> Result<Option<RecordBatch>, Vec<(u64, String)>> {
+    let text = text_columns(&chunk.batch).map_err(|e| vec![(chunk.first, e)])?;
     let mut record = csv::StringRecord::new();
     let mut rows = Vec::with_capacity(chunk.batch.num_rows());
     // Each bad row: its place in the chunk, its id and why.
@@ -227,7 +227,10 @@ fn answer(
     }
     if job.on_error == OnError::Raise {
         if !bad.is_empty() {
-            return Err(bad.into_iter().map(|(_, _, why)| why).collect());
+            return Err(bad
+                .into_iter()
+                .map(|(i, _, why)| (chunk.first + i as u64, why))
+                .collect());
         }
         if refused.load(Ordering::Relaxed) {
             return Ok(None);
@@ -238,13 +241,13 @@ fn answer(
         .map(|(_, r)| r.predict(&job.road, job.max_steps))
         .collect();
     let cells: Vec<_> = predicted.iter().map(PredictionRow::cells).collect();
-    let good =
-        record_batch(&fleet_schema(), fleet_columns(&cells)).map_err(|e| vec![e.to_string()])?;
+    let good = record_batch(&fleet_schema(), fleet_columns(&cells))
+        .map_err(|e| vec![(chunk.first, e.to_string())])?;
     if job.on_error == OnError::Raise || bad.is_empty() {
         let schema = schema(job.on_error);
         return RecordBatch::try_new(schema, good.columns().to_vec())
             .map(Some)
-            .map_err(|e| vec![e.to_string()]);
+            .map_err(|e| vec![(chunk.first, e.to_string())]);
     }
     with_bad_rows(
         &good,
@@ -253,7 +256,7 @@ fn answer(
         job,
     )
     .map(Some)
-    .map_err(|e| vec![e])
+    .map_err(|e| vec![(chunk.first, e)])
 }
 
 /// The chunk's answer with its bad rows in their places: the id, the physics and the

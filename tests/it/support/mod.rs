@@ -75,6 +75,18 @@ impl Reply {
         assert!(p["title"].is_string() && p["detail"].is_string());
         p
     }
+
+    /// The first row of a CSV answer, by column name.
+    pub fn first_row(&self) -> std::collections::HashMap<String, String> {
+        let mut rows = csv::Reader::from_reader(self.body.as_slice());
+        let header = rows.headers().unwrap().clone();
+        let row = rows.records().next().unwrap().unwrap();
+        header
+            .iter()
+            .zip(row.iter())
+            .map(|(h, c)| (h.to_owned(), c.to_owned()))
+            .collect()
+    }
 }
 
 pub async fn send(req: Request<Body>) -> Reply {
